@@ -1,0 +1,14 @@
+"""pantoexu: 3D pantograph-catenary dynamic interaction on real railway track.
+
+The flow is one-way: case file -> Track -> Layout -> Mesh -> StaticState -> dynamics
+(Exudyn monolithic model or co-simulation reference) -> results -> report.
+
+>>> import pantoexu                                                   # doctest: +SKIP
+>>> case = pantoexu.load_case("cases/curve_insertion/straight.toml")  # doctest: +SKIP
+>>> state = pantoexu.initialise(case)                                 # doctest: +SKIP
+"""
+from .case import Case, CaseError, load_case
+from .model import initialise, statics_summary
+
+__all__ = ["Case", "CaseError", "load_case", "initialise", "statics_summary"]
+__version__ = "0.1.0"

@@ -1,0 +1,541 @@
+"""Case files: TOML in, typed and validated dataclasses out.
+
+Every field is checked when the file is read. A fault raises :class:`CaseError`, whose
+one-line message names the file, the field, the value found and what is allowed; the
+command line turns it into exit code 2.
+
+Example
+-------
+>>> from pantoexu.case import load_case
+>>> case = load_case("cases/curve_insertion/straight.toml")   # doctest: +SKIP
+>>> case.catenary.contact_wire.tension_N                      # doctest: +SKIP
+22000.0
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+from .rules import rule_names
+
+
+class CaseError(ValueError):
+    """A fault in a case file: file, field, value and what is allowed."""
+
+    def __init__(self, file: str, field_name: str, value: Any, allowed: str):
+        self.file, self.field, self.value, self.allowed = file, field_name, value, allowed
+        super().__init__(f"{file}: field '{field_name}' = {value!r}: {allowed}")
+
+
+# ----------------------------------------------------------------------------- data
+
+@dataclass(frozen=True)
+class Segment:
+    """A track segment. Curvature and cant are the values at its end; a clothoid varies
+    both linearly from the previous segment's end values. radius_m > 0 turns left."""
+
+    kind: str  # "straight" | "clothoid" | "circular"
+    length_m: float
+    radius_m: float = math.inf  # signed; inf for straight
+    cant_mm: float = 0.0
+
+
+@dataclass(frozen=True)
+class TrackTable:
+    """Tabulated track: arc length s [m], curvature [1/m, left positive], cant [mm], elevation [m]."""
+
+    s_m: tuple[float, ...]
+    curvature_1pm: tuple[float, ...]
+    cant_mm: tuple[float, ...]
+    z_m: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class TrackSpec:
+    segments: tuple[Segment, ...] = ()
+    table: TrackTable | None = None
+    profile_s_m: tuple[float, ...] = ()  # vertical profile stations (optional)
+    profile_z_m: tuple[float, ...] = ()
+    rail_distance_m: float = 1.5  # rail-centre distance e used for the cant angle
+
+    @property
+    def length_m(self) -> float:
+        if self.table is not None:
+            return self.table.s_m[-1] - self.table.s_m[0]
+        return sum(seg.length_m for seg in self.segments)
+
+
+@dataclass(frozen=True)
+class Wire:
+    """A tensioned wire: tension [N], linear mass [kg/m], axial and bending stiffness,
+    torsional stiffness GJ [N m^2] (small, non-zero) and radius [m]."""
+
+    tension_N: float
+    mass_kg_per_m: float
+    EA_N: float
+    EI_Nm2: float
+    GJ_Nm2: float
+    radius_m: float
+
+
+@dataclass(frozen=True)
+class Droppers:
+    """Droppers per span. positions_m are distances from the span's first pole for a span
+    of reference_span_m, scaled with the chord for other spans. Pre-sag: parabola with
+    presag_mid_m at mid-span; shape "end_droppers" is zero at the outermost droppers,
+    "span" is zero at the supports."""
+
+    positions_m: tuple[float, ...]
+    reference_span_m: float
+    presag_mid_m: float
+    presag_shape: str
+    mass_kg_per_m: float
+    EA_N: float
+    cw_clamp_kg: float
+    mw_clamp_kg: float
+
+
+@dataclass(frozen=True)
+class SteadyArm:
+    length_m: float
+    mass_kg: float
+    EA_N: float
+    clamp_kg: float
+
+
+@dataclass(frozen=True)
+class MessengerSupport:
+    stiffness_N_per_m: float
+    damping_Ns_per_m: float
+
+
+@dataclass(frozen=True)
+class Section:
+    """A tensioned section: wires anchored (pinned) at poles first_pole and last_pole."""
+
+    first_pole: int
+    last_pole: int
+
+
+@dataclass(frozen=True)
+class StaggerRange:
+    """Staggers (b1, b2) in mm, outside of the curve positive, from pole from_pole on.
+    Even pole numbers carry b1, odd ones b2 (pole 0 carries b1)."""
+
+    from_pole: int
+    b1_mm: float
+    b2_mm: float
+
+
+@dataclass(frozen=True)
+class CatenarySpec:
+    contact_wire: Wire
+    messenger_wire: Wire
+    droppers: Droppers
+    steady_arm: SteadyArm
+    messenger_support: MessengerSupport
+    contact_wire_height_m: float
+    encumbrance_m: float
+    rayleigh_alpha_1ps: float
+    rayleigh_beta_s: float
+    start_s_m: float
+    span_lengths_m: tuple[float, ...] | None  # explicit spans; None: from span_rule
+    span_rule: str | None
+    staggers: tuple[StaggerRange, ...]  # empty: from stagger_rule
+    stagger_rule: str | None
+    pole_side: str  # "outside" | "inside" | "left" | "right"
+    sections: tuple[Section, ...]  # empty: one section over all poles
+    elements_between_droppers: int
+
+
+@dataclass(frozen=True)
+class PantographSpec:
+    """Three-stage lumped-mass pantograph (method.md 7). static_force_N is the force the
+    pantograph presses against a rigid wire (the case's uplift)."""
+
+    m1_kg: float
+    m2_kg: float
+    m3_kg: float
+    k1_N_per_m: float
+    k2_N_per_m: float
+    k3_N_per_m: float
+    c1_Ns_per_m: float
+    c2_Ns_per_m: float
+    c3_Ns_per_m: float
+    static_force_N: float
+    strip_length_m: float
+    roof_height_m: float
+
+
+@dataclass(frozen=True)
+class ContactSpec:
+    stiffness_N_per_m: float
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    speed_kmh: float
+    dt_s: float
+    window_m: tuple[float, float]
+    filter_hz: float
+    start_m: float | None  # pantograph start position; None: chosen from the window
+    uplift_allowance_m: float
+
+
+@dataclass(frozen=True)
+class Case:
+    name: str
+    file: str
+    description: str
+    track: TrackSpec
+    catenary: CatenarySpec
+    pantograph: PantographSpec
+    contact: ContactSpec
+    run: RunSpec
+
+    def with_uplift(self, static_force_N: float) -> "Case":
+        return replace(self, pantograph=replace(self.pantograph, static_force_N=static_force_N))
+
+    def with_dt(self, dt_s: float) -> "Case":
+        return replace(self, run=replace(self.run, dt_s=dt_s))
+
+
+# ------------------------------------------------------------------------- reading
+
+class _Reader:
+    """Reads typed fields from a TOML table, remembering the dotted path for errors."""
+
+    def __init__(self, file: str, table: Any, path: str = ""):
+        self.file, self.path = file, path
+        if not isinstance(table, dict):
+            raise CaseError(file, path or "<root>", table, "expected a table")
+        self.table = table
+        self.used: set[str] = set()
+
+    def _name(self, key: str) -> str:
+        return f"{self.path}.{key}" if self.path else key
+
+    def fail(self, key: str, value: Any, allowed: str) -> CaseError:
+        return CaseError(self.file, self._name(key), value, allowed)
+
+    def has(self, key: str) -> bool:
+        return key in self.table
+
+    def raw(self, key: str, default: Any = ...) -> Any:
+        self.used.add(key)
+        if key not in self.table:
+            if default is ...:
+                raise self.fail(key, "<missing>", "this field is required")
+            return default
+        return self.table[key]
+
+    def sub(self, key: str, default: Any = ...) -> "_Reader":
+        return _Reader(self.file, self.raw(key, default), self._name(key))
+
+    def number(self, key: str, default: Any = ..., *, min: float | None = None,
+               max: float | None = None, positive: bool = False, integer: bool = False) -> float:
+        v = self.raw(key, default)
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise self.fail(key, v, "expected a number")
+        if integer and int(v) != v:
+            raise self.fail(key, v, "expected a whole number")
+        if not math.isfinite(v):
+            raise self.fail(key, v, "expected a finite number")
+        if positive and not v > 0:
+            raise self.fail(key, v, "must be > 0")
+        if min is not None and v < min:
+            raise self.fail(key, v, f"must be >= {min:g}")
+        if max is not None and v > max:
+            raise self.fail(key, v, f"must be <= {max:g}")
+        return int(v) if integer else float(v)
+
+    def numbers(self, key: str, default: Any = ..., *, length: int | None = None,
+                min_length: int = 1) -> tuple[float, ...]:
+        v = self.raw(key, default)
+        if v is None:
+            return None
+        if not isinstance(v, list) or not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v):
+            raise self.fail(key, v, "expected a list of numbers")
+        if not all(math.isfinite(x) for x in v):
+            raise self.fail(key, v, "list entries must be finite")
+        if length is not None and len(v) != length:
+            raise self.fail(key, v, f"expected exactly {length} numbers")
+        if len(v) < min_length:
+            raise self.fail(key, v, f"expected at least {min_length} numbers")
+        return tuple(float(x) for x in v)
+
+    def text(self, key: str, default: Any = ..., *, choices: tuple[str, ...] | None = None) -> str:
+        v = self.raw(key, default)
+        if v is None:
+            return None
+        if not isinstance(v, str):
+            raise self.fail(key, v, "expected a string")
+        if choices is not None and v not in choices:
+            raise self.fail(key, v, f"allowed: {', '.join(choices)}")
+        return v
+
+    def tables(self, key: str) -> list["_Reader"]:
+        v = self.raw(key, [])
+        if not isinstance(v, list):
+            raise self.fail(key, v, "expected an array of tables ([[...]])")
+        return [_Reader(self.file, t, f"{self._name(key)}[{i}]") for i, t in enumerate(v)]
+
+    def finish(self) -> None:
+        """Unknown keys are faults too: a misspelt field must not be silently ignored."""
+        unknown = sorted(set(self.table) - self.used)
+        if unknown:
+            raise self.fail(unknown[0], self.table[unknown[0]], "unknown field (misspelt?)")
+
+
+def _read_segment(r: _Reader) -> Segment:
+    kind = r.text("type", choices=("straight", "clothoid", "circular"))
+    length = r.number("length_m", positive=True)
+    if kind == "straight":
+        seg = Segment(kind, length)
+    else:
+        radius = r.number("radius_m", math.inf if kind == "clothoid" else ...)
+        if radius == 0:
+            raise r.fail("radius_m", radius, "must be non-zero (positive: left curve, negative: right)")
+        if kind == "circular" and abs(radius) < 50:
+            raise r.fail("radius_m", radius, "|radius| must be >= 50 m")
+        seg = Segment(kind, length, radius, r.number("cant_mm", 0.0, min=0.0, max=200.0))
+    r.finish()
+    return seg
+
+
+def _read_track(r: _Reader) -> TrackSpec:
+    rail = r.number("rail_distance_m", 1.5, positive=True)
+    segments: tuple[Segment, ...] = ()
+    table = None
+    if r.has("table"):
+        t = r.sub("table")
+        s = t.numbers("s_m", min_length=2)
+        n = len(s)
+        if any(b <= a for a, b in zip(s, s[1:])):
+            raise t.fail("s_m", list(s), "must be strictly increasing")
+        table = TrackTable(s, t.numbers("curvature_1pm", length=n), t.numbers("cant_mm", length=n),
+                           t.numbers("z_m", [0.0] * n, length=n))
+        if any(c < 0 or c > 200 for c in table.cant_mm):
+            raise t.fail("cant_mm", list(table.cant_mm), "cant must lie in [0, 200] mm")
+        t.finish()
+        if r.has("segments"):
+            raise r.fail("segments", "...", "give either track.segments or track.table, not both")
+    else:
+        segments = tuple(_read_segment(s) for s in r.tables("segments"))
+        if not segments:
+            raise r.fail("segments", [], "at least one segment is required (or a track.table)")
+    ps, pz = (), ()
+    if r.has("profile"):
+        p = r.sub("profile")
+        ps = p.numbers("s_m", min_length=2)
+        pz = p.numbers("z_m", length=len(ps))
+        if any(b <= a for a, b in zip(ps, ps[1:])):
+            raise p.fail("s_m", list(ps), "must be strictly increasing")
+        p.finish()
+    r.finish()
+    return TrackSpec(segments, table, ps, pz, rail)
+
+
+def _read_wire(r: _Reader) -> Wire:
+    w = Wire(
+        tension_N=r.number("tension_N", positive=True),
+        mass_kg_per_m=r.number("mass_kg_per_m", positive=True),
+        EA_N=r.number("EA_N", positive=True),
+        EI_Nm2=r.number("EI_Nm2", positive=True),
+        GJ_Nm2=r.number("GJ_Nm2", 10.0, positive=True),
+        radius_m=r.number("radius_m", 0.006, positive=True, max=0.05),
+    )
+    r.finish()
+    return w
+
+
+def _read_droppers(r: _Reader) -> Droppers:
+    ref = r.number("reference_span_m", positive=True)
+    pos = r.numbers("positions_m", min_length=1)
+    if any(b <= a for a, b in zip(pos, pos[1:])) or pos[0] <= 0 or pos[-1] >= ref:
+        raise r.fail("positions_m", list(pos), f"must increase strictly inside (0, {ref:g}) m")
+    d = Droppers(
+        positions_m=pos, reference_span_m=ref,
+        presag_mid_m=r.number("presag_mid_m", 0.0, min=0.0, max=0.5),
+        presag_shape=r.text("presag_shape", "end_droppers", choices=("end_droppers", "span")),
+        mass_kg_per_m=r.number("mass_kg_per_m", positive=True),
+        EA_N=r.number("EA_N", positive=True),
+        cw_clamp_kg=r.number("cw_clamp_kg", 0.0, min=0.0),
+        mw_clamp_kg=r.number("mw_clamp_kg", 0.0, min=0.0),
+    )
+    r.finish()
+    return d
+
+
+def _read_catenary(r: _Reader, n_line_m: float) -> CatenarySpec:
+    cw = _read_wire(r.sub("contact_wire"))
+    mw = _read_wire(r.sub("messenger_wire"))
+    drop = _read_droppers(r.sub("droppers"))
+    sa_r = r.sub("steady_arm")
+    sa = SteadyArm(sa_r.number("length_m", 1.0, positive=True), sa_r.number("mass_kg", 1.0, min=0.0),
+                   sa_r.number("EA_N", 1e7, positive=True), sa_r.number("clamp_kg", 0.2, min=0.0))
+    sa_r.finish()
+    ms_r = r.sub("messenger_support")
+    ms = MessengerSupport(ms_r.number("stiffness_N_per_m", positive=True),
+                          ms_r.number("damping_Ns_per_m", 0.0, min=0.0))
+    ms_r.finish()
+
+    spans = r.numbers("span_lengths_m", None)
+    span_rule = r.text("span_rule", None)
+    if spans is None and r.has("n_spans"):
+        n = r.number("n_spans", integer=True, min=1)
+        spans = (r.number("span_m", positive=True),) * n
+    if spans is not None:
+        for i, l in enumerate(spans):
+            if not l > 0:
+                raise r.fail("span_lengths_m", list(spans), f"span {i} is {l:g} m; every span must be > 0")
+        if span_rule is not None:
+            raise r.fail("span_rule", span_rule, "give either span lengths or span_rule, not both")
+    elif span_rule is None:
+        raise r.fail("span_lengths_m", "<missing>", "give span_lengths_m, n_spans with span_m, or span_rule")
+    elif span_rule not in rule_names():
+        raise r.fail("span_rule", span_rule, f"allowed: {', '.join(rule_names())}")
+
+    stagger_rule = r.text("stagger_rule", None)
+    staggers = []
+    if r.has("stagger_mm"):
+        b = r.numbers("stagger_mm", length=2)
+        staggers.append(StaggerRange(0, b[0], b[1]))
+    for t in r.tables("stagger_ranges"):
+        b = t.numbers("stagger_mm", length=2)
+        staggers.append(StaggerRange(t.number("from_pole", integer=True, min=0), b[0], b[1]))
+        t.finish()
+    staggers.sort(key=lambda st: st.from_pole)
+    if staggers and stagger_rule is not None:
+        raise r.fail("stagger_rule", stagger_rule, "give either stagger_mm / stagger_ranges or stagger_rule")
+    if not staggers and stagger_rule is None:
+        raise r.fail("stagger_mm", "<missing>", "give stagger_mm [b1, b2] or stagger_rule")
+    if staggers and staggers[0].from_pole != 0:
+        raise r.fail("stagger_ranges", staggers[0].from_pole, "the first stagger range must start at pole 0")
+    if stagger_rule is not None and stagger_rule not in rule_names():
+        raise r.fail("stagger_rule", stagger_rule, f"allowed: {', '.join(rule_names())}")
+
+    sections = []
+    for t in r.tables("sections"):
+        sections.append(Section(t.number("first_pole", integer=True, min=0),
+                                t.number("last_pole", integer=True, min=1)))
+        if sections[-1].last_pole <= sections[-1].first_pole:
+            raise t.fail("last_pole", sections[-1].last_pole, "must be greater than first_pole")
+        t.finish()
+
+    spec = CatenarySpec(
+        contact_wire=cw, messenger_wire=mw, droppers=drop, steady_arm=sa, messenger_support=ms,
+        contact_wire_height_m=r.number("contact_wire_height_m", min=3.0, max=8.0),
+        encumbrance_m=r.number("encumbrance_m", min=0.3, max=4.0),
+        rayleigh_alpha_1ps=r.number("rayleigh_alpha_1ps", 0.0, min=0.0),
+        rayleigh_beta_s=r.number("rayleigh_beta_s", 0.0, min=0.0),
+        start_s_m=r.number("start_s_m", 0.0, min=0.0),
+        span_lengths_m=spans, span_rule=span_rule,
+        staggers=tuple(staggers), stagger_rule=stagger_rule,
+        pole_side=r.text("pole_side", "outside", choices=("outside", "inside", "left", "right")),
+        sections=tuple(sections),
+        elements_between_droppers=r.number("elements_between_droppers", 6, integer=True, min=1, max=50),
+    )
+    r.finish()
+    if spans is not None and spec.start_s_m + sum(spans) > n_line_m + 1e-6:
+        raise CaseError(r.file, "catenary.span_lengths_m", f"sum {sum(spans):g} m from {spec.start_s_m:g} m",
+                        f"the poles must lie on the track (length {n_line_m:g} m)")
+    return spec
+
+
+def _read_pantograph(r: _Reader) -> PantographSpec:
+    p = PantographSpec(
+        m1_kg=r.number("m1_kg", positive=True), m2_kg=r.number("m2_kg", positive=True),
+        m3_kg=r.number("m3_kg", positive=True),
+        k1_N_per_m=r.number("k1_N_per_m", min=0.0), k2_N_per_m=r.number("k2_N_per_m", positive=True),
+        k3_N_per_m=r.number("k3_N_per_m", positive=True),
+        c1_Ns_per_m=r.number("c1_Ns_per_m", min=0.0), c2_Ns_per_m=r.number("c2_Ns_per_m", min=0.0),
+        c3_Ns_per_m=r.number("c3_Ns_per_m", min=0.0),
+        static_force_N=r.number("static_force_N", positive=True),
+        strip_length_m=r.number("strip_length_m", 1.2, positive=True, max=3.0),
+        roof_height_m=r.number("roof_height_m", positive=True),
+    )
+    r.finish()
+    return p
+
+
+def _read_run(r: _Reader, line_m: float) -> RunSpec:
+    window = r.numbers("window_m", length=2)
+    if not window[1] > window[0]:
+        raise r.fail("window_m", list(window), "the window must be [start, end] with end > start")
+    run = RunSpec(
+        speed_kmh=r.number("speed_kmh", positive=True, max=600.0),
+        dt_s=r.number("dt_s", positive=True, max=0.01),
+        window_m=(window[0], window[1]),
+        filter_hz=r.number("filter_hz", 20.0, positive=True),
+        start_m=r.number("start_m", None) if r.has("start_m") else None,
+        uplift_allowance_m=r.number("uplift_allowance_m", 0.16, positive=True),
+    )
+    r.finish()
+    return run
+
+
+def _check_consistency(case: Case) -> None:
+    """Faults that involve more than one field."""
+    f, cat, run = case.file, case.catenary, case.run
+    if cat.span_lengths_m is not None:
+        end = cat.start_s_m + sum(cat.span_lengths_m)
+        n_poles = len(cat.span_lengths_m) + 1
+        if not (cat.start_s_m <= run.window_m[0] and run.window_m[1] <= end):
+            raise CaseError(f, "run.window_m", list(run.window_m),
+                            f"the window must lie inside the catenary [{cat.start_s_m:g}, {end:g}] m")
+        for sec in cat.sections:
+            if sec.last_pole > n_poles - 1:
+                raise CaseError(f, "catenary.sections", [sec.first_pole, sec.last_pole],
+                                f"poles are numbered 0..{n_poles - 1}")
+        for st in cat.staggers:
+            if st.from_pole > n_poles - 1:
+                raise CaseError(f, "catenary.stagger_ranges.from_pole", st.from_pole,
+                                f"poles are numbered 0..{n_poles - 1}")
+    half = case.pantograph.strip_length_m / 2
+    for st in cat.staggers:
+        for b in (st.b1_mm, st.b2_mm):
+            if abs(b) / 1000 >= half:
+                raise CaseError(f, "catenary.stagger_mm", [st.b1_mm, st.b2_mm],
+                                f"|stagger| must stay below half the strip length ({half * 1000:g} mm)")
+    if run.start_m is not None and run.start_m >= run.window_m[0]:
+        raise CaseError(f, "run.start_m", run.start_m, "the pantograph must start before the window")
+    if cat.sections:
+        secs = sorted(cat.sections, key=lambda s: s.first_pole)
+        for a, b in zip(secs, secs[1:]):
+            if b.first_pole > a.last_pole:
+                raise CaseError(f, "catenary.sections", [b.first_pole, b.last_pole],
+                                f"sections leave a gap after pole {a.last_pole}")
+
+
+def parse_case(data: dict, file: str = "<case>") -> Case:
+    """Turn a parsed TOML document into a validated :class:`Case`."""
+    r = _Reader(file, data)
+    name = r.text("name", Path(file).stem)
+    description = r.text("description", "")
+    track = _read_track(r.sub("track"))
+    catenary = _read_catenary(r.sub("catenary"), track.length_m)
+    case = Case(name, file, description, track, catenary, _read_pantograph(r.sub("pantograph")),
+                ContactSpec(0.0), _read_run(r.sub("run"), track.length_m))
+    c = r.sub("contact")
+    case = replace(case, contact=ContactSpec(c.number("stiffness_N_per_m", 2e5, positive=True)))
+    c.finish()
+    r.finish()
+    _check_consistency(case)
+    return case
+
+
+def load_case(path: str | Path) -> Case:
+    """Read and validate a TOML case file."""
+    path = Path(path)
+    file = str(path)
+    try:
+        data = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise CaseError(file, "<file>", file, "file not found") from None
+    except tomllib.TOMLDecodeError as e:
+        raise CaseError(file, "<syntax>", str(e), "valid TOML") from None
+    return parse_case(data, file)

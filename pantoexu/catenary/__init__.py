@@ -1,0 +1,1 @@
+"""The catenary as a finite element model: beam matrices, mesh, assembly, statics."""

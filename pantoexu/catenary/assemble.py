@@ -1,0 +1,143 @@
+"""Vectorised sparse assembly of the catenary's M, K and constant loads (method.md 4).
+
+Each element kind gives a stack of element matrices and the global DOFs they act on;
+one COO scatter per kind builds the scipy.sparse matrix. Global DOF of node k,
+component j: 6 k + j.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..case import Case
+from .beam import bar_matrices, beam_local, local_axes, rotate
+from .mesh import CW, Mesh, wire_of
+
+G = 9.81
+
+
+def scatter(mats: np.ndarray, dofs: np.ndarray, n: int) -> sp.csr_matrix:
+    """Sum element matrices (E, m, m) acting on DOFs (E, m) into an n x n CSR matrix."""
+    m = dofs.shape[1]
+    rows = np.repeat(dofs, m, axis=1).ravel()
+    cols = np.tile(dofs, (1, m)).ravel()
+    return sp.coo_matrix((mats.ravel(), (rows, cols)), shape=(n, n)).tocsr()
+
+
+def node_dofs(nodes: np.ndarray, comps=range(6)) -> np.ndarray:
+    """(E, k) node indices -> (E, k * len(comps)) DOF indices."""
+    comps = np.asarray(list(comps))
+    return (6 * np.asarray(nodes)[..., None] + comps).reshape(len(nodes), -1)
+
+
+@dataclass(frozen=True)
+class WireMatrices:
+    M: sp.csr_matrix  # wires, clamps and dropper masses
+    K: sp.csr_matrix  # wires: K_L + T K_G
+    f_gravity: np.ndarray
+    f_tension: np.ndarray  # the tension pre-stress loads F u_e at node i, -F u_e at node j
+
+
+def beam_properties(case: Case, mesh: Mesh):
+    """Per-beam section data (E,): EA, EI, GJ, rho_A, rho_Ip, r2, tension."""
+    cols = []
+    for kind in (CW, CW + 1):
+        w = wire_of(case, kind)
+        r2 = w.radius_m**2 / 2  # I_p / A of a solid round wire
+        cols.append((w.EA_N, w.EI_Nm2, w.GJ_Nm2, w.mass_kg_per_m, w.mass_kg_per_m * r2, r2, w.tension_N))
+    table = np.array(cols)[mesh.beam_kind]
+    return table.T
+
+
+def assemble_wires(case: Case, mesh: Mesh) -> WireMatrices:
+    """Wire beams (stress-stiffened), clamp masses and dropper masses; gravity and pre-stress."""
+    n = mesh.n_dofs
+    p1, p2 = mesh.xyz[mesh.beam_nodes[:, 0]], mesh.xyz[mesh.beam_nodes[:, 1]]
+    R, L = local_axes(p1, p2)
+    EA, EI, GJ, rhoA, rhoIp, r2, T = beam_properties(case, mesh)
+    KL, KG, Ml = beam_local(L, EA, EI, GJ, rhoA, rhoIp, r2)
+    dofs = node_dofs(mesh.beam_nodes)
+    K = scatter(rotate(KL + T[:, None, None] * KG, R), dofs, n)
+    M = scatter(rotate(Ml, R), dofs, n)
+    # dropper masses: consistent bar mass on the translations of both ends
+    dn = mesh.dropper_nodes
+    e = mesh.xyz[dn[:, 1]] - mesh.xyz[dn[:, 0]]
+    Ld = np.linalg.norm(e, axis=1)
+    _, Md = bar_matrices(e / Ld[:, None], Ld, np.ones_like(Ld), np.zeros_like(Ld),
+                         case.catenary.droppers.mass_kg_per_m * Ld)
+    M = M + scatter(Md, node_dofs(dn, range(3)), n)
+    lump = np.zeros(n)
+    for j in range(3):
+        np.add.at(lump, 6 * mesh.lumped_nodes + j, mesh.lumped_kg)
+    M = (M + sp.diags(lump)).tocsr()
+    g = np.zeros(n)
+    g[2::6] = -G
+    f_tension = np.zeros(n)
+    u = R[:, 0, :]  # unit axes
+    for j in range(3):
+        np.add.at(f_tension, 6 * mesh.beam_nodes[:, 0] + j, T * u[:, j])
+        np.add.at(f_tension, 6 * mesh.beam_nodes[:, 1] + j, -T * u[:, j])
+    return WireMatrices(M, K, M @ g, f_tension)
+
+
+@dataclass(frozen=True)
+class Droppers:
+    """Tension-only droppers, linearised about the mesh: axial force N = N0 + k B u.
+
+    B (D, n) sparse: row d holds -e at the CW node and +e at the MW node (e the unit
+    axis from CW to MW), so B u is the elongation. N0 = EA (l - l0) / l0 with l the mesh
+    length and l0 the unstressed length; k = EA / l0. The dropper's contribution to
+    K u = f is k B^T B u on the left and -N0 B^T on the right.
+    """
+
+    B: sp.csr_matrix
+    length_m: np.ndarray  # mesh length l
+    EA_N: float
+
+    def k(self, l0: np.ndarray) -> np.ndarray:
+        return self.EA_N / l0
+
+    def N0(self, l0: np.ndarray) -> np.ndarray:
+        return self.EA_N * (self.length_m - l0) / l0
+
+    def stiffness(self, l0: np.ndarray, active: np.ndarray) -> sp.csr_matrix:
+        w = np.where(active, self.k(l0), 0.0)
+        return (self.B.T @ sp.diags(w) @ self.B).tocsr()
+
+    def load(self, l0: np.ndarray, active: np.ndarray) -> np.ndarray:
+        return -self.B.T @ np.where(active, self.N0(l0), 0.0)
+
+    def axial_force(self, u: np.ndarray, l0: np.ndarray) -> np.ndarray:
+        """N if the dropper were taut (positive: tension)."""
+        return self.N0(l0) + self.k(l0) * (self.B @ u)
+
+
+def droppers(case: Case, mesh: Mesh) -> Droppers:
+    dn = mesh.dropper_nodes
+    e = mesh.xyz[dn[:, 1]] - mesh.xyz[dn[:, 0]]
+    L = np.linalg.norm(e, axis=1)
+    e /= L[:, None]
+    D = len(dn)
+    rows = np.repeat(np.arange(D), 6)
+    cols = node_dofs(dn, range(3)).ravel()
+    vals = np.hstack([-e, e]).ravel()
+    B = sp.csr_matrix((vals, (rows, cols)), shape=(D, mesh.n_dofs))
+    return Droppers(B, L, case.catenary.droppers.EA_N)
+
+
+def ground_bars(nodes: np.ndarray, e: np.ndarray, L: np.ndarray, EA: float, F: np.ndarray,
+                mass: float, n: int) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+    """Bars from wire nodes to fixed hinges (steady arms): K and M on the node translations."""
+    K, M = bar_matrices(e, L, np.full(len(L), EA), F, np.full(len(L), mass))
+    dofs = node_dofs(nodes[:, None], range(3))
+    return scatter(K[:, :3, :3], dofs, n), scatter(M[:, :3, :3], dofs, n)
+
+
+def ground_springs(nodes: np.ndarray, k: float, n: int) -> sp.csr_matrix:
+    """Isotropic 3D springs k [N/m] from node translations to ground."""
+    d = np.zeros(n)
+    for j in range(3):
+        d[6 * nodes + j] = k
+    return sp.diags(d).tocsr()

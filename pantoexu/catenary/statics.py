@@ -1,0 +1,233 @@
+"""Static analysis with slack droppers, the initialisation and the release (method.md 5).
+
+1. Pinned stage: CW and MW pinned at every support (translations), anchors pinned with
+   torsion held. The unstressed dropper lengths l0 are found by scipy least squares so
+   that the static CW passes through its design points (the mesh reference positions).
+2. Release: each pin reaction becomes the pre-stress of the real support — a steady arm
+   (a bar to a hinge at r_cw + L_sa R_hat, R_hat the reaction direction, tension |R|)
+   or the messenger support spring (preload R). The pinned solution satisfies the
+   released equations exactly; the released static state is solved again as a check.
+
+The result, :class:`StaticState`, is all the dynamic solvers need: the linear system
+M u'' + C u' + K u = f0 (all droppers taut) and the droppers' data for slackening.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.optimize import least_squares
+from scipy.sparse.linalg import splu
+
+from ..case import Case
+from ..layout import Layout
+from ..track import Track
+from .assemble import Droppers, assemble_wires, droppers, ground_bars, ground_springs, node_dofs
+from .mesh import Mesh
+
+G = 9.81
+
+
+@dataclass(frozen=True)
+class PoleResult:
+    """Steady-arm support of one pole, from the pinned static state.
+
+    f_lat_N: horizontal lateral force of the wire on the arm [N] (magnitude);
+    f_z_N: vertical force the arm carries [N] (positive: holding the wire up);
+    angle_deg: arm angle to the horizontal; config: pull-off if the wire pulls the arm
+    away from the pole, push-off if towards it.
+    """
+
+    pole: int
+    s_m: float
+    stagger_m: float
+    f_lat_N: float
+    f_z_N: float
+    angle_deg: float
+    config: str
+
+
+@dataclass(frozen=True)
+class StaticState:
+    case: Case
+    track: Track
+    layout: Layout
+    mesh: Mesh
+    M: sp.csr_matrix  # full n x n (fixed DOFs included)
+    K: sp.csr_matrix  # released, all droppers taut
+    C: sp.csr_matrix  # Rayleigh alpha M + beta K plus support dampers
+    f0: np.ndarray  # constant load of the all-taut linear system
+    fixed: np.ndarray  # (n,) bool: DOFs held at zero
+    droppers: Droppers
+    l0_m: np.ndarray  # unstressed dropper lengths
+    u: np.ndarray  # static displacement from the mesh reference
+    taut: np.ndarray  # (D,) bool
+    poles: tuple[PoleResult, ...]
+    arm_hinge: np.ndarray  # (A, 3)
+    arm_force_N: np.ndarray  # (A,) arm pre-stress
+    cw_deviation_m: float  # max distance of the released CW from design at droppers and supports
+
+    @property
+    def free(self) -> np.ndarray:
+        return np.flatnonzero(~self.fixed)
+
+    def dropper_force(self, u: np.ndarray | None = None) -> np.ndarray:
+        """Axial dropper forces [N], zero where slack."""
+        N = self.droppers.axial_force(self.u if u is None else u, self.l0_m)
+        return np.maximum(N, 0.0)
+
+
+def fixed_dofs(mesh: Mesh, pinned_supports: bool) -> np.ndarray:
+    fixed = np.zeros(mesh.n_dofs, bool)
+    fixed[node_dofs(mesh.anchors, range(3)).ravel()] = True
+    fixed[6 * mesh.anchors + 3 + mesh.anchor_torsion_dof] = True
+    if pinned_supports:
+        sites = np.array([[a.cw_node, a.mw_node] for a in mesh.arms], int).reshape(-1)
+        fixed[node_dofs(sites, range(3)).ravel()] = True
+    return fixed
+
+
+@dataclass
+class _Solution:
+    u: np.ndarray
+    taut: np.ndarray
+    lu: object  # factorisation of the free block for the final active set
+    iterations: int
+
+
+def solve_static(K: sp.csr_matrix, f: np.ndarray, fixed: np.ndarray, drop: Droppers,
+                 l0: np.ndarray, taut: np.ndarray | None = None, max_iter: int = 100) -> _Solution:
+    """Static solution with tension-only droppers (active-set iteration).
+
+    K, f: everything but the droppers. A dropper is slack when its axial force N <= 0;
+    the iteration stops when the set of taut droppers no longer changes.
+    """
+    free = np.flatnonzero(~fixed)
+    taut = np.ones(len(l0), bool) if taut is None else taut.copy()
+    for it in range(1, max_iter + 1):
+        Kt = (K + drop.stiffness(l0, taut))[free][:, free].tocsc()
+        lu = splu(Kt)
+        u = np.zeros(len(f))
+        u[free] = lu.solve((f + drop.load(l0, taut))[free])
+        new = drop.axial_force(u, l0) > 0
+        if np.array_equal(new, taut):
+            return _Solution(u, taut, lu, it)
+        taut = new
+    raise RuntimeError(f"dropper slack iteration did not settle in {max_iter} iterations")
+
+
+def _cw_dropper_dofs(mesh: Mesh) -> np.ndarray:
+    return node_dofs(mesh.dropper_nodes[:, 0], range(3)).ravel()
+
+
+def find_dropper_lengths(K, f, fixed, drop: Droppers, mesh: Mesh) -> tuple[np.ndarray, _Solution]:
+    """Unstressed dropper lengths that put the static CW on its design points.
+
+    Least squares over the 3D deviations at the CW dropper points (scipy, trust region
+    with the exact Jacobian of the taut set). The start is the linear solution for the
+    dropper pre-tensions that zero the vertical deviations.
+    """
+    free = np.flatnonzero(~fixed)
+    sel = _cw_dropper_dofs(mesh)
+    all_taut = np.ones(len(drop.length_m), bool)
+    lu = splu((K + drop.stiffness(drop.length_m, all_taut))[free][:, free].tocsc())
+    sel_free = np.searchsorted(free, sel)
+
+    def influence(lu, l0, taut):
+        """d u[sel] / d N0 for each taut dropper (columns), via one multi-RHS solve."""
+        Bt = drop.B[taut].T.tocsc()[free].toarray()
+        return -lu.solve(Bt)[sel_free]
+
+    z_rows = np.arange(2, len(sel), 3)
+    u_f = np.zeros(len(f))
+    u_f[free] = lu.solve(f[free])
+    A = influence(lu, drop.length_m, all_taut)[z_rows]
+    n0 = np.linalg.solve(A, -u_f[sel][z_rows])
+    x0 = drop.EA_N * drop.length_m / (drop.EA_N + n0)
+
+    cache = {}
+
+    def fun(l0):
+        sol = solve_static(K, f, fixed, drop, l0, cache.get("taut"))
+        cache.update(taut=sol.taut, sol=sol, l0=l0.copy())
+        return sol.u[sel]
+
+    def jac(l0):
+        if "l0" not in cache or not np.array_equal(cache["l0"], l0):
+            fun(l0)
+        sol = cache["sol"]
+        J = np.zeros((len(sel), len(l0)))
+        taut = sol.taut
+        if taut.any():
+            delta = drop.B @ sol.u
+            scale = drop.EA_N * (drop.length_m + delta) / l0**2
+            J[:, taut] = -influence(sol.lu, l0, taut) * scale[taut]
+        return J
+
+    res = least_squares(fun, x0, jac=jac, method="trf", x_scale=1e-3, xtol=1e-15, ftol=1e-15,
+                        gtol=1e-15, max_nfev=50)
+    l0 = res.x
+    return l0, solve_static(K, f, fixed, drop, l0)
+
+
+def _pole_results(layout: Layout, mesh: Mesh, reactions: np.ndarray) -> tuple[PoleResult, ...]:
+    out = []
+    z = np.array([0.0, 0.0, 1.0])
+    for site, R in zip(mesh.arms, reactions):
+        on_arm = -R  # the wire's force on the arm
+        horiz = on_arm - on_arm[2] * z
+        tangent = np.cross(z, layout.pole_dir[site.pole])  # horizontal, along the line
+        lateral = horiz - (horiz @ tangent) * tangent
+        f_lat = float(np.linalg.norm(lateral))
+        f_z = float(R[2])
+        config = "pull-off" if lateral @ layout.pole_dir[site.pole] < 0 else "push-off"
+        angle = float(np.degrees(np.arctan2(abs(f_z), np.linalg.norm(horiz))))
+        out.append(PoleResult(site.pole, float(layout.pole_s_m[site.pole]),
+                              float(layout.stagger_m[site.pole]), f_lat, f_z, angle, config))
+    return tuple(out)
+
+
+def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh) -> StaticState:
+    """Find dropper lengths, release the supports, return the static state."""
+    cat = case.catenary
+    wm = assemble_wires(case, mesh)
+    drop = droppers(case, mesh)
+    n = mesh.n_dofs
+    arm_nodes = np.array([a.cw_node for a in mesh.arms], int)
+    mw_nodes = np.array([a.mw_node for a in mesh.arms], int)
+    # steady-arm self weight: half on the wire node (the other half on the hinge)
+    f = wm.f_gravity + wm.f_tension
+    np.add.at(f, 6 * arm_nodes + 2, -0.5 * cat.steady_arm.mass_kg * G)
+
+    pinned = fixed_dofs(mesh, pinned_supports=True)
+    l0, sol = find_dropper_lengths(wm.K, f, pinned, drop, mesh)
+    Kt = wm.K + drop.stiffness(l0, sol.taut)
+    reaction = Kt @ sol.u - (f + drop.load(l0, sol.taut))  # support force on the structure
+    R_cw = reaction[node_dofs(arm_nodes, range(3))]
+    R_mw = reaction[node_dofs(mw_nodes, range(3))]
+
+    # release: steady arms along the reaction, messenger springs preloaded with it
+    F_arm = np.linalg.norm(R_cw, axis=1)
+    e_arm = R_cw / F_arm[:, None]
+    hinge = mesh.xyz[arm_nodes] + cat.steady_arm.length_m * e_arm
+    L_arm = np.full(len(arm_nodes), cat.steady_arm.length_m)
+    K_arm, M_arm = ground_bars(arm_nodes, e_arm, L_arm, cat.steady_arm.EA_N, F_arm, cat.steady_arm.mass_kg, n)
+    K_ms = ground_springs(mw_nodes, cat.messenger_support.stiffness_N_per_m, n)
+    f_rel = f.copy()
+    f_rel[node_dofs(arm_nodes, range(3)).ravel()] += R_cw.ravel()
+    f_rel[node_dofs(mw_nodes, range(3)).ravel()] += R_mw.ravel()
+    K_rel = (wm.K + K_arm + K_ms).tocsr()
+    M = (wm.M + M_arm).tocsr()
+    fixed = fixed_dofs(mesh, pinned_supports=False)
+    rel = solve_static(K_rel, f_rel, fixed, drop, l0, sol.taut)
+
+    design_nodes = np.concatenate([mesh.dropper_nodes[:, 0], arm_nodes])
+    dev = rel.u[node_dofs(design_nodes, range(3))]
+    all_taut = np.ones(len(l0), bool)
+    K_full = (K_rel + drop.stiffness(l0, all_taut)).tocsr()
+    C = (cat.rayleigh_alpha_1ps * M + cat.rayleigh_beta_s * K_full
+         + ground_springs(mw_nodes, cat.messenger_support.damping_Ns_per_m, n)).tocsr()
+    return StaticState(case, track, layout, mesh, M, K_full, C, f_rel + drop.load(l0, all_taut), fixed, drop,
+                       l0, rel.u, rel.taut, _pole_results(layout, mesh, R_cw), hinge, F_arm,
+                       float(np.max(np.linalg.norm(dev, axis=1))))

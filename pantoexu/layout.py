@@ -1,0 +1,208 @@
+"""Catenary layout and nominal geometry (method.md 3, 6).
+
+Poles, staggers, sections, support points of contact wire (CW) and messenger wire (MW),
+design dropper points and nominal dropper lengths. All positions are global [m].
+Staggers are stored along the track's eta axis (left positive); case files and rule
+tables give them "outside of the curve positive".
+
+Example
+-------
+>>> from pantoexu.case import load_case                      # doctest: +SKIP
+>>> from pantoexu.track import Track                         # doctest: +SKIP
+>>> case = load_case("cases/curve_insertion/straight.toml")  # doctest: +SKIP
+>>> lay = build_layout(case, Track.from_spec(case.track))    # doctest: +SKIP
+>>> lay.n_poles, lay.n_droppers                              # doctest: +SKIP
+(23, 198)
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .case import Case, CaseError, Section
+from .rules import RuleError, rule_row
+from .track import Track
+
+G = 9.81  # m/s^2
+
+
+@dataclass(frozen=True)
+class Layout:
+    pole_s_m: np.ndarray  # (P,) arc length of the poles
+    stagger_m: np.ndarray  # (P,) CW stagger along eta (left positive)
+    r_cw: np.ndarray  # (P, 3) CW support points
+    r_mw: np.ndarray  # (P, 3) MW support points (vertically above r_cw)
+    pole_dir: np.ndarray  # (P, 3) horizontal unit vector from the wire towards the pole
+    dropper_span: np.ndarray  # (D,) span index (span k runs from pole k to pole k+1)
+    dropper_t: np.ndarray  # (D,) fraction of the chord from the span's first pole
+    dropper_s_m: np.ndarray  # (D,) track arc length of the dropper (approximate)
+    d_cw: np.ndarray  # (D, 3) design CW dropper points
+    d_mw: np.ndarray  # (D, 3) nominal MW dropper points
+    presag_m: np.ndarray  # (D,)
+    nominal_length_m: np.ndarray  # (D,) design distance between the wires
+    sections: tuple[Section, ...]
+
+    @property
+    def n_poles(self) -> int:
+        return len(self.pole_s_m)
+
+    @property
+    def n_spans(self) -> int:
+        return len(self.pole_s_m) - 1
+
+    @property
+    def n_droppers(self) -> int:
+        return len(self.dropper_span)
+
+    def span_droppers(self, k: int) -> np.ndarray:
+        return np.flatnonzero(self.dropper_span == k)
+
+
+def pole_positions(case: Case, track: Track) -> np.ndarray:
+    """Arc lengths of the poles: explicit spans, or marched with the span rule."""
+    cat = case.catenary
+    if cat.span_lengths_m is not None:
+        return cat.start_s_m + np.concatenate([[0.0], np.cumsum(cat.span_lengths_m)])
+    end = track.length_m
+    s, spans = cat.start_s_m, []
+    while s < end - 1e-6:
+        try:
+            radius = min(_radius(track, s), _radius(track, min(s + 1.0, end)))
+            l = rule_row(cat.span_rule, radius).span_max_m
+            l = min(l, rule_row(cat.span_rule, _radius(track, min(s + l, end))).span_max_m)
+        except RuleError as e:
+            raise CaseError(case.file, "catenary.span_rule", cat.span_rule, f"at s = {s:.1f} m: {e}") from None
+        spans.append(l)
+        s += l
+    spans = np.array(spans) * (end - cat.start_s_m) / sum(spans)  # shrink to end on the track end
+    return cat.start_s_m + np.concatenate([[0.0], np.cumsum(spans)])
+
+
+def _radius(track: Track, s: float) -> float:
+    k = float(track.curvature(s))
+    return np.inf if abs(k) < 1e-9 else 1.0 / abs(k)
+
+
+def design_staggers(case: Case, track: Track, pole_s: np.ndarray) -> np.ndarray:
+    """Design staggers [m], outside of the curve positive; even poles b1, odd poles b2."""
+    cat = case.catenary
+    b = np.empty(len(pole_s))
+    for i, s in enumerate(pole_s):
+        if cat.stagger_rule is not None:
+            try:
+                row = rule_row(cat.stagger_rule, _radius(track, s))
+            except RuleError as e:
+                raise CaseError(case.file, "catenary.stagger_rule", cat.stagger_rule,
+                                f"pole {i} at s = {s:.1f} m: {e}") from None
+            pair = (row.b1_mm, row.b2_mm)
+        else:
+            rng = [st for st in cat.staggers if st.from_pole <= i][-1]
+            pair = (rng.b1_mm, rng.b2_mm)
+        b[i] = pair[i % 2] / 1000.0
+    return b
+
+
+def _pole_directions(case: Case, track: Track, pole_s: np.ndarray) -> np.ndarray:
+    A = track.frame(pole_s)
+    h = np.cross(np.array([0.0, 0.0, 1.0]), A[:, :, 0])
+    h /= np.linalg.norm(h, axis=1)[:, None]  # horizontal, left of travel
+    outside = track.outside_sign(pole_s)  # +1: outside is the right-hand side
+    side = {"outside": -outside, "inside": outside, "left": np.ones_like(outside),
+            "right": -np.ones_like(outside)}[case.catenary.pole_side]
+    return h * side[:, None]
+
+
+def _presag(case: Case, t: np.ndarray) -> np.ndarray:
+    """Parabolic pre-sag at chord fractions t (method.md 3)."""
+    d = case.catenary.droppers
+    if d.presag_shape == "span":
+        a, b = 0.0, 1.0
+    else:  # zero at the outermost droppers, presag_mid at mid-span
+        a, b = d.positions_m[0] / d.reference_span_m, d.positions_m[-1] / d.reference_span_m
+    x = (t - a) / (b - a)
+    return np.clip(4.0 * d.presag_mid_m * x * (1.0 - x), 0.0, None)
+
+
+def _span_geometry(case: Case, r_i: np.ndarray, r_j: np.ndarray, t: np.ndarray):
+    """Design CW points, MW points and nominal dropper lengths for one span.
+
+    The MW shape is that of a tensioned string (horizontal tension ~ T_mw) carrying its
+    weight and the dropper loads; the dropper loads come from the CW held at its design
+    heights (string with tension T_cw, own weight and clamps).
+    """
+    cat = case.catenary
+    cw, mw, dr = cat.contact_wire, cat.messenger_wire, cat.droppers
+    sag = _presag(case, t)
+    d_cw = r_i[None, :] + t[:, None] * (r_j - r_i)[None, :] - sag[:, None] * np.array([0, 0, 1.0])
+    l_h = float(np.hypot(*(r_j - r_i)[:2]))
+    x = np.concatenate([[0.0], t * l_h, [l_h]])
+    z_cw = np.concatenate([[r_i[2]], d_cw[:, 2], [r_j[2]]])
+    dx = np.diff(x)
+    slope = np.diff(z_cw) / dx
+    # upward force each dropper must give the CW: its weight share minus what tension carries
+    p = cw.mass_kg_per_m * G * 0.5 * (dx[:-1] + dx[1:]) + dr.cw_clamp_kg * G - cw.tension_N * (slope[1:] - slope[:-1])
+    length = np.full(t.shape, cat.encumbrance_m)
+    for _ in range(3):  # dropper weight depends on its length
+        q = p + dr.mass_kg_per_m * length * G + dr.mw_clamp_kg * G
+        xi = t * l_h
+        xx = xi[:, None]
+        green = np.where(xx <= xi[None, :], xx * (l_h - xi[None, :]), xi[None, :] * (l_h - xx)) / l_h
+        moment = mw.mass_kg_per_m * G * xi * (l_h - xi) / 2 + green @ q
+        z_mw = (r_i[2] + cat.encumbrance_m) + t * (r_j[2] - r_i[2]) - moment / mw.tension_N
+        length = z_mw - d_cw[:, 2]
+    d_mw = d_cw.copy()
+    d_mw[:, 2] += length
+    return d_cw, d_mw, sag, length
+
+
+def _check_strip(case: Case, track: Track, pole_s, r_cw) -> None:
+    """The CW must stay on the strip: lateral offset from the centreline along each chord."""
+    half = case.pantograph.strip_length_m / 2
+    t = np.linspace(0.0, 1.0, 21)
+    for k in range(len(pole_s) - 1):
+        pts = r_cw[k][None] + t[:, None] * (r_cw[k + 1] - r_cw[k])[None]
+        s = pole_s[k] + t * (pole_s[k + 1] - pole_s[k])
+        # pantograph centre at roof height follows the track frame; compare along eta
+        A = track.frame(s)
+        lat = np.einsum("ij,ij->i", pts - track.position(s), A[:, :, 1])
+        if np.max(np.abs(lat)) >= half:
+            i = int(np.argmax(np.abs(lat)))
+            raise CaseError(case.file, "catenary.stagger_mm", f"{lat[i] * 1000:.0f} mm in span {k}",
+                            f"the contact wire must stay within +/-{half * 1000:g} mm of the strip centre")
+
+
+def build_layout(case: Case, track: Track) -> Layout:
+    """Poles, staggers, support points and droppers for `case` on `track`."""
+    cat = case.catenary
+    pole_s = pole_positions(case, track)
+    if pole_s[-1] > track.length_m + 1e-6:
+        raise CaseError(case.file, "catenary.span_lengths_m", float(pole_s[-1]),
+                        f"the last pole must lie on the track (length {track.length_m:g} m)")
+    stagger = -track.outside_sign(pole_s) * design_staggers(case, track, pole_s)
+    pos, A = track.position(pole_s), track.frame(pole_s)
+    r_cw = pos + np.einsum("pij,pj->pi", A, np.stack([np.zeros_like(stagger), stagger,
+                                                      np.full_like(stagger, cat.contact_wire_height_m)], 1))
+    r_mw = r_cw + np.array([0.0, 0.0, cat.encumbrance_m])
+    _check_strip(case, track, pole_s, r_cw)
+
+    t_table = np.asarray(cat.droppers.positions_m) / cat.droppers.reference_span_m
+    spans, ts, ss, dcw, dmw, sags, lens = [], [], [], [], [], [], []
+    for k in range(len(pole_s) - 1):
+        d_cw, d_mw, sag, length = _span_geometry(case, r_cw[k], r_cw[k + 1], t_table)
+        spans.append(np.full(len(t_table), k))
+        ts.append(t_table)
+        ss.append(pole_s[k] + t_table * (pole_s[k + 1] - pole_s[k]))
+        dcw.append(d_cw), dmw.append(d_mw), sags.append(sag), lens.append(length)
+    lengths = np.concatenate(lens)
+    if np.any(lengths <= 0.05):
+        k = int(np.argmin(lengths))
+        raise CaseError(case.file, "catenary.encumbrance_m", cat.encumbrance_m,
+                        f"dropper {k} would be {lengths[k]:.3f} m long; increase the encumbrance")
+    sections = cat.sections or (Section(0, len(pole_s) - 1),)
+    if sections[-1].last_pole != len(pole_s) - 1 or min(s.first_pole for s in sections) != 0:
+        raise CaseError(case.file, "catenary.sections", [(s.first_pole, s.last_pole) for s in sections],
+                        f"sections must cover poles 0..{len(pole_s) - 1}")
+    return Layout(pole_s, stagger, r_cw, r_mw, _pole_directions(case, track, pole_s),
+                  np.concatenate(spans), np.concatenate(ts), np.concatenate(ss),
+                  np.vstack(dcw), np.vstack(dmw), np.concatenate(sags), lengths, tuple(sections))

@@ -1,0 +1,55 @@
+"""The pipeline from a case to the static state: track -> layout -> mesh -> initialisation.
+
+Example
+-------
+>>> from pantoexu import load_case, initialise                 # doctest: +SKIP
+>>> state = initialise(load_case("cases/curve_insertion/straight.toml"))  # doctest: +SKIP
+>>> state.cw_deviation_m < 1e-3                                # doctest: +SKIP
+True
+"""
+from __future__ import annotations
+
+from dataclasses import asdict
+
+from .case import Case
+from .catenary.mesh import build_mesh
+from .catenary.statics import StaticState
+from .catenary.statics import initialise as _initialise
+from .layout import build_layout
+from .track import Track
+
+
+def initialise(case: Case) -> StaticState:
+    """Track, layout, mesh and static initialisation of `case`."""
+    track = Track.from_spec(case.track)
+    layout = build_layout(case, track)
+    mesh = build_mesh(case, layout)
+    return _initialise(case, track, layout, mesh)
+
+
+def statics_summary(state: StaticState) -> dict:
+    """The content of statics.json (keys fixed by issue 2)."""
+    lay = state.layout
+    return {
+        "case": state.case.name,
+        "poles": [{"s_m": p.s_m, "stagger_m": p.stagger_m, "f_lat_N": p.f_lat_N, "f_z_N": p.f_z_N,
+                   "angle_deg": p.angle_deg, "config": p.config} for p in state.poles],
+        "droppers": [{"span": int(lay.dropper_span[j]), "s_m": float(lay.dropper_s_m[j]),
+                      "length_m": float(state.l0_m[d])}
+                     for d, j in enumerate(state.mesh.dropper_layout)],
+        "max_cw_deviation_m": state.cw_deviation_m,
+        "all_droppers_taut": bool(state.taut.all()),
+    }
+
+
+def describe(case: Case) -> dict:
+    """What a case describes, for `pantoexu check` (builds the mesh, no statics)."""
+    track = Track.from_spec(case.track)
+    layout = build_layout(case, track)
+    mesh = build_mesh(case, layout)
+    return {
+        "case": case.name, "track_length_m": track.length_m, "poles": layout.n_poles,
+        "spans": layout.n_spans, "sections": [asdict(s) for s in layout.sections],
+        "droppers": layout.n_droppers, "steady_arms": len(mesh.arms), "nodes": mesh.n_nodes,
+        "beam_elements": len(mesh.beam_nodes), "dofs": mesh.n_dofs,
+    }

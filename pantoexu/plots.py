@@ -1,0 +1,62 @@
+"""Matplotlib figures (Agg backend, no display needed). Units on every axis."""
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .catenary.mesh import CW, MW  # noqa: E402
+from .catenary.statics import StaticState  # noqa: E402
+from .output import atomic_save_figure  # noqa: E402
+
+
+def _track_coords(state: StaticState, nodes: np.ndarray, u: np.ndarray):
+    """Arc length, lateral offset along eta and height along zeta of displaced nodes."""
+    s = state.mesh.node_s_m[nodes]
+    x = state.mesh.xyz[nodes] + u[6 * nodes[:, None] + np.arange(3)]
+    A = state.track.frame(s)
+    d = x - state.track.position(s)
+    return s, np.einsum("ij,ij->i", d, A[:, :, 1]), np.einsum("ij,ij->i", d, A[:, :, 2])
+
+
+def plot_statics(state: StaticState, path) -> None:
+    """Plan view (CW lateral position against the strip), elevation, and per-pole support data."""
+    fig, ax = plt.subplots(3, 1, figsize=(11, 9), sharex=True)
+    half = state.case.pantograph.strip_length_m / 2
+    for chain in state.mesh.chains:
+        s, lat, h = _track_coords(state, chain.nodes, state.u)
+        if chain.kind == CW:
+            ax[0].plot(s, lat * 1000, "C0", lw=1, label="contact wire" if chain.section == 0 else None)
+        ax[1].plot(s, h, "C0" if chain.kind == CW else "C1", lw=1,
+                   label=("contact wire" if chain.kind == CW else "messenger") if chain.section == 0 else None)
+    for sgn in (1, -1):
+        ax[0].axhline(sgn * half * 1000, color="k", ls="--", lw=0.8, label="strip ends" if sgn > 0 else None)
+    ax[0].set_ylabel("lateral position\n(left +) [mm]")
+    ax[0].set_title(f"{state.case.name}: static state (plan view relative to the track centreline)")
+    ax[0].legend(loc="upper right", fontsize=8)
+    lay = state.layout
+    drop_nodes = state.mesh.dropper_nodes[:, 0]
+    s, _, h = _track_coords(state, drop_nodes, state.u)
+    ax[1].plot(s, h, ".", ms=3, color="C2", label="CW at droppers")
+    ax[1].set_ylabel("height above the\nrunning surface [m]")
+    ax[1].legend(loc="center right", fontsize=8)
+    ps = np.array([p.s_m for p in state.poles])
+    ax[2].bar(ps, [p.f_lat_N for p in state.poles], width=8, color="C0", label="lateral force [N]")
+    ax[2].axhline(80, color="C0", ls="--", lw=0.8, label="80 N minimum")
+    ax[2].set_ylabel("steady-arm lateral\nforce [N]")
+    ax2 = ax[2].twinx()
+    ax2.plot(ps, [p.angle_deg for p in state.poles], "o-", color="C3", ms=4, label="arm angle [deg]")
+    ax2.axhline(20, color="C3", ls=":", lw=0.8, label="20 deg maximum")
+    ax2.set_ylabel("arm angle [deg]", color="C3")
+    h1, l1 = ax[2].get_legend_handles_labels()
+    h2, l2 = ax2.get_legend_handles_labels()
+    ax[2].legend(h1 + h2, l1 + l2, loc="upper right", fontsize=8)
+    ax[2].set_xlabel("track position s [m]")
+    for a in ax:
+        for p in lay.pole_s_m:
+            a.axvline(p, color="0.85", lw=0.5, zorder=0)
+    fig.tight_layout()
+    atomic_save_figure(fig, path, dpi=110)
+    plt.close(fig)
