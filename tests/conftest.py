@@ -1,0 +1,50 @@
+"""Shared helpers: case files edited as text, and a straight beam chain for FE checks."""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+CASES = ROOT / "cases"
+STRAIGHT = CASES / "curve_insertion" / "straight.toml"
+
+
+def edited_case(tmp_path: Path, replacements: list[tuple[str, str]], base: Path = STRAIGHT,
+                name: str = "case.toml") -> Path:
+    """Write a copy of `base` with regex replacements applied (each must match)."""
+    text = base.read_text()
+    for pattern, repl in replacements:
+        new, n = re.subn(pattern, repl, text, count=1, flags=re.M)
+        assert n == 1, f"pattern {pattern!r} not found"
+        text = new
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+def beam_chain(p0, p1, n_el, EA, EI, GJ, rho_A, r2=1e-5, tension=0.0):
+    """Global K, M (dense) of a straight chain of n_el beams from p0 to p1."""
+    from pantoexu.catenary.assemble import node_dofs, scatter
+    from pantoexu.catenary.beam import beam_local, local_axes, rotate
+
+    p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
+    t = np.linspace(0, 1, n_el + 1)
+    xyz = p0 + t[:, None] * (p1 - p0)
+    conn = np.stack([np.arange(n_el), np.arange(1, n_el + 1)], axis=1)
+    R, L = local_axes(xyz[conn[:, 0]], xyz[conn[:, 1]])
+    o = np.ones(n_el)
+    KL, KG, M = beam_local(L, EA * o, EI * o, GJ * o, rho_A * o, rho_A * r2 * o, r2 * o)
+    n = 6 * (n_el + 1)
+    dofs = node_dofs(conn)
+    K = scatter(rotate(KL + tension * KG, R), dofs, n).toarray()
+    return K, scatter(rotate(M, R), dofs, n).toarray(), xyz
+
+
+@pytest.fixture(scope="session")
+def straight_state():
+    from pantoexu import initialise, load_case
+
+    return initialise(load_case(STRAIGHT))

@@ -1,0 +1,85 @@
+"""Static initialisation and release (method.md 5) on the curve-insertion tracks."""
+import json
+import math
+
+import numpy as np
+import pytest
+
+from pantoexu import initialise, load_case
+from pantoexu.catenary.statics import solve_static
+from pantoexu.cli import main
+from conftest import CASES, STRAIGHT
+
+CURVES = CASES / "curve_insertion"
+
+
+@pytest.fixture(scope="module")
+def states():
+    return {name: initialise(load_case(CURVES / f"{name}.toml"))
+            for name in ("straight", "r6000", "r4000", "r4000_stagger_200_0")}
+
+
+@pytest.mark.parametrize("name", ["straight", "r6000", "r4000", "r4000_stagger_200_0"])
+def test_released_wire_on_design_and_droppers_taut(states, name):
+    st = states[name]
+    assert st.cw_deviation_m < 1e-3
+    assert st.taut.all()
+    # the released state is an equilibrium of the released, all-taut linear system
+    r = st.K @ st.u - st.f0
+    assert np.abs(r[st.free]).max() < 1e-6 * np.abs(st.f0).max()
+
+
+def test_straight_lateral_force_equals_hand_value(states):
+    st = states["straight"]
+    T, b, l = 22000.0, 0.2, 55.0
+    hand = 2 * T * math.sin(math.atan(2 * b / l))  # zig-zag kink of the CW at each pole
+    for p in st.poles:
+        assert math.isclose(p.f_lat_N, hand, rel_tol=1e-3)
+    # the CW zig-zags away from the pole at push-off poles and towards it at pull-off poles
+    assert {p.config for p in st.poles} == {"pull-off", "push-off"}
+
+
+def test_vertical_support_force_is_the_weight_share(states):
+    """With pre-sag zero at the end droppers, each arm carries the CW between it and the
+    neighbouring droppers' midpoints plus clamp and half the arm: about 66 N."""
+    st = states["straight"]
+    p = st.poles[10]
+    share = 1.35 * 9.81 * 4.5 + (0.2 + 0.5) * 9.81
+    assert abs(p.f_z_N - share) < 8.0  # the rest: bending and dropper-load redistribution
+
+
+def test_inner_side_pole_on_r4000_is_a_hard_spot(states):
+    inner = [p for p in states["r4000"].poles if p.s_m > 500 and p.stagger_m > 0]
+    assert inner and all(p.f_lat_N < 80 and p.angle_deg > 45 for p in inner)
+
+
+def test_stagger_200_0_brings_curve_arms_to_20_deg(states):
+    st = states["r4000_stagger_200_0"]
+    # poles with both adjacent spans on the circular curve (which starts at pole 9, 495 m)
+    curve = [p for p in st.poles if p.s_m > 495.0 + 1]
+    assert len(curve) == 12 and max(p.angle_deg for p in curve) <= 20.0
+    assert min(p.f_lat_N for p in curve) >= 80.0
+
+
+def test_droppers_slacken_under_an_upward_load(states):
+    st = states["straight"]
+    # push the CW up at mid-span of span 10 with 600 N: droppers nearby go slack
+    node = st.mesh.dropper_nodes[st.layout.span_droppers(10)[4], 0]
+    f = st.f0 + st.droppers.B.T @ st.droppers.N0(st.l0_m)  # remove the droppers' pre-tension
+    f[6 * node + 2] += 600.0
+    K_no_drop = st.K - st.droppers.stiffness(st.l0_m, np.ones(len(st.l0_m), bool))
+    sol = solve_static(K_no_drop, f, st.fixed, st.droppers, st.l0_m)
+    assert 1 <= (~sol.taut).sum() <= 9
+    N = st.droppers.axial_force(sol.u, st.l0_m)
+    assert np.all(N[sol.taut] > 0) and np.all(N[~sol.taut] <= 0)
+
+
+def test_statics_command_writes_json_and_png(tmp_path):
+    assert main(["statics", str(STRAIGHT), "--out", str(tmp_path)]) == 0
+    data = json.loads((tmp_path / "statics.json").read_text())
+    assert set(data) == {"case", "poles", "droppers", "max_cw_deviation_m", "all_droppers_taut"}
+    assert set(data["poles"][0]) == {"s_m", "stagger_m", "f_lat_N", "f_z_N", "angle_deg", "config"}
+    assert set(data["droppers"][0]) == {"span", "s_m", "length_m"}
+    assert len(data["droppers"]) == 198 and data["all_droppers_taut"] is True
+    assert (tmp_path / "statics.png").stat().st_size > 10000
+    assert not list(tmp_path.glob(".*part"))
