@@ -9,6 +9,9 @@ The flow is one-way: case file -> Track -> Layout -> Mesh -> StaticState -> dyna
 """
 from .case import Case, CaseError, load_case
 from .model import initialise, statics_summary
+from .results import statistics, write_run
+from .simulate import simulate, tune_uplift
 
-__all__ = ["Case", "CaseError", "load_case", "initialise", "statics_summary"]
+__all__ = ["Case", "CaseError", "load_case", "initialise", "statics_summary", "simulate", "tune_uplift",
+           "statistics", "write_run"]
 __version__ = "0.1.0"

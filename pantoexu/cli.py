@@ -10,6 +10,7 @@ import sys
 from pathlib import Path
 
 from .case import CaseError, load_case
+from .passage import SimulationError
 
 
 def _cmd_check(args) -> int:
@@ -46,6 +47,61 @@ def _cmd_statics(args) -> int:
     return 0
 
 
+def _positive(name):
+    def parse(text):
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+        if not v > 0:
+            raise argparse.ArgumentTypeError(f"{name} must be > 0, got {text!r}")
+        return v
+    return parse
+
+
+def _cmd_run(args) -> int:
+    import time
+
+    from .model import initialise
+    from .results import clear_run, write_run
+    from .simulate import simulate
+
+    case = load_case(args.case)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    clear_run(out)
+    t0 = time.perf_counter()
+    print(f"initialising {case.name} ...", file=sys.stderr)
+    state = initialise(case)
+    print(f"simulating with {args.solver} ...", file=sys.stderr)
+    run = simulate(state, args.solver, args.dt, args.uplift, progress=True)
+    summary = write_run(run, out)
+    cf = summary["contact_force_N"]
+    lim = summary["limits"]
+    print(f"{case.name} [{args.solver}] window {summary['window_m'][0]:g}-{summary['window_m'][1]:g} m: "
+          f"mean {cf['mean']:.1f} N, std {cf['std']:.1f} N, max {cf['max']:.1f} N, min {cf['min']:.1f} N, "
+          f"loss {summary['contact_loss_percent']:.2f} %")
+    print(f"  limits: F_max <= 350 N {'OK' if lim['fmax_ok'] else 'EXCEEDED'}, std <= 0.3 F_m "
+          f"{'OK' if lim['std_ok'] else 'EXCEEDED'}; uplift at arms: "
+          + ", ".join(f"{a['pole_s_m']:.0f} m {a['uplift_m'] * 1000:.1f} mm" for a in summary["steady_arm_uplift_m"]))
+    print(f"  {summary['simulated_time_s']:.2f} s simulated in {summary['wall_time_s']:.1f} s "
+          f"({time.perf_counter() - t0:.1f} s in all); wrote {out}/summary.json, contact_force.csv, contact_force.png")
+    return 0
+
+
+def _cmd_tune(args) -> int:
+    from .model import initialise
+    from .simulate import tune_uplift
+
+    case = load_case(args.case)
+    state = initialise(case)
+    F0, stats = tune_uplift(state, args.mean_force, args.solver, dt_s=args.dt, progress=True)
+    print(f"{F0:.2f}")
+    print(f"static uplift {F0:.2f} N gives mean contact force {stats['contact_force_N']['mean']:.2f} N "
+          f"in {stats['window_m'][0]:g}-{stats['window_m'][1]:g} m", file=sys.stderr)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="pantoexu", description="3D pantograph-catenary interaction")
     sub = p.add_subparsers(dest="command", required=True)
@@ -56,6 +112,19 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("case")
     s.add_argument("--out", required=True, help="output folder")
     s.set_defaults(func=_cmd_statics)
+    r = sub.add_parser("run", help="simulate the passage and report contact quality")
+    r.add_argument("case")
+    r.add_argument("--out", required=True, help="output folder")
+    r.add_argument("--solver", choices=("exudyn", "cosim"), default="exudyn")
+    r.add_argument("--uplift", type=_positive("--uplift"), help="static uplift force F0 [N] (overrides the case)")
+    r.add_argument("--dt", type=_positive("--dt"), help="time step [s] (overrides the case)")
+    r.set_defaults(func=_cmd_run)
+    t = sub.add_parser("tune", help="find the static uplift that gives a mean contact force")
+    t.add_argument("case")
+    t.add_argument("--mean-force", type=_positive("--mean-force"), required=True, help="target mean force [N]")
+    t.add_argument("--solver", choices=("exudyn", "cosim"), default="exudyn")
+    t.add_argument("--dt", type=_positive("--dt"), help="time step [s]")
+    t.set_defaults(func=_cmd_tune)
     return p
 
 
@@ -66,6 +135,9 @@ def main(argv: list[str] | None = None) -> int:
     except CaseError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    except SimulationError as e:
+        print(f"error: simulation failed: {e}", file=sys.stderr)
+        return 3
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130

@@ -60,3 +60,24 @@ def plot_statics(state: StaticState, path) -> None:
     fig.tight_layout()
     atomic_save_figure(fig, path, dpi=110)
     plt.close(fig)
+
+
+def plot_contact_force(run, filtered, summary, path) -> None:
+    """Raw and filtered contact force against track position, window and limits drawn."""
+    fig, ax = plt.subplots(figsize=(11, 4.5))
+    ax.plot(run.s, run.force, color="0.7", lw=0.6, label="raw")
+    ax.plot(run.s, filtered, color="C0", lw=1.2, label=f"filtered 0-{run.filter_hz:g} Hz")
+    a, b = run.window_m
+    ax.axvspan(a, b, color="C2", alpha=0.12, label=f"analysis window {a:g}-{b:g} m")
+    cf = summary["contact_force_N"]
+    ax.axhline(summary["limits"]["fmax_N"], color="C3", ls="--", lw=0.9, label="F_max limit 350 N")
+    ax.axhline(cf["mean"], color="C0", ls=":", lw=0.9, label=f"F_m = {cf['mean']:.1f} N")
+    ax.axhline(0.0, color="k", lw=0.5)
+    ax.set_xlabel("pantograph position s [m]")
+    ax.set_ylabel("contact force [N]")
+    ax.set_title(f"{run.case} ({run.solver}, {run.speed_kmh:g} km/h): sigma = {cf['std']:.1f} N, "
+                 f"max {cf['max']:.0f} N, loss {summary['contact_loss_percent']:.2f} %")
+    ax.legend(loc="upper right", fontsize=8, ncol=2)
+    fig.tight_layout()
+    atomic_save_figure(fig, path, dpi=110)
+    plt.close(fig)

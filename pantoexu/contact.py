@@ -1,0 +1,140 @@
+"""Strip-wire penalty contact geometry (method.md 8), shared maths of both solvers.
+
+Per contact wire: find the element whose xy projection crosses the strip's; evaluate
+the displaced wire point with the beam shape functions (linear axially, Hermite
+transversely); signed gap along the strip normal; force K max(0, -g).
+
+Written with plain floats and small numpy arrays: this runs inside every residual.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from math import sqrt
+
+import numpy as np
+
+
+class Dewirement(RuntimeError):
+    """The contact wire left the strip."""
+
+
+@dataclass(frozen=True)
+class WireGeometry:
+    """One contact wire's reference polyline and element frames.
+
+    nodes: FE node indices in order; x0 (n, 3) reference positions; R (n-1, 3, 3)
+    element rotation matrices (rows: local axes); L (n-1,) element lengths.
+    """
+
+    nodes: np.ndarray
+    x0: np.ndarray
+    R: np.ndarray
+    L: np.ndarray
+
+
+def wire_geometry(nodes: np.ndarray, xyz: np.ndarray) -> WireGeometry:
+    from .catenary.beam import local_axes
+
+    x0 = xyz[nodes]
+    R, L = local_axes(x0[:-1], x0[1:])
+    return WireGeometry(np.asarray(nodes), x0, R, L)
+
+
+@dataclass
+class ContactPoint:
+    element: int  # element index along the wire
+    xi: float  # position in the element, 0..1
+    lateral_m: float  # position of d on the strip from its centre (along the strip axis)
+    gap_m: float
+    force_N: float  # normal force, >= 0
+    r_d: np.ndarray  # strip point (3,)
+    node_forces: np.ndarray  # (12,) generalized forces on the element's two nodes (global)
+
+
+def hermite(xi: float):
+    x2, x3 = xi * xi, xi * xi * xi
+    return 1 - 3 * x2 + 2 * x3, xi - 2 * x2 + x3, 3 * x2 - 2 * x3, -x2 + x3
+
+
+def crossing(wire: WireGeometry, nodal, ra: np.ndarray, rb: np.ndarray, start: int):
+    """Element e and (xi, mu) where the strip a-b crosses the wire in the xy plane.
+
+    nodal(k) -> (6,): displacement and rotation of wire node k (global). mu is the
+    distance from a along the strip's xy projection. Searches outwards from `start`.
+    """
+    wx, wy = rb[0] - ra[0], rb[1] - ra[1]
+    lw = sqrt(wx * wx + wy * wy)
+    wx, wy = wx / lw, wy / lw
+    n_el = len(wire.L)
+    e = min(max(start, 0), n_el - 1)
+    for _ in range(n_el):
+        pi = wire.x0[e] + nodal(e)[:3]
+        pj = wire.x0[e + 1] + nodal(e + 1)[:3]
+        ux, uy = pj[0] - pi[0], pj[1] - pi[1]
+        lu = sqrt(ux * ux + uy * uy)
+        ux, uy = ux / lu, uy / lu
+        # pi + u lam = ra + w mu  (xy)
+        det = -ux * wy + uy * wx
+        bx, by = ra[0] - pi[0], ra[1] - pi[1]
+        lam = (-bx * wy + by * wx) / det
+        mu = (ux * by - uy * bx) / det
+        xi = lam / lu
+        if xi < 0.0:
+            if e == 0:
+                return None
+            e -= 1
+        elif xi > 1.0:
+            if e == n_el - 1:
+                return None
+            e += 1
+        else:
+            return e, xi, mu, lw
+    return None
+
+
+def contact(wire: WireGeometry, nodal, ra: np.ndarray, rb: np.ndarray,
+            zeta: np.ndarray, K: float, r_wire: float, start: int) -> ContactPoint | None:
+    """Contact of the strip a-b (normal zeta) with one wire.
+
+    nodal(k) -> (6,): displacement and rotation of wire node k (global). Returns None
+    if the strip's projection does not cross this wire (off its ends); raises
+    Dewirement if the crossing lies off the strip.
+    """
+    hit = crossing(wire, nodal, ra, rb, start)
+    if hit is None:
+        return None
+    e, xi, mu, lw = hit
+    if mu < 0.0 or mu > lw:
+        raise Dewirement(f"contact wire crosses the strip's line {mu - lw / 2:+.3f} m from its centre, "
+                         f"beyond the strip end (half length {lw / 2:.3f} m)")
+    R, L = wire.R[e], wire.L[e]
+    # local displacements and rotations of both nodes
+    q1, q2 = nodal(e), nodal(e + 1)
+    d1, t1 = R @ q1[:3], R @ q1[3:]
+    d2, t2 = R @ q2[:3], R @ q2[3:]
+    h1, h2, h3, h4 = hermite(xi)
+    loc = np.array([(1 - xi) * d1[0] + xi * d2[0],
+                    h1 * d1[1] + h2 * L * t1[2] + h3 * d2[1] + h4 * L * t2[2],
+                    h1 * d1[2] - h2 * L * t1[1] + h3 * d2[2] - h4 * L * t2[1]])
+    r_c = wire.x0[e] + xi * (wire.x0[e + 1] - wire.x0[e]) + R.T @ loc
+    ab = rb - ra
+    u_ab = ab / sqrt(ab @ ab)
+    r_d = ra + (u_ab @ (r_c - ra)) * u_ab
+    gap = (r_c - r_d) @ zeta - r_wire
+    f = K * -gap if gap < 0.0 else 0.0
+    lateral = float(u_ab @ (r_d - 0.5 * (ra + rb)))
+    return ContactPoint(e, xi, lateral, float(gap), float(f), r_d, nodal_load(wire, e, xi, f * zeta))
+
+
+def nodal_load(wire: WireGeometry, e: int, xi: float, force: np.ndarray) -> np.ndarray:
+    """Generalized forces N(xi)^T f (12,) on the two nodes of element e (global axes) of a
+    point force `force` at xi: forces and moments of the beam shape functions."""
+    R, L = wire.R[e], wire.L[e]
+    h1, h2, h3, h4 = hermite(xi)
+    fl = R @ force
+    node_f = np.empty(12)
+    node_f[0:3] = R.T @ np.array([(1 - xi) * fl[0], h1 * fl[1], h1 * fl[2]])
+    node_f[3:6] = R.T @ np.array([0.0, -h2 * L * fl[2], h2 * L * fl[1]])
+    node_f[6:9] = R.T @ np.array([xi * fl[0], h3 * fl[1], h3 * fl[2]])
+    node_f[9:12] = R.T @ np.array([0.0, -h4 * L * fl[2], h4 * L * fl[1]])
+    return node_f

@@ -1,0 +1,185 @@
+"""What both dynamic solvers share: the passage of the pantograph over the static catenary.
+
+Time t [s] maps to track position s = start_m + v t. The pantograph starts in contact,
+its head placed on the static wire with the penetration F0 / K of its static force, and
+runs at constant speed to end_m. Both solvers fill the same :class:`Run`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .catenary.mesh import CW
+from .catenary.statics import StaticState
+from .catenary.statics import solve_static
+from .contact import WireGeometry, contact, nodal_load, wire_geometry
+from .pantograph import PantographModel
+
+
+class SimulationError(RuntimeError):
+    """A run that went unstable or off the wire: the message says what, when and where."""
+
+
+@dataclass(frozen=True)
+class Passage:
+    speed_mps: float
+    dt_s: float
+    start_m: float
+    end_m: float
+    n_steps: int
+    contact_stiffness: float
+    wire_radius_m: float
+    wires: tuple[WireGeometry, ...]  # contact wires, one per section
+
+    @property
+    def duration_s(self) -> float:
+        return self.n_steps * self.dt_s
+
+    def s_at(self, t):
+        return self.start_m + self.speed_mps * np.asarray(t)
+
+
+def plan_passage(state: StaticState, dt_s: float | None = None, start_m: float | None = None,
+                 end_m: float | None = None) -> Passage:
+    """Speed, step and extent of a run. Default extent: the whole catenary, 2 m clear of
+    the end poles (the pantograph must start on the wire, not at an anchor)."""
+    case = state.case
+    poles = state.layout.pole_s_m
+    v = case.run.speed_kmh / 3.6
+    dt = dt_s or case.run.dt_s
+    start = start_m if start_m is not None else (case.run.start_m if case.run.start_m is not None
+                                                  else poles[0] + 2.0)
+    end = end_m if end_m is not None else poles[-1] - 2.0
+    if not (poles[0] < start < end < poles[-1]):
+        raise ValueError(f"passage {start:g}..{end:g} m must lie inside the catenary "
+                         f"{poles[0]:g}..{poles[-1]:g} m")
+    n = int(round((end - start) / v / dt))
+    wires = tuple(wire_geometry(c.nodes, state.mesh.xyz) for c in state.mesh.chains if c.kind == CW)
+    return Passage(v, dt, start, start + n * v * dt, n, case.contact.stiffness_N_per_m,
+                   case.catenary.contact_wire.radius_m, wires)
+
+
+def base_pose(state: StaticState, pant: PantographModel, s: float):
+    """Base position r_0 and frame A at track position s (method.md 7)."""
+    return state.track.pose(s, [0.0, 0.0, pant.roof_height_m])
+
+
+def strip_ends(r3: np.ndarray, A: np.ndarray, strip_length: float):
+    half = 0.5 * strip_length * A[:, 1]
+    return r3 - half, r3 + half
+
+
+def rigid_wire_head_height(state: StaticState, pant: PantographModel, passage: Passage, s: float,
+                           u: np.ndarray | None = None):
+    """Head position z3 along zeta_0 above the base at s pressing F0 on the wire u
+    (default: the static state) held rigid, and the lowest wire's contact point."""
+    r0, A = base_pose(state, pant, s)
+    zeta = A[:, 2]
+    u = state.u if u is None else u
+    z3 = state.case.catenary.contact_wire_height_m - pant.roof_height_m
+    for _ in range(3):
+        ra, rb = strip_ends(r0 + z3 * zeta, A, pant.strip_length_m)
+        hits = [(w, contact(w, _nodal(u, w), ra, rb, zeta, passage.contact_stiffness,
+                            passage.wire_radius_m, 0)) for w in passage.wires]
+        hits = [h for h in hits if h[1] is not None]
+        if not hits:
+            raise SimulationError(f"no contact wire above the pantograph at s = {s:.1f} m")
+        wire, top = min(hits, key=lambda h: h[1].gap_m)  # the lowest wire touches first
+        z3 += top.gap_m + pant.F0 / passage.contact_stiffness
+    return z3, wire, top, zeta
+
+
+def _nodal(u: np.ndarray, wire: WireGeometry):
+    un = u[6 * wire.nodes[:, None] + np.arange(6)]
+    return lambda k: un[k]
+
+
+@dataclass(frozen=True)
+class QuasiStaticContact:
+    """The pantograph pressing on the elastic static catenary at one position.
+
+    force_N = F0 - k1 * rise, rise the head's static rise against the elastic wire
+    relative to a rigid one (wire deflection under the contact force plus the change of
+    penetration); u: catenary displacement with that force applied; z3: head position.
+    """
+
+    force_N: float
+    rise_m: float
+    u: np.ndarray
+    z3_m: float
+    taut: np.ndarray
+
+
+def quasi_static_contact(state: StaticState, pant: PantographModel, passage: Passage, s: float,
+                         iterations: int = 8) -> QuasiStaticContact:
+    """Static equilibrium of pantograph and catenary at s (droppers may slacken)."""
+    z3_rigid, wire, cp, zeta = rigid_wire_head_height(state, pant, passage, s)
+    dofs = 6 * wire.nodes[cp.element:cp.element + 2, None] + np.arange(6)
+    b = np.zeros(len(state.u))
+    b[dofs.ravel()] = nodal_load(wire, cp.element, cp.xi, zeta)
+    drop = state.droppers
+    all_taut = np.ones(len(state.l0_m), bool)
+    K_wires = state.K - drop.stiffness(state.l0_m, all_taut)
+    f_wires = state.f0 - drop.load(state.l0_m, all_taut)
+    K_pen = passage.contact_stiffness
+    F, taut = pant.F0, state.taut
+    for _ in range(iterations):
+        sol = solve_static(K_wires, f_wires + F * b, state.fixed, drop, state.l0_m, taut)
+        rise = float(b @ (sol.u - state.u)) + (pant.F0 - F) / K_pen
+        F_new = pant.F0 - pant.k[0] * rise
+        done = abs(F_new - F) < 1e-9 * pant.F0
+        F, taut = F_new, sol.taut
+        if done:
+            break
+    sol = solve_static(K_wires, f_wires + F * b, state.fixed, drop, state.l0_m, taut)
+    rise = float(b @ (sol.u - state.u)) + (pant.F0 - F) / K_pen
+    return QuasiStaticContact(F, rise, sol.u, z3_rigid + rise, sol.taut)
+
+
+@dataclass
+class Run:
+    """Time series of one simulated passage (both solvers fill it the same way).
+
+    Arrays per recorded step: t [s], s [m] (pantograph position), force [N] (raw total
+    contact force), lateral [m] (contact point on the strip, left +), arm_dz [m]
+    (T, A): vertical displacement of the CW at each steady arm relative to static.
+    """
+
+    case: str
+    solver: str
+    speed_kmh: float
+    dt_s: float
+    dofs: int
+    uplift_force_N: float
+    window_m: tuple[float, float]
+    filter_hz: float
+    arm_s_m: np.ndarray
+    t: np.ndarray
+    s: np.ndarray
+    force: np.ndarray
+    lateral: np.ndarray
+    arm_dz: np.ndarray
+    wall_time_s: float = 0.0
+    info: dict = field(default_factory=dict)
+
+
+class Recorder:
+    """Preallocated arrays filled step by step."""
+
+    def __init__(self, n: int, n_arms: int):
+        self.t = np.full(n, np.nan)
+        self.force = np.full(n, np.nan)
+        self.lateral = np.full(n, np.nan)
+        self.arm_dz = np.full((n, n_arms), np.nan)
+        self.k = 0
+
+    def add(self, t, force, lateral, arm_dz):
+        k = self.k
+        self.t[k], self.force[k], self.lateral[k] = t, force, lateral
+        self.arm_dz[k] = arm_dz
+        self.k += 1
+
+    def trimmed(self):
+        k = self.k
+        return self.t[:k], self.force[:k], self.lateral[:k], self.arm_dz[:k]

@@ -1,0 +1,61 @@
+"""Run a passage with either solver and tune the uplift (the dynamic layer's front door).
+
+Example
+-------
+>>> import pantoexu                                                      # doctest: +SKIP
+>>> state = pantoexu.initialise(pantoexu.load_case("cases/curve_insertion/straight.toml"))  # doctest: +SKIP
+>>> run = pantoexu.simulate(state)                                       # doctest: +SKIP
+>>> pantoexu.statistics(run)["contact_force_N"]["mean"]                  # doctest: +SKIP
+"""
+from __future__ import annotations
+
+import sys
+
+from .catenary.statics import StaticState
+from .passage import Run
+
+SOLVERS = ("exudyn", "cosim")
+
+
+def simulate(state: StaticState, solver: str = "exudyn", dt_s: float | None = None,
+             uplift_N: float | None = None, start_m: float | None = None, end_m: float | None = None,
+             progress: bool = False) -> Run:
+    """Simulate the passage with the monolithic Exudyn model or the co-simulation reference."""
+    if solver == "exudyn":
+        from .monolithic import MonolithicModel
+
+        model = MonolithicModel(state, dt_s, uplift_N, start_m, end_m, progress)
+        return model.simulate()
+    if solver == "cosim":
+        from .cosim import CoSimulation
+
+        return CoSimulation(state, dt_s, uplift_N, start_m, end_m, progress).simulate()
+    raise ValueError(f"solver {solver!r}; allowed: {', '.join(SOLVERS)}")
+
+
+def tune_uplift(state: StaticState, mean_force_N: float, solver: str = "exudyn", tol_N: float = 0.5,
+                dt_s: float | None = None, max_runs: int = 6, progress: bool = False) -> tuple[float, dict]:
+    """Static uplift F0 whose run gives mean contact force `mean_force_N` in the window.
+
+    Secant iteration on F0 (the mean force is close to linear in F0). Returns F0 and the
+    statistics of the last run.
+    """
+    from .results import statistics
+
+    F0 = state.case.pantograph.static_force_N
+    history = []
+    for k in range(max_runs):
+        stats = statistics(simulate(state, solver, dt_s, F0))
+        mean = stats["contact_force_N"]["mean"]
+        history.append((F0, mean))
+        if progress:
+            print(f"  tune run {k + 1}: uplift {F0:.3f} N -> mean {mean:.3f} N", file=sys.stderr)
+        if abs(mean - mean_force_N) <= tol_N:
+            return F0, stats
+        if len(history) >= 2:
+            (a, fa), (b, fb) = history[-2], history[-1]
+            slope = (fb - fa) / (b - a) if b != a else 1.0
+        else:
+            slope = 1.0
+        F0 = F0 + (mean_force_N - mean) / slope
+    raise RuntimeError(f"uplift tuning did not reach {mean_force_N} +/- {tol_N} N in {max_runs} runs: {history}")

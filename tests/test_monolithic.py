@@ -1,0 +1,142 @@
+"""The monolithic Exudyn model (issue 3) on short cases that run in CI time."""
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from pantoexu import initialise, load_case, statistics
+from pantoexu.monolithic import MonolithicModel
+from pantoexu.pantograph import G, PantographModel
+from pantoexu.passage import plan_passage, quasi_static_contact
+from conftest import ROOT
+
+SHORT = ROOT / "tests" / "data" / "short_straight.toml"
+CURVE = ROOT / "tests" / "data" / "short_curve.toml"
+
+
+def _state(path, speed_kmh=None, **pant):
+    case = load_case(path)
+    if speed_kmh is not None:
+        case = dataclasses.replace(case, run=dataclasses.replace(case.run, speed_kmh=speed_kmh))
+    if pant:
+        case = dataclasses.replace(case, pantograph=dataclasses.replace(case.pantograph, **pant))
+    return initialise(case)
+
+
+@pytest.fixture(scope="module")
+def short_state():
+    return _state(SHORT)
+
+
+@pytest.fixture(scope="module")
+def short_run(short_state):
+    return MonolithicModel(short_state).simulate()
+
+
+def test_base_follows_the_track_frame_on_a_canted_curve():
+    st = _state(CURVE)
+    m = MonolithicModel(st, start_m=60.0, end_m=75.0)
+    run = m.simulate()
+    r, A = m.base_pose()
+    r_exp, A_exp = st.track.pose(run.s[-1], [0.0, 0.0, st.case.pantograph.roof_height_m])
+    assert np.linalg.norm(r - r_exp) < 1e-9
+    assert np.abs(A - A_exp).max() < 1e-9
+    # the frame is really canted: zeta leans 150 mm / 1.5 m towards the centre
+    assert math.isclose(A[:, 1] @ np.cross([0, 0, 1.0], A[:, 0]) / np.linalg.norm(np.cross([0, 0, 1.0], A[:, 0])),
+                        math.cos(math.asin(0.1)), rel_tol=1e-9)
+
+
+def test_pantograph_on_rigid_wire_settles_to_the_static_force():
+    """Start with the upper stages preloaded for 0.7 F0 (their springs' free lengths
+    shifted): against the rigid wire the pantograph settles where
+    F = F0 - k1 * dz1, dz1 = (F - 0.7 F0)(1/k2 + 1/k3) is the rise of m1 as the stage
+    springs take their static loads; so F = F0 (1 + 0.7 k1 c) / (1 + k1 c)."""
+    st = _state(SHORT, speed_kmh=0.36)  # 0.1 m/s: the wire shape hardly changes
+    m = MonolithicModel(st, dt_s=2e-3, start_m=100.0, end_m=100.6, rigid_wire=True,
+                        preload_force_N=0.7 * st.case.pantograph.static_force_N)
+    run = m.simulate()
+    F0 = st.case.pantograph.static_force_N
+    assert abs(run.force[0] - F0) < 1e-6  # placed on the wire with the penetration F0 / K
+    assert np.ptp(run.force[: len(run.force) // 3]) > 0.1 * F0  # really disturbed
+    tail = run.force[-len(run.force) // 6:]
+    p = st.case.pantograph
+    c = 1 / p.k2_N_per_m + 1 / p.k3_N_per_m
+    expected = F0 * (1 + 0.7 * p.k1_N_per_m * c) / (1 + p.k1_N_per_m * c)
+    assert abs(tail.mean() - expected) < 0.005 * F0
+    assert abs(expected - F0) > 0.005 * F0  # the test can tell the two apart
+
+
+def test_pantograph_frequency_response_matches_transfer_function():
+    """Harmonic force on the head, base at rest: amplitude and phase of the head motion
+    against X3/F3 of the three-mass model."""
+    st = _state(SHORT, speed_kmh=0.0036)
+    pant = PantographModel.from_spec(st.case.pantograph)
+    freqs = np.array([1.5, 6.0, 14.0])
+    amp = 20.0
+
+    def load(t):
+        return amp * np.sin(2 * np.pi * freqs * t).sum()
+
+    dt = 1e-3
+    m = MonolithicModel(st, dt_s=dt, start_m=100.0, end_m=100.0 + 5.0 * 0.001, head_load=load)
+    zs = []
+    base_step = m.settings.timeIntegration.numberOfSteps
+
+    m_record = m._record
+
+    def record(t):
+        m_record(t)
+        zs.append(float(m.head_position() @ m._frame_at(t)[:, 2]))
+    m._record = record
+    run = m.simulate()
+    assert len(zs) == base_step + 1
+    t = run.t
+    z = np.array(zs)
+    keep = t > 3.0
+    basis = [np.ones(keep.sum())]
+    for f in freqs:
+        basis += [np.sin(2 * np.pi * f * t[keep]), np.cos(2 * np.pi * f * t[keep])]
+    coef, *_ = np.linalg.lstsq(np.array(basis).T, z[keep], rcond=None)
+    H = pant.frequency_response(freqs)
+    for i, f in enumerate(freqs):
+        measured = (coef[1 + 2 * i] + 1j * coef[2 + 2 * i]) / amp  # response to amp * sin
+        assert abs(abs(measured) / abs(H[i]) - 1) < 0.01, f
+        assert abs(np.angle(measured / H[i])) < math.radians(1.5), f
+
+
+def test_low_speed_mean_force_equals_quasi_static_value():
+    """At 3.6 km/h the contact force follows F0 - k1 * (static rise of the head)."""
+    st = _state(SHORT, speed_kmh=3.6)
+    m = MonolithicModel(st, dt_s=2e-3, start_m=80.0, end_m=82.0)
+    run = m.simulate()
+    pant = PantographModel.from_spec(st.case.pantograph)
+    pas = plan_passage(st, 2e-3, 80.0, 82.0)
+    s = np.linspace(80.0, 82.0, 5)
+    qs = np.array([quasi_static_contact(st, pant, pas, x).force_N for x in s])
+    assert qs.max() - qs.min() < 0.05 * qs.mean()
+    assert abs(run.force.mean() - qs.mean()) < 0.01 * qs.mean()
+    assert abs(qs.mean() - pant.F0) > 1.0  # the elastic wire makes a measurable difference
+
+
+def test_droppers_slacken_when_the_uplift_is_raised():
+    def max_slack(F0):
+        st = _state(SHORT, static_force_N=F0)
+        return MonolithicModel(st, start_m=70.0, end_m=120.0).simulate().info["max_slack_droppers"]
+    low, high = max_slack(60.0), max_slack(400.0)
+    assert high >= low + 3, (low, high)
+
+
+def test_statistics_of_the_short_run(short_run):
+    s = statistics(short_run)
+    cf = s["contact_force_N"]
+    assert 120 < cf["mean"] < 200 and 5 < cf["std"] < 80
+    assert cf["stat_max"] == pytest.approx(cf["mean"] + 3 * cf["std"])
+    assert s["strip_sweep_m"]["max"] > 0.15 and s["strip_sweep_m"]["min"] < -0.15
+    assert len(s["steady_arm_uplift_m"]) == 3 and all(0 < a["uplift_m"] < 0.2 for a in s["steady_arm_uplift_m"])
+
+
+def test_same_case_gives_the_same_numbers_twice(short_state, short_run):
+    again = MonolithicModel(short_state).simulate()
+    assert np.array_equal(again.force, short_run.force)
+    assert np.array_equal(again.arm_dz, short_run.arm_dz)
