@@ -314,9 +314,12 @@ class MonolithicModel:
     def _post_newton(self, mbs, t):
         """Update the slack set from the converged step; a change repeats the step
         (Exudyn's discontinuous iteration), as the published scheme iterates f^d."""
-        q = mbs.systemData.GetODE2Coordinates(copy=False)
+        sd = mbs.systemData
+        q, v = sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False)
         gi = self.drop_gidx
-        N = self.N0_drop + self.k_drop * (q[gi[:, 1]] - q[gi[:, 0]])
+        # total (elastic + beta K viscous) force: with damping, the elastic part alone is
+        # not monotone in the state and the slack set can chatter (notes/dynamics.md)
+        N = self.N0_drop + self.k_drop * (q[gi[:, 1]] - q[gi[:, 0]] + self.beta * (v[gi[:, 1]] - v[gi[:, 0]]))
         new = self.slack.copy()
         new[N < -SLACK_TOL_N] = True
         new[N > SLACK_TOL_N] = False

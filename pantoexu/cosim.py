@@ -1,0 +1,377 @@
+"""Co-simulation reference solver (method.md 9): no Exudyn, written independently.
+
+Catenary: M u'' + C u' + K u = f0 + f_c + f_d on the free DOFs, integrated by Newmark
+average acceleration (beta 1/4, gamma 1/2) with a fixed step and one sparse LU of the
+effective matrix K + gamma/(beta h) C + 1/(beta h^2) M for the whole run. Inside each step
+the dropper-slack compensating forces f_d = (N + beta_R k v) B and the contact are
+iterated until the slack set is stable and the elongations change by < 1e-7 m; for a
+given slack set the penalty contact is solved exactly from the dynamic compliance of
+the wire point (one extra back-substitution per step).
+
+Pantograph: its own formulation — three point masses sliding on the moving line
+r = r_0(t) + z zeta_0(t) of the prescribed base; projecting Newton's law on zeta_0 gives
+m z'' = F . zeta_0 - m r_0'' . zeta_0 + m z |zeta_0'|^2 (the constraint forces of the
+prismatic joints are normal to zeta_0 and drop out). Integrated by scipy's variable-step,
+variable-order BDF with max_step = the catenary step.
+
+Coupling (explicit, staggered): strip ends interpolated from the pantograph's dense
+output at t_{n+1}; catenary step with contact; the force returned; the pantograph
+integrates to t_{n+2} with the force extrapolated linearly from the last two catenary
+steps and clipped at zero. The transport moment of the contact force loads only the
+joints, so it does not enter the reduced pantograph equations.
+"""
+from __future__ import annotations
+
+import sys
+import time
+from math import sqrt
+
+import numpy as np
+from scipy.integrate import BDF
+from scipy.interpolate import CubicSpline
+from scipy.sparse.linalg import splu
+
+from .catenary.beam import local_axes
+from .catenary.mesh import CW
+from .catenary.statics import StaticState
+from .pantograph import G, PantographModel
+from .passage import Recorder, Run, SimulationError, base_pose, plan_passage, quasi_static_contact
+
+BETA, GAMMA = 0.25, 0.5
+TOL_M = 1e-7  # dropper elongation change that ends the slack iteration
+SLACK_TOL_N = 1e-3  # a dropper changes state only when |N| exceeds this
+RUNAWAY_M = 1.5
+
+
+class _Wire:
+    """A contact wire for the reference's own contact search and shape functions."""
+
+    def __init__(self, nodes, xyz):
+        self.nodes = np.asarray(nodes)
+        self.x0 = xyz[self.nodes]
+        self.R, self.L = local_axes(self.x0[:-1], self.x0[1:])
+        self.e = 0
+
+    def dofs(self, e):
+        return (6 * self.nodes[e:e + 2, None] + np.arange(6)).ravel()
+
+    def shape(self, e, xi):
+        """N (3, 12): global displacement of the point xi of element e from its 12 global DOFs."""
+        L = self.L[e]
+        h1, h2 = 1 - 3 * xi**2 + 2 * xi**3, L * (xi - 2 * xi**2 + xi**3)
+        h3, h4 = 3 * xi**2 - 2 * xi**3, L * (-xi**2 + xi**3)
+        N = np.zeros((3, 12))
+        N[0, [0, 6]] = 1 - xi, xi
+        N[1, [1, 5, 7, 11]] = h1, h2, h3, h4
+        N[2, [2, 4, 8, 10]] = h1, -h2, h3, -h4
+        T = np.kron(np.eye(4), self.R[e])
+        return self.R[e].T @ N @ T
+
+    def cross(self, u, ra, rb):
+        """(element, xi, mu, |ab|_xy): where the strip's xy projection crosses the wire."""
+        d = (rb - ra)[:2]
+        lab = float(np.hypot(*d))
+        d = d / lab
+        for _ in range(len(self.L)):
+            e = self.e
+            p = self.x0[e:e + 2, :2] + u[self.dofs(e)].reshape(2, 6)[:, :2]
+            t = p[1] - p[0]
+            A = np.column_stack([t, -d])
+            lam, mu = np.linalg.solve(A, ra[:2] - p[0])
+            if lam < 0 and e > 0:
+                self.e -= 1
+            elif lam > 1 and e < len(self.L) - 1:
+                self.e += 1
+            elif 0 <= lam <= 1:
+                return e, float(lam), float(mu), lab
+            else:
+                return None
+        return None
+
+
+class CoSimulation:
+    """The reference: same inputs and Run as the monolithic model."""
+
+    def __init__(self, state: StaticState, dt_s: float | None = None, uplift_N: float | None = None,
+                 start_m: float | None = None, end_m: float | None = None, progress: bool = False):
+        case = state.case if uplift_N is None else state.case.with_uplift(uplift_N)
+        self.state = state
+        self.pant = PantographModel.from_spec(case.pantograph)
+        self.passage = plan_passage(state, dt_s, start_m, end_m)
+        self.progress = progress
+        self.start = quasi_static_contact(state, self.pant, self.passage, self.passage.start_m)
+        self._setup_catenary()
+        self._setup_pantograph()
+
+    # ------------------------------------------------------------------ catenary
+    def _setup_catenary(self):
+        st, h = self.state, self.passage.dt_s
+        free = st.free
+        self.free = free
+        self.M = st.M[free][:, free].tocsr()
+        self.C = st.C[free][:, free].tocsr()
+        self.K = st.K[free][:, free].tocsr()
+        self.f0 = st.f0[free]
+        self.lu = splu((self.K + GAMMA / (BETA * h) * self.C + 1 / (BETA * h * h) * self.M).tocsc())
+        n_all = st.mesh.n_dofs
+        self.pos = np.full(n_all, -1)
+        self.pos[free] = np.arange(len(free))
+        B = st.droppers.B[:, free].tocsr()
+        self.B = B
+        self.BT = B.T.tocsr()
+        self.k = st.droppers.k(st.l0_m)
+        self.N0 = st.droppers.N0(st.l0_m)
+        self.beta_r = st.case.catenary.rayleigh_beta_s
+        self.wires = [_Wire(c.nodes, st.mesh.xyz) for c in st.mesh.chains if c.kind == CW]
+        arm_nodes = np.array([a.cw_node for a in st.mesh.arms], int)
+        self.arm_pos = self.pos[6 * arm_nodes + 2]
+        self.arm_static = st.u[6 * arm_nodes + 2]
+        self.u = self.start.u[free].copy()
+        self.v = np.zeros(len(free))
+        self.slack = ~self.start.taut.copy()
+
+    def _full(self, u):
+        """Free-DOF vector -> all DOFs (fixed ones zero), as the shape functions index them."""
+        out = np.zeros(len(self.pos))
+        out[self.free] = u
+        return out
+
+    def _contact_geometry(self, u_free, ra, rb):
+        """Per wire: (wire, element, xi, N, strip-normal offset of the undisplaced point)."""
+        u = self._full(u_free)
+        hits = []
+        for w in self.wires:
+            c = w.cross(u, ra, rb)
+            if c is None:
+                continue
+            e, xi, mu, lab = c
+            if not 0.0 <= mu <= lab:
+                raise SimulationError(f"dewirement: the contact wire crosses the strip line "
+                                      f"{mu - lab / 2:+.3f} m from its centre")
+            hits.append((w, e, xi, w.shape(e, xi)))
+        return hits
+
+    def _catenary_step(self, ra, rb, zeta, r_w, Kp):
+        """Advance u, v, a to t_{n+1} with contact against the strip a-b. Returns the total
+        contact force and the lateral position of the contact point on the strip."""
+        h = self.passage.dt_s
+        M, C = self.M, self.C
+        u, v, a = self.u, self.v, self.a
+        rhs = self.f0 + M @ (u / (BETA * h * h) + v / (BETA * h) + (0.5 / BETA - 1) * a) \
+            + C @ (GAMMA / (BETA * h) * u + (GAMMA / BETA - 1) * v + h * (0.5 * GAMMA / BETA - 1) * a)
+        hits = self._contact_geometry(u, ra, rb)
+        # dynamic compliance of each contact point (load along the strip normal)
+        loads, cols = [], []
+        for w, e, xi, N in hits:
+            b = np.zeros(len(self.pos))
+            b[w.dofs(e)] = N.T @ zeta
+            b = b[self.free]
+            loads.append(b)
+            cols.append(self.lu.solve(b))
+        x0 = [w.x0[e] + xi * (w.x0[e + 1] - w.x0[e]) for w, e, xi, N in hits]
+        Cm = np.array([[loads[i] @ cols[j] for j in range(len(hits))] for i in range(len(hits))])
+
+        def solve(f_d):
+            u_lin = self.lu.solve(rhs + f_d)
+            # penalty contact, exact for the linear step: gap_i = gap_lin_i + sum_j c_ij f_j
+            gap_lin = np.array([self._gap(x0[i], hits[i], u_lin, ra, zeta, r_w) for i in range(len(hits))])
+            f = self._penalty(gap_lin, Cm, Kp)
+            return (u_lin + sum(fj * cj for fj, cj in zip(f, cols))) if len(hits) else u_lin, f
+
+        u_new, f = solve(self._slack_load(u, u, v, a))
+        for outer in range(30):
+            # compensating forces of this slack set, iterated to convergence
+            for inner in range(500):
+                u_next, f = solve(self._slack_load(u_new, u, v, a))
+                change = np.abs(self.B @ (u_next - u_new)).max()
+                u_new = u_next
+                if change < TOL_M:
+                    break
+            else:
+                raise SimulationError("dropper compensation did not converge in 500 iterations")
+            N = self._total_dropper_force(u_new, u, v, a)
+            new_slack = self.slack.copy()
+            new_slack[N < -SLACK_TOL_N] = True
+            new_slack[N > SLACK_TOL_N] = False
+            if np.array_equal(new_slack, self.slack):
+                break
+            self.slack = new_slack
+        else:
+            raise SimulationError("the set of slack droppers did not settle in 30 iterations")
+        a_new = (u_new - u) / (BETA * h * h) - v / (BETA * h) - (0.5 / BETA - 1) * a
+        self.v = v + h * ((1 - GAMMA) * a + GAMMA * a_new)
+        self.u, self.a = u_new, a_new
+        total = float(np.sum(f))
+        lateral = self._lateral(hits, f, u_new, ra, rb) if len(hits) else 0.0
+        return total, lateral, len(hits)
+
+    def _gap(self, x0, hit, u, ra, zeta, r_w):
+        w, e, xi, N = hit
+        r_c = x0 + N @ self._full(u)[w.dofs(e)]
+        return float((r_c - ra) @ zeta) - r_w
+
+    @staticmethod
+    def _penalty(gap_lin, Cm, Kp):
+        """Forces f >= 0 with f_i = Kp max(0, -(gap_lin + Cm f)_i); active set on a few points."""
+        n = len(gap_lin)
+        active = gap_lin < 0
+        for _ in range(2 * n + 2):
+            f = np.zeros(n)
+            if active.any():
+                idx = np.flatnonzero(active)
+                A = np.eye(len(idx)) + Kp * Cm[np.ix_(idx, idx)]
+                f[idx] = np.linalg.solve(A, -Kp * gap_lin[idx])
+            gap = gap_lin + Cm @ f
+            new = (gap < 0) & ~((f < 0) & active)
+            if np.array_equal(new, active) and np.all(f >= 0):
+                return f
+            active = new
+        return np.maximum(f, 0.0)
+
+    def _lateral(self, hits, f, u, ra, rb):
+        ab = rb - ra
+        uab = ab / sqrt(ab @ ab)
+        mid = 0.5 * (ra + rb)
+        pos = []
+        for (w, e, xi, N) in hits:
+            r_c = w.x0[e] + xi * (w.x0[e + 1] - w.x0[e]) + N @ self._full(u)[w.dofs(e)]
+            pos.append(float(uab @ (r_c - mid)))
+        pos = np.array(pos)
+        return float(pos @ f / f.sum()) if f.sum() > 0 else float(pos[0])
+
+    def _total_dropper_force(self, u_new, u, v, a):
+        """Elastic plus viscous (beta K) axial force of every dropper if it were taut [N]."""
+        h = self.passage.dt_s
+        a_new = (u_new - u) / (BETA * h * h) - v / (BETA * h) - (0.5 / BETA - 1) * a
+        v_new = v + h * ((1 - GAMMA) * a + GAMMA * a_new)
+        return self.N0 + self.k * (self.B @ u_new + self.beta_r * (self.B @ v_new))
+
+    def _slack_load(self, u_new, u, v, a):
+        """Compensation for the slack droppers at the iterate u_new (velocity by Newmark)."""
+        if not self.slack.any():
+            return np.zeros(len(u))
+        h = self.passage.dt_s
+        a_new = (u_new - u) / (BETA * h * h) - v / (BETA * h) - (0.5 / BETA - 1) * a
+        v_new = v + h * ((1 - GAMMA) * a + GAMMA * a_new)
+        s = self.slack
+        Bs = self.B[s]
+        c = self.N0[s] + self.k[s] * (Bs @ u_new + self.beta_r * (Bs @ v_new))
+        return Bs.T @ c
+
+    # ---------------------------------------------------------------- pantograph
+    def _setup_pantograph(self):
+        st, pant, pas = self.state, self.pant, self.passage
+        s = np.linspace(pas.start_m, pas.end_m, max(8, int((pas.end_m - pas.start_m) / 0.25) + 1))
+        v = pas.speed_mps
+        acc, w2, gz = [], [], []
+        h = [0.0, 0.0, pant.roof_height_m]
+        for x in s:
+            _, d2r, dA = st.track.pose_rates(x, h)
+            A = st.track.frame(x)
+            zeta, dzeta = A[:, 2], dA[:, 2]
+            acc.append(v * v * d2r @ zeta)
+            w2.append(v * v * dzeta @ dzeta)
+            gz.append(G * zeta[2])
+        t = (s - pas.start_m) / v
+        self.base_acc = CubicSpline(t, np.array(acc) + np.array(gz))  # r_0'' . zeta + g zeta_z
+        self.omega2 = CubicSpline(t, np.array(w2))
+        _, A0 = base_pose(st, pant, pas.start_m)
+        z3 = self.start.z3_m
+        gap = 0.15
+        self.z_ref = np.array([z3 - 2 * gap, z3 - gap, z3])
+        F = self.start.force_N
+        self.pre = pant.stage_preloads(F, G * A0[2, 2])
+        self.lengths = np.diff(np.concatenate([[0.0], self.z_ref]))
+        self.f_hist = [(0.0, F), (-pas.dt_s, F)]  # (t, force), newest first
+
+    def _force_at(self, t):
+        (t1, f1), (t0, f0) = self.f_hist
+        return max(0.0, f1 + (f1 - f0) * (t - t1) / (t1 - t0))
+
+    def _rhs(self, t, y):
+        p = self.pant
+        z, zd = y[:3], y[3:]
+        L = np.diff(np.concatenate([[0.0], z]))
+        Ld = np.diff(np.concatenate([[0.0], zd]))
+        P = self.pre + p.k * (self.lengths - L) - p.c * Ld  # stage compressions, pushing apart
+        F = np.array([P[0] - P[1] + p.uplift_N, P[1] - P[2], P[2] - self._force_at(t)])
+        acc = F / p.m - self.base_acc(t) + z * self.omega2(t)
+        return np.concatenate([zd, acc])
+
+    # -------------------------------------------------------------------- the run
+    def simulate(self) -> Run:
+        st, pas, pant = self.state, self.passage, self.pant
+        h, n = pas.dt_s, pas.n_steps
+        Kp, r_w = pas.contact_stiffness, pas.wire_radius_m
+        # initial accelerations of the catenary from its equations (static start: ~0)
+        b = np.zeros(len(self.u))
+        ra, rb, zeta = self._strip(0.0, self.z_ref[2])
+        hits = self._contact_geometry(self.u, ra, rb)
+        for w, e, xi, N in hits:
+            bb = np.zeros(len(self.pos))
+            bb[w.dofs(e)] = N.T @ zeta
+            b += bb[self.free] * self.start.force_N / len(hits)
+        r = self.f0 + b + self._slack_load_static() - self.K @ self.u - self.C @ self.v
+        self.a = splu(self.M.tocsc()).solve(r)
+        rec = Recorder(n + 1, len(self.arm_pos))
+        rec.add(0.0, self.start.force_N, 0.0, self.u[self.arm_pos] - self.arm_static)
+        self.max_slack = int(self.slack.sum())
+        y0 = np.concatenate([self.z_ref, np.zeros(3)])
+        ode = BDF(self._rhs, 0.0, y0, t_bound=pas.duration_s + 2 * h, max_step=h, rtol=1e-8, atol=1e-10)
+        wall0 = time.perf_counter()
+        last = wall0
+
+        def advance(t_target):
+            while ode.t < t_target - 1e-14:
+                msg = ode.step()
+                if ode.status == "failed":
+                    raise SimulationError(f"pantograph BDF failed at t = {ode.t:.4f} s: {msg}")
+            return ode.dense_output()
+
+        dense = advance(h)
+        for k in range(n):
+            t1 = (k + 1) * h
+            if dense.t_max < t1 - 1e-14 or dense.t_min > t1 + 1e-14:
+                dense = ode.dense_output()
+            z3 = float(dense(t1)[2]) if dense.t_min <= t1 <= dense.t_max + 1e-14 else float(ode.y[2])
+            ra, rb, zeta = self._strip(t1, z3)
+            force, lateral, n_hits = self._catenary_step(ra, rb, zeta, r_w, Kp)
+            if n_hits == 0:
+                raise SimulationError(f"no contact wire crosses the strip at t = {t1:.4f} s "
+                                      f"(s = {float(pas.s_at(t1)):.2f} m)")
+            arm = self.u[self.arm_pos] - self.arm_static
+            if not np.isfinite(force) or np.abs(arm).max() > RUNAWAY_M or abs(z3 - self.z_ref[2]) > RUNAWAY_M:
+                raise SimulationError(f"runaway or non-finite solution at t = {t1:.4f} s "
+                                      f"(s = {float(pas.s_at(t1)):.2f} m)")
+            rec.add(t1, force, lateral, arm)
+            self.max_slack = max(self.max_slack, int(self.slack.sum()))
+            self.f_hist = [(t1, force), self.f_hist[0]]
+            if k + 1 < n:
+                dense = advance(t1 + h)
+            now = time.perf_counter()
+            if self.progress and now - last > 2.0:
+                last = now
+                print(f"  t = {t1:6.3f} / {pas.duration_s:.3f} s, s = {float(pas.s_at(t1)):7.1f} m, "
+                      f"{(k + 1) / (now - wall0):6.0f} steps/s", file=sys.stderr)
+        wall = time.perf_counter() - wall0
+        t, force, lateral, arm = rec.trimmed()
+        case = st.case
+        return Run(case.name, "cosim", case.run.speed_kmh, h, len(self.u) + 3, pant.F0, case.run.window_m,
+                   case.run.filter_hz, st.layout.pole_s_m[[a.pole for a in st.mesh.arms]],
+                   t, pas.s_at(t), force, lateral, arm, wall,
+                   {"integrator": "Newmark beta=1/4 gamma=1/2 (catenary) + scipy BDF (pantograph)",
+                    "max_slack_droppers": self.max_slack, "start_force_N": self.start.force_N})
+
+    def _slack_load_static(self):
+        s = self.slack
+        if not s.any():
+            return np.zeros(len(self.u))
+        Bs = self.B[s]
+        return Bs.T @ (self.N0[s] + self.k[s] * (Bs @ self.u))
+
+    def _strip(self, t, z3):
+        r0, A = base_pose(self.state, self.pant, float(self.passage.s_at(t)))
+        zeta = A[:, 2]
+        r3 = r0 + z3 * zeta
+        half = 0.5 * self.pant.strip_length_m * A[:, 1]
+        return r3 - half, r3 + half, zeta
