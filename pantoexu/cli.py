@@ -102,6 +102,19 @@ def _cmd_tune(args) -> int:
     return 0
 
 
+def _cmd_bench(args) -> int:
+    from .bench import bench
+    from .output import atomic_write_json
+
+    for n in args.spans:
+        if n < 3:
+            raise CaseError("<bench>", "--spans", n, "at least 3 spans")
+    rows = bench(tuple(args.spans), args.steps)
+    if args.json:
+        atomic_write_json(args.json, {"rows": rows})
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="pantoexu", description="3D pantograph-catenary interaction")
     sub = p.add_subparsers(dest="command", required=True)
@@ -125,6 +138,11 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--solver", choices=("exudyn", "cosim"), default="exudyn")
     t.add_argument("--dt", type=_positive("--dt"), help="time step [s]")
     t.set_defaults(func=_cmd_tune)
+    b = sub.add_parser("bench", help="speed of the monolithic path against the linear-solver limit")
+    b.add_argument("--spans", type=int, nargs="+", default=[5, 11, 22, 44])
+    b.add_argument("--steps", type=int, default=300, help="time steps measured per row")
+    b.add_argument("--json", help="also write the rows to this JSON file")
+    b.set_defaults(func=_cmd_bench)
     return p
 
 

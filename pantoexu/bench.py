@@ -1,0 +1,126 @@
+"""Speed benchmark: the monolithic Exudyn path against the linear-solver limit (issue 6).
+
+For each case and number of spans it measures, in the same process and one after the
+other, on the same mesh and time step:
+
+- the monolithic model: steps per second of `MonolithicModel.simulate()` over a short
+  passage in the middle of the line (model building excluded);
+- the limit: a minimal scipy loop that factorises the Newmark effective matrix once and
+  per step forms the right-hand side (M and C products), does one back-substitution and
+  evaluates the contact force of a strip at a prescribed height — what any implicit
+  solver of this linear catenary must at least do per step.
+
+ratio = limit steps/s / monolithic steps/s; realtime_factor = simulated / wall time.
+
+    pantoexu bench [--spans 5 11 22 44] [--steps 300] [--json FILE]
+"""
+from __future__ import annotations
+
+import dataclasses
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.sparse.linalg import splu
+
+from .case import Case, Segment, load_case
+from .contact import contact
+from .model import initialise
+from .monolithic import MonolithicModel
+from .passage import base_pose, plan_passage, strip_ends
+
+CASES = Path(__file__).resolve().parents[1] / "cases" / "curve_insertion"
+BETA, GAMMA = 0.25, 0.5
+
+
+def case_with_spans(case: Case, n_spans: int, curved: bool) -> Case:
+    """The curve-insertion case on n_spans spans of 55 m: on straight track, or entirely on
+    the circular curve of the R = 4000 m case (the catenary starts where the curve does)."""
+    span = case.catenary.span_lengths_m[0]
+    if curved:
+        segs = case.track.segments
+        start = segs[0].length_m + segs[1].length_m
+        circ = dataclasses.replace(segs[2], length_m=n_spans * span + 1.0)
+        track = dataclasses.replace(case.track, segments=(segs[0], segs[1], circ))
+    else:
+        start = 0.0
+        track = dataclasses.replace(case.track, segments=(Segment("straight", n_spans * span + 1.0),))
+    cat = dataclasses.replace(case.catenary, span_lengths_m=(span,) * n_spans, start_s_m=start,
+                              staggers=case.catenary.staggers[:1])
+    mid = start + span * (n_spans // 2)
+    run = dataclasses.replace(case.run, window_m=(mid - span / 2, mid + span / 2), start_m=None)
+    return dataclasses.replace(case, name=f"{case.name}_{n_spans}spans", track=track, catenary=cat, run=run)
+
+
+def _passage_middle(state, steps: int):
+    v = state.case.run.speed_kmh / 3.6
+    mid = float(np.mean(state.layout.pole_s_m[[0, -1]]))
+    return mid, mid + steps * v * state.case.run.dt_s
+
+
+def monolithic_steps_per_s(state, steps: int) -> tuple[float, int]:
+    a, b = _passage_middle(state, steps)
+    model = MonolithicModel(state, start_m=a, end_m=b)
+    run = model.simulate()
+    return (len(run.t) - 1) / run.wall_time_s, len(model.mbs.systemData.GetODE2Coordinates())
+
+
+def limit_steps_per_s(state, steps: int) -> float:
+    """Minimal Newmark loop on the same mesh: one factorisation, one solve and a contact per step."""
+    h = state.case.run.dt_s
+    free = state.free
+    M, C, K = (A[free][:, free].tocsr() for A in (state.M, state.C, state.K))
+    lu = splu((K + GAMMA / (BETA * h) * C + 1 / (BETA * h * h) * M).tocsc())
+    from .pantograph import PantographModel
+
+    pant = PantographModel.from_spec(state.case.pantograph)
+    a_m, b_m = _passage_middle(state, steps)
+    pas = plan_passage(state, None, a_m, b_m)
+    wire = pas.wires[0]
+    pos = np.full(state.mesh.n_dofs, -1)
+    pos[free] = np.arange(len(free))
+    idx = pos[6 * wire.nodes[:, None] + np.arange(6)]
+    u, v, acc = state.u[free].copy(), np.zeros(len(free)), np.zeros(len(free))
+    f0 = state.f0[free]
+    z3 = state.case.catenary.contact_wire_height_m - pant.roof_height_m + 0.01
+    element = 0
+    t0 = time.perf_counter()
+    for k in range(steps):
+        r0, A = base_pose(state, pant, float(pas.s_at((k + 1) * h)))
+        ra, rb = strip_ends(r0 + z3 * A[:, 2], A, pant.strip_length_m)
+        cp = contact(wire, lambda j: np.where(idx[j] >= 0, u[np.maximum(idx[j], 0)], 0.0), ra, rb,
+                     A[:, 2], pas.contact_stiffness, pas.wire_radius_m, element)
+        fc = np.zeros(len(free))
+        if cp is not None:
+            element = cp.element
+            d = idx[cp.element:cp.element + 2].ravel()
+            ok = d >= 0
+            fc[d[ok]] = cp.node_forces[ok]
+        rhs = f0 + fc + M @ (u / (BETA * h * h) + v / (BETA * h) + (0.5 / BETA - 1) * acc) \
+            + C @ (GAMMA / (BETA * h) * u + (GAMMA / BETA - 1) * v + h * (0.5 * GAMMA / BETA - 1) * acc)
+        u_new = lu.solve(rhs)
+        a_new = (u_new - u) / (BETA * h * h) - v / (BETA * h) - (0.5 / BETA - 1) * acc
+        v = v + h * ((1 - GAMMA) * acc + GAMMA * a_new)
+        u, acc = u_new, a_new
+    return steps / (time.perf_counter() - t0)
+
+
+def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None) -> list[dict]:
+    out = out or sys.stdout
+    rows = []
+    print(f"{'case':10s} {'spans':>5s} {'dofs':>7s} {'dt_s':>8s} {'steps/s':>9s} {'RTF':>7s} "
+          f"{'limit/s':>9s} {'ratio':>6s}", file=out, flush=True)
+    for name, curved in (("straight", False), ("r4000", True)):
+        base = load_case(CASES / f"{name}.toml")
+        for n in spans:
+            state = initialise(case_with_spans(base, n, curved))
+            mono, dofs = monolithic_steps_per_s(state, steps)
+            limit = limit_steps_per_s(state, steps)
+            dt = state.case.run.dt_s
+            row = {"case": name, "spans": n, "dofs": dofs, "dt_s": dt, "steps_per_s": mono,
+                   "realtime_factor": mono * dt, "limit_steps_per_s": limit, "ratio": limit / mono}
+            rows.append(row)
+            print(f"{name:10s} {n:5d} {dofs:7d} {dt:8.1e} {mono:9.1f} {mono * dt:7.3f} {limit:9.1f} "
+                  f"{limit / mono:6.2f}", file=out, flush=True)
+    return rows

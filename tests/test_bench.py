@@ -1,0 +1,35 @@
+"""The speed benchmark command runs and reports what issue 6 asks (timings are not asserted)."""
+import json
+
+from pantoexu.bench import case_with_spans
+from pantoexu.case import load_case
+from pantoexu.cli import main
+from pantoexu.layout import build_layout
+from pantoexu.track import Track
+from conftest import CASES
+
+
+def test_case_with_spans_puts_the_curved_variant_on_the_curve():
+    base = load_case(CASES / "curve_insertion" / "r4000.toml")
+    case = case_with_spans(base, 5, curved=True)
+    tr = Track.from_spec(case.track)
+    lay = build_layout(case, tr)
+    assert lay.n_spans == 5
+    assert abs(tr.curvature(lay.pole_s_m[0]) - 1 / 4000) < 1e-9
+
+
+def test_bench_json(tmp_path, capsys):
+    out = tmp_path / "bench.json"
+    assert main(["bench", "--spans", "3", "--steps", "15", "--json", str(out)]) == 0
+    rows = json.loads(out.read_text())["rows"]
+    assert [r["case"] for r in rows] == ["straight", "r4000"]
+    assert set(rows[0]) == {"case", "spans", "dofs", "dt_s", "steps_per_s", "realtime_factor",
+                            "limit_steps_per_s", "ratio"}
+    for r in rows:
+        assert r["ratio"] > 0 and abs(r["realtime_factor"] - r["steps_per_s"] * r["dt_s"]) < 1e-12
+    assert "ratio" in capsys.readouterr().out
+
+
+def test_bench_rejects_too_few_spans(capsys):
+    assert main(["bench", "--spans", "2"]) == 2
+    assert "'--spans'" in capsys.readouterr().err
