@@ -62,7 +62,8 @@ def _positive(name):
 def _cmd_run(args) -> int:
     import time
 
-    from .model import initialise
+    from .model import initialise, statics_summary
+    from .output import atomic_write_json
     from .results import clear_run, write_run
     from .simulate import simulate
 
@@ -74,6 +75,7 @@ def _cmd_run(args) -> int:
     print(f"initialising {case.name} ...", file=sys.stderr)
     state = initialise(case)
     print(f"simulating with {args.solver} ...", file=sys.stderr)
+    atomic_write_json(out / "statics.json", statics_summary(state))
     run = simulate(state, args.solver, args.dt, args.uplift, progress=True)
     summary = write_run(run, out)
     cf = summary["contact_force_N"]
@@ -99,6 +101,18 @@ def _cmd_tune(args) -> int:
     print(f"{F0:.2f}")
     print(f"static uplift {F0:.2f} N gives mean contact force {stats['contact_force_N']['mean']:.2f} N "
           f"in {stats['window_m'][0]:g}-{stats['window_m'][1]:g} m", file=sys.stderr)
+    return 0
+
+
+def _cmd_report(args) -> int:
+    from .report import ReportError, write_report
+
+    try:
+        path = write_report(args.dirs, args.out)
+    except ReportError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    print(f"wrote {path}")
     return 0
 
 
@@ -138,6 +152,10 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--solver", choices=("exudyn", "cosim"), default="exudyn")
     t.add_argument("--dt", type=_positive("--dt"), help="time step [s]")
     t.set_defaults(func=_cmd_tune)
+    rp = sub.add_parser("report", help="gather run directories into one table and figures")
+    rp.add_argument("dirs", nargs="+")
+    rp.add_argument("--out", required=True)
+    rp.set_defaults(func=_cmd_report)
     b = sub.add_parser("bench", help="speed of the monolithic path against the linear-solver limit")
     b.add_argument("--spans", type=int, nargs="+", default=[5, 11, 22, 44])
     b.add_argument("--steps", type=int, default=300, help="time steps measured per row")

@@ -81,3 +81,64 @@ def plot_contact_force(run, filtered, summary, path) -> None:
     fig.tight_layout()
     atomic_save_figure(fig, path, dpi=110)
     plt.close(fig)
+
+
+def plot_report_forces(runs, path) -> None:
+    """Filtered contact force of several runs against track position, shared axes."""
+    fig, axes = plt.subplots(len(runs), 1, figsize=(11, 2.4 * len(runs) + 0.6), sharex=True, sharey=True,
+                             squeeze=False)
+    for ax, r in zip(axes[:, 0], runs):
+        s = r["summary"]
+        a, b = s["window_m"]
+        ax.plot(r["s"], r["filtered"], lw=0.9, color="C0")
+        ax.axvspan(a, b, color="C2", alpha=0.12)
+        ax.axhline(350.0, color="C3", ls="--", lw=0.8)
+        ax.axhline(s["contact_force_N"]["mean"], color="C0", ls=":", lw=0.8)
+        ax.set_ylabel("force [N]")
+        ax.set_title(f"{s['case']} ({s['solver']}): F_m {s['contact_force_N']['mean']:.1f} N, "
+                     f"σ {s['contact_force_N']['std']:.1f} N in the window (green); red: 350 N limit",
+                     fontsize=9)
+    axes[-1, 0].set_xlabel("pantograph position s [m]")
+    fig.tight_layout()
+    atomic_save_figure(fig, path, dpi=110)
+    plt.close(fig)
+
+
+def plot_report_sweep(runs, path) -> None:
+    """Contact point on the strip against track position: stagger and sweep."""
+    fig, ax = plt.subplots(figsize=(11, 4))
+    for i, r in enumerate(runs):
+        ax.plot(r["s"], 1000 * r["lateral"], lw=0.8, color=f"C{i}", label=r["summary"]["case"])
+        st = r["statics"]
+        if st:
+            ax.plot([p["s_m"] for p in st["poles"]], [1000 * p["stagger_m"] for p in st["poles"]], "o",
+                    ms=3, color=f"C{i}")
+    ax.axhline(600, color="k", ls="--", lw=0.7)
+    ax.axhline(-600, color="k", ls="--", lw=0.7, label="strip ends (1.2 m strip)")
+    ax.set_xlabel("pantograph position s [m]")
+    ax.set_ylabel("contact point on the strip\n(left +) [mm]")
+    ax.set_title("Plan view: the contact wire as the strip sees it (dots: staggers at the poles)")
+    ax.legend(fontsize=8, loc="upper right")
+    fig.tight_layout()
+    atomic_save_figure(fig, path, dpi=110)
+    plt.close(fig)
+
+
+def plot_report_supports(runs, path) -> None:
+    """Lateral support force and steady-arm angle per pole, one line per run."""
+    fig, ax = plt.subplots(2, 1, figsize=(11, 6), sharex=True)
+    for i, r in enumerate(runs):
+        poles = r["statics"]["poles"]
+        s = [p["s_m"] for p in poles]
+        ax[0].plot(s, [p["f_lat_N"] for p in poles], "o-", ms=3, color=f"C{i}", label=r["summary"]["case"])
+        ax[1].plot(s, [p["angle_deg"] for p in poles], "o-", ms=3, color=f"C{i}")
+    ax[0].axhline(80, color="k", ls="--", lw=0.7, label="80 N minimum")
+    ax[1].axhline(20, color="k", ls="--", lw=0.7, label="20° maximum")
+    ax[0].set_ylabel("lateral force on\nthe steady arm [N]")
+    ax[1].set_ylabel("steady-arm angle [deg]")
+    ax[1].set_xlabel("pole position s [m]")
+    ax[0].legend(fontsize=8)
+    ax[1].legend(fontsize=8)
+    fig.tight_layout()
+    atomic_save_figure(fig, path, dpi=110)
+    plt.close(fig)
