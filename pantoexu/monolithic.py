@@ -183,9 +183,9 @@ class MonolithicModel:
         self.springs = []
         for k in range(3):
             self.springs.append(mbs.CreateSpringDamper(
-                bodyNumbers=[chain[k], chain[k + 1]], referenceLength=float(lengths[k]),
+                itemNumbers=[chain[k], chain[k + 1]], referenceLength=float(lengths[k]),
                 stiffness=float(pant.k[k]), damping=float(pant.c[k]), force=-float(pre[k])))
-        mbs.CreateForce(bodyNumber=self.bodies[0], loadVector=[0, 0, pant.uplift_N], bodyFixed=True)
+        mbs.CreateForce(itemNumber=self.bodies[0], loadVector=[0, 0, pant.uplift_N], bodyFixed=True)
         self.head_marker = mbs.AddMarker(MarkerBodyRigid(bodyNumber=self.bodies[2], localPosition=[0, 0, 0]))
         self.head_force = mbs.AddLoad(LoadForceVector(markerNumber=self.head_marker, loadVector=[0, 0, 0]))
         self.head_torque = mbs.AddLoad(LoadTorqueVector(markerNumber=self.head_marker, loadVector=[0, 0, 0]))
