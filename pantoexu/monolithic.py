@@ -3,7 +3,7 @@
 - Catenary: one ObjectGenericODE2 over one NodeGenericODE2 per FE node (its free DOFs),
   with the sparse M, K (droppers taut, stress stiffening included) and C of the static
   state, and the constant load f0; it starts at the static displacement.
-- Pantograph: a base rigid body whose pose is prescribed by a GenericJoint offset
+- Pantograph: a base rigid body (Tait-Bryan rotation node) whose pose is prescribed by a GenericJoint offset
   function following the track frame; three rigid bodies on prismatic joints along the
   base normal; stage spring-dampers; the constant uplift on m1; gravity.
 - Droppers are taut in K; a slack dropper (N <= 0) gets the compensating load
@@ -40,6 +40,9 @@ from .pantograph import G, PantographModel
 from .passage import (QuasiStaticContact, Recorder, Run, SimulationError, base_pose, plan_passage,
                       quasi_static_contact, rigid_wire_head_height, strip_ends)
 
+# Tait-Bryan nodes: with rotation-vector (Lie group) or Euler-parameter nodes the head ran
+# away after 10-14 s on curves (notes/dynamics.md); Rxyz costs a mass-matrix update per step
+ROTATION_NODE = exu.NodeType.RotationRxyz
 STAGE_GAP_M = 0.15  # geometric spacing of m1, m2 below the head along zeta (no physical effect)
 RUNAWAY_M = 1.5  # a head or steady-arm displacement beyond this is a divergence
 SLACK_TOL_N = 1e-3  # a dropper changes state only when |N| exceeds this (no chattering at N = 0)
@@ -137,7 +140,7 @@ class MonolithicModel:
         self.z0 = np.array([z3 - 2 * STAGE_GAP_M, z3 - STAGE_GAP_M, z3])
         zeta = A0[:, 2]
         ground = mbs.CreateGround()
-        node_type = exu.NodeType.RotationRotationVector
+        node_type = ROTATION_NODE
 
         def body(offset, mass, gravity):
             r = r0 + offset * zeta
@@ -249,8 +252,12 @@ class MonolithicModel:
     def _frame_at(self, t):
         return self._base_at(t)[1]
 
-    def evaluate_contact(self, q, t):
-        """Contact points of every wire the strip crosses, from coordinates q at time t."""
+    def evaluate_contact(self, q, t, converged: bool = False):
+        """Contact points of every wire the strip crosses, from coordinates q at time t.
+
+        The search starts from the element of the last converged step; only a converged
+        state moves that start (a Newton iterate far from convergence must not drag the
+        search along the wire)."""
         A = self._frame_at(t)
         h = self.head_gidx
         r3 = self.head_ref + np.array([q[h], q[h + 1], q[h + 2]])
@@ -264,7 +271,7 @@ class MonolithicModel:
             cp = contact(wire, nodal, ra, rb, zeta, self.passage.contact_stiffness,
                          self.passage.wire_radius_m, self.elements[w_i])
             pts.append(cp)
-            if cp is not None:
+            if cp is not None and converged:
                 self.elements[w_i] = cp.element
         return pts, r3, zeta
 
@@ -338,8 +345,9 @@ class MonolithicModel:
             return
         try:
             pts, r3, zeta = self.evaluate_contact(q, t)
-        except Dewirement as e:
-            self._failure = f"dewirement at t = {t:.4f} s, s = {float(self.passage.s_at(t)):.2f} m: {e}"
+        except Dewirement:
+            # an unconverged iterate off the strip carries no contact force; a converged
+            # state off the strip stops the run (checked in _record)
             pts, r3, zeta = [None] * len(self.passage.wires), np.zeros(3), np.zeros(3)
         self._apply_contact(pts, r3, zeta)
 
@@ -373,7 +381,10 @@ class MonolithicModel:
 
     def _record(self, t):
         q = self.mbs.systemData.GetODE2Coordinates(copy=False)
-        pts, r3, zeta = self.evaluate_contact(q, t)
+        try:
+            pts, r3, zeta = self.evaluate_contact(q, t, converged=True)
+        except Dewirement as e:
+            raise Dewirement(f"dewirement at t = {t:.4f} s, s = {float(self.passage.s_at(t)):.2f} m: {e}") from None
         force = sum(p.force_N for p in pts if p is not None)
         active = [p for p in pts if p is not None and p.force_N > 0] or [p for p in pts if p is not None]
         if not active:
