@@ -7,7 +7,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .catenary.mesh import CW, MW  # noqa: E402
+from .catenary.mesh import CW  # noqa: E402
 from .catenary.statics import StaticState  # noqa: E402
 from .output import atomic_save_figure  # noqa: E402
 

@@ -64,7 +64,7 @@ def write_report(dirs: list[str | Path], out: str | Path) -> Path:
         plot_report_supports([r for r in runs if r["statics"]], out / "supports.png")
         figures.append("supports.png")
     w = runs[0]["summary"]["window_m"]
-    md = [f"# Contact quality report\n", f"Analysis window {w[0]:g}–{w[1]:g} m; statistics of the "
+    md = ["# Contact quality report\n", f"Analysis window {w[0]:g}–{w[1]:g} m; statistics of the "
           f"0–20 Hz filtered contact force; limits F_max ≤ 350 N, σ ≤ 0.3 F_m.\n", table(runs)]
     md += [f"![{f}]({f})\n" for f in figures]
     return atomic_write_text(out / "report.md", "\n".join(md))

@@ -7,7 +7,7 @@ import pytest
 
 from pantoexu import initialise, load_case, statistics
 from pantoexu.monolithic import MonolithicModel
-from pantoexu.pantograph import G, PantographModel
+from pantoexu.pantograph import PantographModel
 from pantoexu.passage import plan_passage, quasi_static_contact
 from conftest import ROOT
 
