@@ -140,3 +140,13 @@ def test_same_case_gives_the_same_numbers_twice(short_state, short_run):
     again = MonolithicModel(short_state).simulate()
     assert np.array_equal(again.force, short_run.force)
     assert np.array_equal(again.arm_dz, short_run.arm_dz)
+
+
+@pytest.mark.slow
+def test_pantograph_stays_on_a_long_curve():
+    """Regression for the rotation-node finding (notes/dynamics.md): 15 s on R = 1500 m
+    against the rigid wire; rotation-vector nodes ran away at 14.3 s. About 2 minutes."""
+    st = _state(CURVE, speed_kmh=52.0)
+    run = MonolithicModel(st, rigid_wire=True).simulate()
+    assert run.t[-1] > 14.9
+    assert np.all(run.force > 0.5 * st.case.pantograph.static_force_N)
