@@ -199,9 +199,6 @@ class Case:
     def with_uplift(self, static_force_N: float) -> "Case":
         return replace(self, pantograph=replace(self.pantograph, static_force_N=static_force_N))
 
-    def with_dt(self, dt_s: float) -> "Case":
-        return replace(self, run=replace(self.run, dt_s=dt_s))
-
 
 # ------------------------------------------------------------------------- reading
 

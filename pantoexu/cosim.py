@@ -32,10 +32,10 @@ from scipy.interpolate import CubicSpline
 from scipy.sparse.linalg import splu
 
 from .catenary.beam import local_axes
-from .catenary.mesh import CW
 from .catenary.statics import StaticState
 from .pantograph import G, PantographModel
-from .passage import Recorder, Run, SimulationError, base_pose, plan_passage, quasi_static_contact
+from .passage import (Recorder, Run, SimulationError, base_pose, plan_passage, quasi_static_contact,
+                      strip_ends)
 
 BETA, GAMMA = 0.25, 0.5
 TOL_M = 1e-7  # dropper elongation change that ends the slack iteration
@@ -122,7 +122,7 @@ class CoSimulation:
         self.k = st.droppers.k(st.l0_m)
         self.N0 = st.droppers.N0(st.l0_m)
         self.beta_r = st.case.catenary.rayleigh_beta_s
-        self.wires = [_Wire(c.nodes, st.mesh.xyz) for c in st.mesh.chains if c.kind == CW]
+        self.wires = [_Wire(c.nodes, st.mesh.xyz) for c in st.mesh.cw_chains()]
         arm_nodes = np.array([a.cw_node for a in st.mesh.arms], int)
         self.arm_pos = self.pos[6 * arm_nodes + 2]
         self.arm_static = st.u[6 * arm_nodes + 2]
@@ -198,9 +198,8 @@ class CoSimulation:
             self.slack = new_slack
         else:
             raise SimulationError("the set of slack droppers did not settle in 30 iterations")
-        a_new = (u_new - u) / (BETA * h * h) - v / (BETA * h) - (0.5 / BETA - 1) * a
-        self.v = v + h * ((1 - GAMMA) * a + GAMMA * a_new)
-        self.u, self.a = u_new, a_new
+        self.a, self.v = self._newmark(u_new, u, v, a)
+        self.u = u_new
         total = float(np.sum(f))
         lateral = self._lateral(hits, f, u_new, ra, rb) if len(hits) else 0.0
         return total, lateral, len(hits)
@@ -239,20 +238,22 @@ class CoSimulation:
         pos = np.array(pos)
         return float(pos @ f / f.sum()) if f.sum() > 0 else float(pos[0])
 
-    def _total_dropper_force(self, u_new, u, v, a):
-        """Elastic plus viscous (beta K) axial force of every dropper if it were taut [N]."""
+    def _newmark(self, u_new, u, v, a):
+        """Acceleration and velocity at t_{n+1} of the displacement u_new (Newmark)."""
         h = self.passage.dt_s
         a_new = (u_new - u) / (BETA * h * h) - v / (BETA * h) - (0.5 / BETA - 1) * a
-        v_new = v + h * ((1 - GAMMA) * a + GAMMA * a_new)
+        return a_new, v + h * ((1 - GAMMA) * a + GAMMA * a_new)
+
+    def _total_dropper_force(self, u_new, u, v, a):
+        """Elastic plus viscous (beta K) axial force of every dropper if it were taut [N]."""
+        _, v_new = self._newmark(u_new, u, v, a)
         return self.N0 + self.k * (self.B @ u_new + self.beta_r * (self.B @ v_new))
 
     def _slack_load(self, u_new, u, v, a):
         """Compensation for the slack droppers at the iterate u_new (velocity by Newmark)."""
         if not self.slack.any():
             return np.zeros(len(u))
-        h = self.passage.dt_s
-        a_new = (u_new - u) / (BETA * h * h) - v / (BETA * h) - (0.5 / BETA - 1) * a
-        v_new = v + h * ((1 - GAMMA) * a + GAMMA * a_new)
+        _, v_new = self._newmark(u_new, u, v, a)
         s = self.slack
         Bs = self.B[s]
         c = self.N0[s] + self.k[s] * (Bs @ u_new + self.beta_r * (Bs @ v_new))
@@ -371,7 +372,5 @@ class CoSimulation:
 
     def _strip(self, t, z3):
         r0, A = base_pose(self.state, self.pant, float(self.passage.s_at(t)))
-        zeta = A[:, 2]
-        r3 = r0 + z3 * zeta
-        half = 0.5 * self.pant.strip_length_m * A[:, 1]
-        return r3 - half, r3 + half, zeta
+        ra, rb = strip_ends(r0 + z3 * A[:, 2], A, self.pant.strip_length_m)
+        return ra, rb, A[:, 2]

@@ -96,7 +96,6 @@ class MonolithicModel:
     def _build_catenary(self):
         st, mbs = self.state, self.mbs
         free = st.free
-        self.n_free = len(free)
         node_of_dof = free // 6
         counts = np.bincount(node_of_dof, minlength=st.mesh.n_nodes)
         u0 = self.start.u[free]
@@ -112,7 +111,7 @@ class MonolithicModel:
         # position of every FE DOF inside its node (-1: fixed)
         self.local = np.full(st.mesh.n_dofs, -1)
         self.local[free] = np.arange(len(free)) - np.repeat(np.cumsum(counts) - counts, counts)
-        n = self.n_free
+        n = len(free)
 
         def jacobian(mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
             jac = exu.MatrixContainer()

@@ -10,7 +10,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .catenary.mesh import CW
 from .catenary.statics import StaticState
 from .catenary.statics import solve_static
 from .contact import WireGeometry, contact, nodal_load, wire_geometry
@@ -55,7 +54,7 @@ def plan_passage(state: StaticState, dt_s: float | None = None, start_m: float |
         raise ValueError(f"passage {start:g}..{end:g} m must lie inside the catenary "
                          f"{poles[0]:g}..{poles[-1]:g} m")
     n = int(round((end - start) / v / dt))
-    wires = tuple(wire_geometry(c.nodes, state.mesh.xyz) for c in state.mesh.chains if c.kind == CW)
+    wires = tuple(wire_geometry(c.nodes, state.mesh.xyz) for c in state.mesh.cw_chains())
     return Passage(v, dt, start, start + n * v * dt, n, case.contact.stiffness_N_per_m,
                    case.catenary.contact_wire.radius_m, wires)
 

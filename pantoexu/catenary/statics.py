@@ -72,11 +72,6 @@ class StaticState:
     def free(self) -> np.ndarray:
         return np.flatnonzero(~self.fixed)
 
-    def dropper_force(self, u: np.ndarray | None = None) -> np.ndarray:
-        """Axial dropper forces [N], zero where slack."""
-        N = self.droppers.axial_force(self.u if u is None else u, self.l0_m)
-        return np.maximum(N, 0.0)
-
 
 def fixed_dofs(mesh: Mesh, pinned_supports: bool) -> np.ndarray:
     fixed = np.zeros(mesh.n_dofs, bool)
