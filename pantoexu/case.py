@@ -113,11 +113,26 @@ class MessengerSupport:
 
 
 @dataclass(frozen=True)
+class SupportOverride:
+    """A section's own contact-wire support at one pole, replacing the running design
+    there: lateral position (mm along the track's left axis eta, as built, not "outside
+    positive") and height above the running contact-wire height (m). Used in overlaps,
+    where two sections' wires share poles side by side and the out-of-running one rises
+    to its anchor."""
+
+    pole: int
+    lateral_mm: float
+    raise_m: float
+
+
+@dataclass(frozen=True)
 class Section:
-    """A tensioned section: wires anchored (pinned) at poles first_pole and last_pole."""
+    """A tensioned section: wires anchored (pinned) at poles first_pole and last_pole.
+    Two sections that share poles form an overlap; there each needs its own supports."""
 
     first_pole: int
     last_pole: int
+    supports: tuple[SupportOverride, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -183,6 +198,7 @@ class RunSpec:
     filter_hz: float
     start_m: float | None  # pantograph start position; None: chosen from the window
     uplift_allowance_m: float
+    windows: tuple[tuple[str, tuple[float, float]], ...] = ()  # further named analysis windows
 
 
 @dataclass(frozen=True)
@@ -293,7 +309,8 @@ def _read_segment(r: _Reader) -> Segment:
     if kind == "straight":
         seg = Segment(kind, length)
     else:
-        radius = r.number("radius_m", math.inf if kind == "clothoid" else ...)
+        # a clothoid without radius_m leads back to straight track
+        radius = math.inf if kind == "clothoid" and not r.has("radius_m") else r.number("radius_m")
         if radius == 0:
             raise r.fail("radius_m", radius, "must be non-zero (positive: left curve, negative: right)")
         if kind == "circular" and abs(radius) < 50:
@@ -417,10 +434,18 @@ def _read_catenary(r: _Reader, n_line_m: float) -> CatenarySpec:
 
     sections = []
     for t in r.tables("sections"):
-        sections.append(Section(t.number("first_pole", integer=True, min=0),
-                                t.number("last_pole", integer=True, min=1)))
-        if sections[-1].last_pole <= sections[-1].first_pole:
-            raise t.fail("last_pole", sections[-1].last_pole, "must be greater than first_pole")
+        first, last = t.number("first_pole", integer=True, min=0), t.number("last_pole", integer=True, min=1)
+        if last <= first:
+            raise t.fail("last_pole", last, "must be greater than first_pole")
+        supports = []
+        for u in t.tables("supports"):
+            pole = u.number("pole", integer=True, min=first, max=last)
+            if any(o.pole == pole for o in supports):
+                raise u.fail("pole", pole, "one support override per pole")
+            supports.append(SupportOverride(pole, u.number("lateral_mm", min=-2000.0, max=2000.0),
+                                            u.number("raise_m", 0.0, min=0.0, max=2.0)))
+            u.finish()
+        sections.append(Section(first, last, tuple(sorted(supports, key=lambda o: o.pole))))
         t.finish()
 
     spec = CatenarySpec(
@@ -470,9 +495,22 @@ def _read_run(r: _Reader, line_m: float) -> RunSpec:
         filter_hz=r.number("filter_hz", 20.0, positive=True),
         start_m=r.number("start_m", None) if r.has("start_m") else None,
         uplift_allowance_m=r.number("uplift_allowance_m", 0.16, positive=True),
+        windows=_read_windows(r.sub("windows", {})),
     )
     r.finish()
     return run
+
+
+def _read_windows(r: _Reader) -> tuple[tuple[str, tuple[float, float]], ...]:
+    """[run.windows] name = [start, end]: further windows reported in windows.json."""
+    out = []
+    for name in r.table:
+        w = r.numbers(name, length=2)
+        if not w[1] > w[0]:
+            raise r.fail(name, list(w), "the window must be [start, end] with end > start")
+        out.append((name, (w[0], w[1])))
+    r.finish()
+    return tuple(out)
 
 
 def _check_consistency(case: Case) -> None:
@@ -481,9 +519,10 @@ def _check_consistency(case: Case) -> None:
     if cat.span_lengths_m is not None:
         end = cat.start_s_m + sum(cat.span_lengths_m)
         n_poles = len(cat.span_lengths_m) + 1
-        if not (cat.start_s_m <= run.window_m[0] and run.window_m[1] <= end):
-            raise CaseError(f, "run.window_m", list(run.window_m),
-                            f"the window must lie inside the catenary [{cat.start_s_m:g}, {end:g}] m")
+        for field_name, w in [("run.window_m", run.window_m)] + [(f"run.windows.{n}", w) for n, w in run.windows]:
+            if not (cat.start_s_m <= w[0] and w[1] <= end):
+                raise CaseError(f, field_name, list(w),
+                                f"the window must lie inside the catenary [{cat.start_s_m:g}, {end:g}] m")
         for sec in cat.sections:
             if sec.last_pole > n_poles - 1:
                 raise CaseError(f, "catenary.sections", [sec.first_pole, sec.last_pole],

@@ -59,12 +59,22 @@ def _positive(name):
     return parse
 
 
+def _print_window(label: str, summary: dict) -> None:
+    cf, lim = summary["contact_force_N"], summary["limits"]
+    print(f"{label} window {summary['window_m'][0]:g}-{summary['window_m'][1]:g} m: "
+          f"mean {cf['mean']:.1f} N, std {cf['std']:.1f} N, max {cf['max']:.1f} N, min {cf['min']:.1f} N, "
+          f"loss {summary['contact_loss_percent']:.2f} %")
+    print(f"  limits: F_max <= 350 N {'OK' if lim['fmax_ok'] else 'EXCEEDED'}, std <= 0.3 F_m "
+          f"{'OK' if lim['std_ok'] else 'EXCEEDED'}; uplift at arms: "
+          + ", ".join(f"{a['pole_s_m']:.0f} m {a['uplift_m'] * 1000:.1f} mm" for a in summary["steady_arm_uplift_m"]))
+
+
 def _cmd_run(args) -> int:
     import time
 
     from .model import initialise, statics_summary
-    from .output import atomic_write_json
-    from .results import clear_run, write_run
+    from .output import atomic_write_json, atomic_write_text
+    from .results import clear_run, statistics, write_run
     from .simulate import simulate
 
     case = load_case(args.case)
@@ -76,16 +86,12 @@ def _cmd_run(args) -> int:
     state = initialise(case)
     print(f"simulating with {args.solver} ...", file=sys.stderr)
     atomic_write_json(out / "statics.json", statics_summary(state))
-    run = simulate(state, args.solver, args.dt, args.uplift, progress=True)
-    summary = write_run(run, out)
-    cf = summary["contact_force_N"]
-    lim = summary["limits"]
-    print(f"{case.name} [{args.solver}] window {summary['window_m'][0]:g}-{summary['window_m'][1]:g} m: "
-          f"mean {cf['mean']:.1f} N, std {cf['std']:.1f} N, max {cf['max']:.1f} N, min {cf['min']:.1f} N, "
-          f"loss {summary['contact_loss_percent']:.2f} %")
-    print(f"  limits: F_max <= 350 N {'OK' if lim['fmax_ok'] else 'EXCEEDED'}, std <= 0.3 F_m "
-          f"{'OK' if lim['std_ok'] else 'EXCEEDED'}; uplift at arms: "
-          + ", ".join(f"{a['pole_s_m']:.0f} m {a['uplift_m'] * 1000:.1f} mm" for a in summary["steady_arm_uplift_m"]))
+    atomic_write_text(out / "case.toml", Path(args.case).read_text())  # for pantoexu render
+    run = simulate(state, args.solver, args.dt, args.uplift, progress=True, snapshot_every_s=args.snapshots)
+    summary = write_run(run, out, case.run.windows)
+    _print_window(f"{case.name} [{args.solver}]", summary)
+    for name, w in case.run.windows:
+        _print_window(f"  {name}", statistics(run, w))
     print(f"  {summary['simulated_time_s']:.2f} s simulated in {summary['wall_time_s']:.1f} s "
           f"({time.perf_counter() - t0:.1f} s in all); wrote {out}/summary.json, contact_force.csv, contact_force.png")
     return 0
@@ -129,6 +135,37 @@ def _cmd_bench(args) -> int:
     return 0
 
 
+def _cmd_render(args) -> int:
+    from .render import RenderError, render_case, render_run
+
+    src = Path(args.source)
+    try:
+        if src.is_dir():
+            paths = render_run(src, args.out, args.time, args.frames, args.scale)
+        else:
+            from .model import initialise
+
+            paths = render_case(initialise(load_case(src)), args.out, args.time, args.frames, args.scale)
+    except RenderError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    print(f"wrote {len(paths)} image(s): {paths[0]}" + (f" ... {paths[-1]}" if len(paths) > 1 else ""))
+    return 0
+
+
+def _non_negative(name, integer=False):
+    def parse(text):
+        try:
+            v = int(text) if integer else float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a {'whole ' if integer else ''}number, "
+                                             f"got {text!r}") from None
+        if not v >= 0:
+            raise argparse.ArgumentTypeError(f"{name} must be >= 0, got {text!r}")
+        return v
+    return parse
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="pantoexu", description="3D pantograph-catenary interaction")
     sub = p.add_subparsers(dest="command", required=True)
@@ -145,6 +182,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--solver", choices=("exudyn", "cosim"), default="exudyn")
     r.add_argument("--uplift", type=_positive("--uplift"), help="static uplift force F0 [N] (overrides the case)")
     r.add_argument("--dt", type=_positive("--dt"), help="time step [s] (overrides the case)")
+    r.add_argument("--snapshots", type=_non_negative("--snapshots"), default=0.1,
+                   help="keep the deformed catenary every this many seconds for 'pantoexu render' "
+                        "(snapshots.npz; 0: none; default 0.1)")
     r.set_defaults(func=_cmd_run)
     t = sub.add_parser("tune", help="find the static uplift that gives a mean contact force")
     t.add_argument("case")
@@ -156,6 +196,16 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("dirs", nargs="+")
     rp.add_argument("--out", required=True)
     rp.set_defaults(func=_cmd_report)
+    im = sub.add_parser("render", help="offscreen image(s) of the deformed catenary and the pantograph")
+    im.add_argument("source", help="a case file (static state, or a passage simulated for the images) "
+                                   "or a run directory written by 'pantoexu run'")
+    im.add_argument("--out", required=True, help="image file (.png); with --frames, OUT_000.png, ...")
+    im.add_argument("--time", type=_non_negative("--time"), help="time of the image [s] (default: "
+                    "mid-window for a run, the static state for a case)")
+    im.add_argument("--frames", type=_non_negative("--frames", integer=True), default=0, help="a sequence of this many images over the passage")
+    im.add_argument("--scale", type=_positive("--scale"), default=10.0,
+                    help="exaggeration of the dynamic displacements (default 10)")
+    im.set_defaults(func=_cmd_render)
     b = sub.add_parser("bench", help="speed of the monolithic path against the linear-solver limit")
     b.add_argument("--spans", type=int, nargs="+", default=[5, 11, 22, 44])
     b.add_argument("--steps", type=int, default=300, help="time steps measured per row")

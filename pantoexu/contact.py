@@ -46,9 +46,10 @@ class ContactPoint:
     xi: float  # position in the element, 0..1
     lateral_m: float  # position of d on the strip from its centre (along the strip axis)
     gap_m: float
-    force_N: float  # normal force, >= 0
-    r_d: np.ndarray  # strip point (3,)
+    force_N: float  # normal force, >= 0 (0 off the strip)
+    r_d: np.ndarray  # strip point (3,), on the strip's line (beyond its ends if off the strip)
     node_forces: np.ndarray  # (12,) generalized forces on the element's two nodes (global)
+    on_strip: bool = True  # False: the wire crosses the strip's line beyond the strip ends
 
 
 def hermite(xi: float):
@@ -97,16 +98,15 @@ def contact(wire: WireGeometry, nodal, ra: np.ndarray, rb: np.ndarray,
     """Contact of the strip a-b (normal zeta) with one wire.
 
     nodal(k) -> (6,): displacement and rotation of wire node k (global). Returns None
-    if the strip's projection does not cross this wire (off its ends); raises
-    Dewirement if the crossing lies off the strip.
+    if the strip's projection does not cross this wire (off its ends). A wire crossing
+    the strip's line beyond the strip ends carries no force (on_strip False); whether
+    that is a dewirement is for :func:`check_strip` to judge.
     """
     hit = crossing(wire, nodal, ra, rb, start)
     if hit is None:
         return None
     e, xi, mu, lw = hit
-    if mu < 0.0 or mu > lw:
-        raise Dewirement(f"contact wire crosses the strip's line {mu - lw / 2:+.3f} m from its centre, "
-                         f"beyond the strip end (half length {lw / 2:.3f} m)")
+    on_strip = 0.0 <= mu <= lw
     R, L = wire.R[e], wire.L[e]
     # local displacements and rotations of both nodes
     q1, q2 = nodal(e), nodal(e + 1)
@@ -121,9 +121,30 @@ def contact(wire: WireGeometry, nodal, ra: np.ndarray, rb: np.ndarray,
     u_ab = ab / sqrt(ab @ ab)
     r_d = ra + (u_ab @ (r_c - ra)) * u_ab
     gap = (r_c - r_d) @ zeta - r_wire
-    f = K * -gap if gap < 0.0 else 0.0
+    f = K * -gap if gap < 0.0 and on_strip else 0.0
     lateral = float(u_ab @ (r_d - 0.5 * (ra + rb)))
-    return ContactPoint(e, xi, lateral, float(gap), float(f), r_d, nodal_load(wire, e, xi, f * zeta))
+    return ContactPoint(e, xi, lateral, float(gap), float(f), r_d, nodal_load(wire, e, xi, f * zeta), on_strip)
+
+
+def check_strip(points: list, half_length_m: float) -> list:
+    """The dewirement rule for one or several contact wires (overlaps); returns the
+    wires' points on the strip.
+
+    A run dewires when a wire crosses the strip's line beyond the strip ends at or below
+    the strip's top (it would strike the horn), or when no wire crosses the strip at all.
+    A wire beyond the strip ends but above it (the out-of-running wire of an overlap)
+    is not a dewirement.
+    """
+    on = [p for p in points if p is not None and p.on_strip]
+    for p in points:
+        if p is not None and not p.on_strip and p.gap_m <= 0.0:
+            raise Dewirement(f"a contact wire crosses the strip's line {p.lateral_m:+.3f} m from its centre, "
+                             f"beyond the strip end (half length {half_length_m:.3f} m)")
+    if not on:
+        off = [p for p in points if p is not None]
+        where = f" (nearest {min(abs(p.lateral_m) for p in off):.3f} m from its centre)" if off else ""
+        raise Dewirement(f"no contact wire crosses the strip{where}; half length {half_length_m:.3f} m")
+    return on
 
 
 def nodal_load(wire: WireGeometry, e: int, xi: float, force: np.ndarray) -> np.ndarray:

@@ -34,7 +34,7 @@ from scipy.sparse.linalg import splu
 from .catenary.beam import local_axes
 from .catenary.statics import StaticState
 from .pantograph import G, PantographModel
-from .passage import (Recorder, Run, SimulationError, base_pose, plan_passage, quasi_static_contact,
+from .passage import (Recorder, Run, SimulationError, SnapshotRecorder, base_pose, plan_passage, quasi_static_contact,
                       strip_ends)
 
 BETA, GAMMA = 0.25, 0.5
@@ -93,12 +93,14 @@ class CoSimulation:
     """The reference: same inputs and Run as the monolithic model."""
 
     def __init__(self, state: StaticState, dt_s: float | None = None, uplift_N: float | None = None,
-                 start_m: float | None = None, end_m: float | None = None, progress: bool = False):
+                 start_m: float | None = None, end_m: float | None = None, progress: bool = False,
+                 snapshot_every_s: float = 0.0):
         case = state.case if uplift_N is None else state.case.with_uplift(uplift_N)
         self.state = state
         self.pant = PantographModel.from_spec(case.pantograph)
         self.passage = plan_passage(state, dt_s, start_m, end_m)
         self.progress = progress
+        self.snapshot_every_s = snapshot_every_s
         self.start = quasi_static_contact(state, self.pant, self.passage, self.passage.start_m)
         self._setup_catenary()
         self._setup_pantograph()
@@ -136,8 +138,10 @@ class CoSimulation:
         out[self.free] = u
         return out
 
-    def _contact_geometry(self, u_free, ra, rb):
-        """Per wire: (wire, element, xi, N, strip-normal offset of the undisplaced point)."""
+    def _contact_geometry(self, u_free, ra, rb, zeta, r_w):
+        """Per wire crossing the strip: (wire, element, xi, N). A wire crossing the strip's
+        line beyond its ends is left out if it is above the strip (an overlap's
+        out-of-running wire) and is a dewirement if not."""
         u = self._full(u_free)
         hits = []
         for w in self.wires:
@@ -145,10 +149,14 @@ class CoSimulation:
             if c is None:
                 continue
             e, xi, mu, lab = c
+            N = w.shape(e, xi)
             if not 0.0 <= mu <= lab:
-                raise SimulationError(f"dewirement: the contact wire crosses the strip line "
-                                      f"{mu - lab / 2:+.3f} m from its centre")
-            hits.append((w, e, xi, w.shape(e, xi)))
+                x0 = w.x0[e] + xi * (w.x0[e + 1] - w.x0[e])
+                if self._gap(x0, (w, e, xi, N), u_free, ra, zeta, r_w) <= 0.0:
+                    raise SimulationError(f"dewirement: a contact wire crosses the strip line "
+                                          f"{mu - lab / 2:+.3f} m from its centre, at or below the strip")
+                continue
+            hits.append((w, e, xi, N))
         return hits
 
     def _catenary_step(self, ra, rb, zeta, r_w, Kp):
@@ -159,7 +167,7 @@ class CoSimulation:
         u, v, a = self.u, self.v, self.a
         rhs = self.f0 + M @ (u / (BETA * h * h) + v / (BETA * h) + (0.5 / BETA - 1) * a) \
             + C @ (GAMMA / (BETA * h) * u + (GAMMA / BETA - 1) * v + h * (0.5 * GAMMA / BETA - 1) * a)
-        hits = self._contact_geometry(u, ra, rb)
+        hits = self._contact_geometry(u, ra, rb, zeta, r_w)
         # dynamic compliance of each contact point (load along the strip normal)
         loads, cols = [], []
         for w, e, xi, N in hits:
@@ -200,9 +208,11 @@ class CoSimulation:
             raise SimulationError("the set of slack droppers did not settle in 30 iterations")
         self.a, self.v = self._newmark(u_new, u, v, a)
         self.u = u_new
-        total = float(np.sum(f))
+        wire_force = np.zeros(len(self.wires))
+        for (w, *_), fi in zip(hits, f):
+            wire_force[self.wires.index(w)] += fi
         lateral = self._lateral(hits, f, u_new, ra, rb) if len(hits) else 0.0
-        return total, lateral, len(hits)
+        return wire_force, lateral, len(hits)
 
     def _gap(self, x0, hit, u, ra, zeta, r_w):
         w, e, xi, N = hit
@@ -307,15 +317,19 @@ class CoSimulation:
         # initial accelerations of the catenary from its equations (static start: ~0)
         b = np.zeros(len(self.u))
         ra, rb, zeta = self._strip(0.0, self.z_ref[2])
-        hits = self._contact_geometry(self.u, ra, rb)
+        hits = self._contact_geometry(self.u, ra, rb, zeta, r_w)
+        wire_force0 = np.zeros(len(self.wires))
         for w, e, xi, N in hits:
             bb = np.zeros(len(self.pos))
             bb[w.dofs(e)] = N.T @ zeta
             b += bb[self.free] * self.start.force_N / len(hits)
+            wire_force0[self.wires.index(w)] += self.start.force_N / len(hits)
         r = self.f0 + b + self._slack_load_static() - self.K @ self.u - self.C @ self.v
         self.a = splu(self.M.tocsc()).solve(r)
-        rec = Recorder(n + 1, len(self.arm_pos))
-        rec.add(0.0, self.start.force_N, 0.0, self.u[self.arm_pos] - self.arm_static)
+        rec = Recorder(n + 1, len(self.arm_pos), len(self.wires))
+        rec.add(0.0, wire_force0, 0.0, self.u[self.arm_pos] - self.arm_static)
+        snaps = SnapshotRecorder(self.snapshot_every_s, h)
+        self._snapshot(snaps, 0, 0.0, self.z_ref[2])
         self.max_slack = int(self.slack.sum())
         y0 = np.concatenate([self.z_ref, np.zeros(3)])
         ode = BDF(self._rhs, 0.0, y0, t_bound=pas.duration_s + 2 * h, max_step=h, rtol=1e-8, atol=1e-10)
@@ -336,7 +350,8 @@ class CoSimulation:
                 dense = ode.dense_output()
             z3 = float(dense(t1)[2]) if dense.t_min <= t1 <= dense.t_max + 1e-14 else float(ode.y[2])
             ra, rb, zeta = self._strip(t1, z3)
-            force, lateral, n_hits = self._catenary_step(ra, rb, zeta, r_w, Kp)
+            wire_force, lateral, n_hits = self._catenary_step(ra, rb, zeta, r_w, Kp)
+            force = float(wire_force.sum())
             if n_hits == 0:
                 raise SimulationError(f"no contact wire crosses the strip at t = {t1:.4f} s "
                                       f"(s = {float(pas.s_at(t1)):.2f} m)")
@@ -344,7 +359,8 @@ class CoSimulation:
             if not np.isfinite(force) or np.abs(arm).max() > RUNAWAY_M or abs(z3 - self.z_ref[2]) > RUNAWAY_M:
                 raise SimulationError(f"runaway or non-finite solution at t = {t1:.4f} s "
                                       f"(s = {float(pas.s_at(t1)):.2f} m)")
-            rec.add(t1, force, lateral, arm)
+            rec.add(t1, wire_force, lateral, arm)
+            self._snapshot(snaps, k + 1, t1, z3)
             self.max_slack = max(self.max_slack, int(self.slack.sum()))
             self.f_hist = [(t1, force), self.f_hist[0]]
             if k + 1 < n:
@@ -355,13 +371,20 @@ class CoSimulation:
                 print(f"  t = {t1:6.3f} / {pas.duration_s:.3f} s, s = {float(pas.s_at(t1)):7.1f} m, "
                       f"{(k + 1) / (now - wall0):6.0f} steps/s", file=sys.stderr)
         wall = time.perf_counter() - wall0
-        t, force, lateral, arm = rec.trimmed()
+        t, force, lateral, arm, wire_force = rec.trimmed()
         case = st.case
         return Run(case.name, "cosim", case.run.speed_kmh, h, len(self.u) + 3, pant.F0, case.run.window_m,
                    case.run.filter_hz, st.layout.pole_s_m[[a.pole for a in st.mesh.arms]],
-                   t, pas.s_at(t), force, lateral, arm, wall,
+                   t, pas.s_at(t), force, lateral, arm, wire_force, wall,
                    {"integrator": "Newmark beta=1/4 gamma=1/2 (catenary) + scipy BDF (pantograph)",
-                    "max_slack_droppers": self.max_slack, "start_force_N": self.start.force_N})
+                    "max_slack_droppers": self.max_slack, "start_force_N": self.start.force_N},
+                   snaps.result())
+
+    def _snapshot(self, snaps, step, t, z3):
+        if snaps.due(step):
+            s = float(self.passage.s_at(t))
+            r0, A = base_pose(self.state, self.pant, s)
+            snaps.add(t, s, self._full(self.u).reshape(-1, 6)[:, :3], r0 + z3 * A[:, 2])
 
     def _slack_load_static(self):
         s = self.slack

@@ -5,6 +5,12 @@ design dropper points and nominal dropper lengths. All positions are global [m].
 Staggers are stored along the track's eta axis (left positive); case files and rule
 tables give them "outside of the curve positive".
 
+Per pole the layout holds the running design (one wire at the design stagger and
+height). Per section it holds that section's own supports: the running design, except at
+the poles a case overrides (overlaps, where two sections share poles with their contact
+wires side by side and the out-of-running one raised towards its anchor). Droppers
+belong to one section and one span.
+
 Example
 -------
 >>> from pantoexu.case import load_case                      # doctest: +SKIP
@@ -28,12 +34,33 @@ G = 9.81  # m/s^2
 
 
 @dataclass(frozen=True)
+class SectionLayout:
+    """One tensioned section's supports at its poles first_pole..last_pole (n poles)."""
+
+    first_pole: int
+    last_pole: int
+    stagger_m: np.ndarray  # (n,) CW lateral position along eta (left positive)
+    raise_m: np.ndarray  # (n,) CW height above the running height (> 0: out of running)
+    r_cw: np.ndarray  # (n, 3) CW support points
+    r_mw: np.ndarray  # (n, 3) MW support points (vertically above r_cw)
+
+    @property
+    def poles(self) -> range:
+        return range(self.first_pole, self.last_pole + 1)
+
+    def at(self, pole: int) -> int:
+        """Row of `pole` in this section's arrays."""
+        return pole - self.first_pole
+
+
+@dataclass(frozen=True)
 class Layout:
     pole_s_m: np.ndarray  # (P,) arc length of the poles
-    stagger_m: np.ndarray  # (P,) CW stagger along eta (left positive)
-    r_cw: np.ndarray  # (P, 3) CW support points
-    r_mw: np.ndarray  # (P, 3) MW support points (vertically above r_cw)
+    stagger_m: np.ndarray  # (P,) running-design CW stagger along eta (left positive)
+    r_cw: np.ndarray  # (P, 3) running-design CW support points
+    r_mw: np.ndarray  # (P, 3) running-design MW support points (vertically above r_cw)
     pole_dir: np.ndarray  # (P, 3) horizontal unit vector from the wire towards the pole
+    dropper_section: np.ndarray  # (D,) section index
     dropper_span: np.ndarray  # (D,) span index (span k runs from pole k to pole k+1)
     dropper_t: np.ndarray  # (D,) fraction of the chord from the span's first pole
     dropper_s_m: np.ndarray  # (D,) track arc length of the dropper (approximate)
@@ -41,7 +68,7 @@ class Layout:
     d_mw: np.ndarray  # (D, 3) nominal MW dropper points
     presag_m: np.ndarray  # (D,)
     nominal_length_m: np.ndarray  # (D,) design distance between the wires
-    sections: tuple[Section, ...]
+    sections: tuple[SectionLayout, ...]
 
     @property
     def n_poles(self) -> int:
@@ -55,8 +82,12 @@ class Layout:
     def n_droppers(self) -> int:
         return len(self.dropper_span)
 
-    def span_droppers(self, k: int) -> np.ndarray:
-        return np.flatnonzero(self.dropper_span == k)
+    def span_droppers(self, k: int, section: int | None = None) -> np.ndarray:
+        """Droppers of span k (of one section, or of every section in an overlap)."""
+        mask = self.dropper_span == k
+        if section is not None:
+            mask &= self.dropper_section == section
+        return np.flatnonzero(mask)
 
 
 def pole_positions(case: Case, track: Track) -> np.ndarray:
@@ -156,20 +187,70 @@ def _span_geometry(case: Case, r_i: np.ndarray, r_j: np.ndarray, t: np.ndarray):
     return d_cw, d_mw, sag, length
 
 
-def _check_strip(case: Case, track: Track, pole_s, r_cw) -> None:
-    """The CW must stay on the strip: lateral offset from the centreline along each chord."""
+def _check_strip(case: Case, track: Track, sec: SectionLayout, pole_s: np.ndarray) -> None:
+    """A running contact wire must stay on the strip: lateral offset from the centreline
+    along each chord. Chord points raised more than the strip could be pushed up
+    (uplift allowance) are out of running and not checked."""
     half = case.pantograph.strip_length_m / 2
     t = np.linspace(0.0, 1.0, 21)
-    for k in range(len(pole_s) - 1):
-        pts = r_cw[k][None] + t[:, None] * (r_cw[k + 1] - r_cw[k])[None]
+    for k in range(sec.first_pole, sec.last_pole):
+        i = sec.at(k)
+        pts = sec.r_cw[i][None] + t[:, None] * (sec.r_cw[i + 1] - sec.r_cw[i])[None]
+        rise = sec.raise_m[i] + t * (sec.raise_m[i + 1] - sec.raise_m[i])
         s = pole_s[k] + t * (pole_s[k + 1] - pole_s[k])
         # pantograph centre at roof height follows the track frame; compare along eta
         A = track.frame(s)
         lat = np.einsum("ij,ij->i", pts - track.position(s), A[:, :, 1])
+        lat[rise > case.run.uplift_allowance_m] = 0.0
         if np.max(np.abs(lat)) >= half:
-            i = int(np.argmax(np.abs(lat)))
-            raise CaseError(case.file, "catenary.stagger_mm", f"{lat[i] * 1000:.0f} mm in span {k}",
+            j = int(np.argmax(np.abs(lat)))
+            raise CaseError(case.file, "catenary.stagger_mm", f"{lat[j] * 1000:.0f} mm in span {k}",
                             f"the contact wire must stay within +/-{half * 1000:g} mm of the strip centre")
+
+
+def _support_points(case: Case, track: Track, pole_s: np.ndarray, lateral: np.ndarray,
+                    raise_m: np.ndarray):
+    """CW and MW support points at poles `pole_s` from lateral offsets (eta) and raises."""
+    cat = case.catenary
+    pos, A = track.position(pole_s), track.frame(pole_s)
+    local = np.stack([np.zeros_like(lateral), lateral, cat.contact_wire_height_m + raise_m], 1)
+    r_cw = pos + np.einsum("pij,pj->pi", A, local)
+    return r_cw, r_cw + np.array([0.0, 0.0, cat.encumbrance_m])
+
+
+def _section_layouts(case: Case, track: Track, pole_s: np.ndarray, stagger: np.ndarray):
+    cat = case.catenary
+    n = len(pole_s)
+    specs = cat.sections or (Section(0, n - 1),)
+    if specs[-1].last_pole != n - 1 or min(s.first_pole for s in specs) != 0 \
+            or max(s.last_pole for s in specs) > n - 1:
+        raise CaseError(case.file, "catenary.sections", [(s.first_pole, s.last_pole) for s in specs],
+                        f"sections must cover poles 0..{n - 1}")
+    out = []
+    for spec in specs:
+        idx = np.arange(spec.first_pole, spec.last_pole + 1)
+        lat, rise = stagger[idx].copy(), np.zeros(len(idx))
+        for o in spec.supports:
+            lat[o.pole - spec.first_pole] = o.lateral_mm / 1000.0
+            rise[o.pole - spec.first_pole] = o.raise_m
+        r_cw, r_mw = _support_points(case, track, pole_s[idx], lat, rise)
+        out.append(SectionLayout(spec.first_pole, spec.last_pole, lat, rise, r_cw, r_mw))
+    _check_overlaps(case, out)
+    return tuple(out)
+
+
+def _check_overlaps(case: Case, sections) -> None:
+    """Sections sharing a pole must hold their contact wires apart there."""
+    for a in range(len(sections)):
+        for b in range(a + 1, len(sections)):
+            sa, sb = sections[a], sections[b]
+            for p in range(max(sa.first_pole, sb.first_pole), min(sa.last_pole, sb.last_pole) + 1):
+                gap = float(np.linalg.norm(sa.r_cw[sa.at(p)] - sb.r_cw[sb.at(p)]))
+                if gap < 0.05:
+                    raise CaseError(case.file, f"catenary.sections[{b}].supports", f"pole {p}",
+                                    f"sections {a} and {b} share pole {p} but their contact wires are "
+                                    f"{gap * 1000:.0f} mm apart there; give each its own support "
+                                    "([[catenary.sections.supports]] pole, lateral_mm, raise_m) at least 50 mm apart")
 
 
 def build_layout(case: Case, track: Track) -> Layout:
@@ -180,29 +261,26 @@ def build_layout(case: Case, track: Track) -> Layout:
         raise CaseError(case.file, "catenary.span_lengths_m", float(pole_s[-1]),
                         f"the last pole must lie on the track (length {track.length_m:g} m)")
     stagger = -track.outside_sign(pole_s) * design_staggers(case, track, pole_s)
-    pos, A = track.position(pole_s), track.frame(pole_s)
-    r_cw = pos + np.einsum("pij,pj->pi", A, np.stack([np.zeros_like(stagger), stagger,
-                                                      np.full_like(stagger, cat.contact_wire_height_m)], 1))
-    r_mw = r_cw + np.array([0.0, 0.0, cat.encumbrance_m])
-    _check_strip(case, track, pole_s, r_cw)
+    r_cw, r_mw = _support_points(case, track, pole_s, stagger, np.zeros_like(stagger))
+    sections = _section_layouts(case, track, pole_s, stagger)
 
     t_table = np.asarray(cat.droppers.positions_m) / cat.droppers.reference_span_m
-    spans, ts, ss, dcw, dmw, sags, lens = [], [], [], [], [], [], []
-    for k in range(len(pole_s) - 1):
-        d_cw, d_mw, sag, length = _span_geometry(case, r_cw[k], r_cw[k + 1], t_table)
-        spans.append(np.full(len(t_table), k))
-        ts.append(t_table)
-        ss.append(pole_s[k] + t_table * (pole_s[k + 1] - pole_s[k]))
-        dcw.append(d_cw), dmw.append(d_mw), sags.append(sag), lens.append(length)
+    secs, spans, ts, ss, dcw, dmw, sags, lens = [], [], [], [], [], [], [], []
+    for si, sec in enumerate(sections):
+        _check_strip(case, track, sec, pole_s)
+        for k in range(sec.first_pole, sec.last_pole):
+            i = sec.at(k)
+            d_cw, d_mw, sag, length = _span_geometry(case, sec.r_cw[i], sec.r_cw[i + 1], t_table)
+            secs.append(np.full(len(t_table), si))
+            spans.append(np.full(len(t_table), k))
+            ts.append(t_table)
+            ss.append(pole_s[k] + t_table * (pole_s[k + 1] - pole_s[k]))
+            dcw.append(d_cw), dmw.append(d_mw), sags.append(sag), lens.append(length)
     lengths = np.concatenate(lens)
     if np.any(lengths <= 0.05):
         k = int(np.argmin(lengths))
         raise CaseError(case.file, "catenary.encumbrance_m", cat.encumbrance_m,
                         f"dropper {k} would be {lengths[k]:.3f} m long; increase the encumbrance")
-    sections = cat.sections or (Section(0, len(pole_s) - 1),)
-    if sections[-1].last_pole != len(pole_s) - 1 or min(s.first_pole for s in sections) != 0:
-        raise CaseError(case.file, "catenary.sections", [(s.first_pole, s.last_pole) for s in sections],
-                        f"sections must cover poles 0..{len(pole_s) - 1}")
     return Layout(pole_s, stagger, r_cw, r_mw, _pole_directions(case, track, pole_s),
-                  np.concatenate(spans), np.concatenate(ts), np.concatenate(ss),
-                  np.vstack(dcw), np.vstack(dmw), np.concatenate(sags), lengths, tuple(sections))
+                  np.concatenate(secs), np.concatenate(spans), np.concatenate(ts), np.concatenate(ss),
+                  np.vstack(dcw), np.vstack(dmw), np.concatenate(sags), lengths, sections)

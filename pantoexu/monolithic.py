@@ -35,9 +35,9 @@ from exudyn.utilities import (InertiaCuboid, LoadCoordinate, LoadForceVector, Lo
 from scipy.spatial.transform import Rotation
 
 from .catenary.statics import StaticState
-from .contact import Dewirement, contact
+from .contact import Dewirement, check_strip, contact
 from .pantograph import G, PantographModel
-from .passage import (QuasiStaticContact, Recorder, Run, SimulationError, base_pose, plan_passage,
+from .passage import (QuasiStaticContact, Recorder, Run, SimulationError, SnapshotRecorder, base_pose, plan_passage,
                       quasi_static_contact, rigid_wire_head_height, strip_ends)
 
 # Tait-Bryan nodes: with rotation-vector (Lie group) or Euler-parameter nodes the head ran
@@ -63,8 +63,10 @@ class MonolithicModel:
 
     def __init__(self, state: StaticState, dt_s: float | None = None, uplift_N: float | None = None,
                  start_m: float | None = None, end_m: float | None = None, progress: bool = False,
-                 rigid_wire: bool = False, head_load=None, preload_force_N: float | None = None):
-        """rigid_wire: contact with the static wire held rigid (no load on the catenary);
+                 rigid_wire: bool = False, head_load=None, preload_force_N: float | None = None,
+                 snapshot_every_s: float = 0.0):
+        """snapshot_every_s: keep the deformed shape this often for images (0: never);
+        rigid_wire: contact with the static wire held rigid (no load on the catenary);
         head_load(t) -> N: a force on the head along zeta instead of the contact (for
         frequency responses); preload_force_N: preloads of stages 2 and 3 for this contact
         force instead of the equilibrium one (a deliberately disturbed start, for tests)."""
@@ -73,6 +75,7 @@ class MonolithicModel:
         self.pant = PantographModel.from_spec(case.pantograph)
         self.passage = plan_passage(state, dt_s, start_m, end_m)
         self.progress = progress
+        self.snapshot_every_s = snapshot_every_s
         self.rigid_wire, self.head_load = rigid_wire, head_load
         # start in static equilibrium of pantograph and elastic (or rigid) catenary
         if rigid_wire or head_load is not None:
@@ -342,12 +345,9 @@ class MonolithicModel:
             f = float(self.head_load(t)) * self._frame_at(t)[:, 2]
             mbs.SetLoadParameter(self.head_force, 'loadVector', f.tolist())
             return
-        try:
-            pts, r3, zeta = self.evaluate_contact(q, t)
-        except Dewirement:
-            # an unconverged iterate off the strip carries no contact force; a converged
-            # state off the strip stops the run (checked in _record)
-            pts, r3, zeta = [None] * len(self.passage.wires), np.zeros(3), np.zeros(3)
+        # an iterate off the strip carries no contact force there; a converged state
+        # off the strip stops the run (checked in _record)
+        pts, r3, zeta = self.evaluate_contact(q, t)
         self._apply_contact(pts, r3, zeta)
 
     # ------------------------------------------------------------------ stepping
@@ -380,15 +380,14 @@ class MonolithicModel:
 
     def _record(self, t):
         q = self.mbs.systemData.GetODE2Coordinates(copy=False)
+        pts, r3, zeta = self.evaluate_contact(q, t, converged=True)
         try:
-            pts, r3, zeta = self.evaluate_contact(q, t, converged=True)
+            on = check_strip(pts, self.pant.strip_length_m / 2)
         except Dewirement as e:
             raise Dewirement(f"dewirement at t = {t:.4f} s, s = {float(self.passage.s_at(t)):.2f} m: {e}") from None
-        force = sum(p.force_N for p in pts if p is not None)
-        active = [p for p in pts if p is not None and p.force_N > 0] or [p for p in pts if p is not None]
-        if not active:
-            raise Dewirement(f"no contact wire crosses the strip at t = {t:.4f} s "
-                             f"(s = {float(self.passage.s_at(t)):.2f} m)")
+        wire_force = [p.force_N if p is not None else 0.0 for p in pts]
+        force = sum(wire_force)
+        active = [p for p in on if p.force_N > 0] or on
         lateral = sum(p.lateral_m * p.force_N for p in active) / force if force > 0 else active[0].lateral_m
         arm = q[self.arm_gidx] - self.arm_static
         head_dz = float((r3 - self._base_at(t)[0]) @ zeta) - self.z0[2]
@@ -401,14 +400,18 @@ class MonolithicModel:
                 f"runaway displacement at t = {t:.4f} s (s = {float(self.passage.s_at(t)):.2f} m): head moved "
                 f"{head_dz:+.2f} m, steady arm at {self.state.layout.pole_s_m[self.state.mesh.arms[worst].pole]:.0f} m "
                 f"moved {arm[worst]:+.2f} m (limit {RUNAWAY_M} m)")
-        self.recorder.add(t, force, lateral, arm)
+        if self.snapshots.due(self.recorder.k):
+            g = self.gidx.reshape(-1, 6)[:, :3]
+            self.snapshots.add(t, float(self.passage.s_at(t)), np.where(g >= 0, q[np.maximum(g, 0)], 0.0), r3)
+        self.recorder.add(t, wire_force, lateral, arm)
         self.max_slack = max(self.max_slack, int(self.slack.sum()))
 
     def simulate(self) -> Run:
         """Integrate the passage; returns the time series. Raises SimulationError if the
         run diverges or the wire leaves the strip."""
         mbs, pas = self.mbs, self.passage
-        self.recorder = Recorder(pas.n_steps + 1, len(self.arm_gidx))
+        self.recorder = Recorder(pas.n_steps + 1, len(self.arm_gidx), len(pas.wires))
+        self.snapshots = SnapshotRecorder(self.snapshot_every_s, pas.dt_s)
         self._failure = None
         self.max_slack = int(self.slack.sum())
         dt = pas.dt_s
@@ -451,14 +454,15 @@ class MonolithicModel:
                                   f"(s = {float(pas.s_at(self.recorder.k * dt)):.2f} m): Newton did not converge")
         self._record(pas.duration_s)
         wall = time.perf_counter() - t_wall
-        t, force, lateral, arm = self.recorder.trimmed()
+        t, force, lateral, arm, wire_force = self.recorder.trimmed()
         case = self.state.case
         return Run(case.name, "exudyn", case.run.speed_kmh, dt, len(mbs.systemData.GetODE2Coordinates()), self.pant.F0,
                    case.run.window_m, case.run.filter_hz,
                    self.state.layout.pole_s_m[[a.pole for a in self.state.mesh.arms]],
-                   t, pas.s_at(t), force, lateral, arm, wall,
+                   t, pas.s_at(t), force, lateral, arm, wire_force, wall,
                    {"integrator": "Newmark beta=1/4 gamma=1/2, modified Newton",
-                    "max_slack_droppers": self.max_slack, "start_force_N": self.start.force_N})
+                    "max_slack_droppers": self.max_slack, "start_force_N": self.start.force_N},
+                   self.snapshots.result())
 
     def head_position(self) -> np.ndarray:
         """Current head displacement along zeta from its start [m] (rigid body, global)."""

@@ -81,7 +81,7 @@ def rigid_wire_head_height(state: StaticState, pant: PantographModel, passage: P
         ra, rb = strip_ends(r0 + z3 * zeta, A, pant.strip_length_m)
         hits = [(w, contact(w, _nodal(u, w), ra, rb, zeta, passage.contact_stiffness,
                             passage.wire_radius_m, 0)) for w in passage.wires]
-        hits = [h for h in hits if h[1] is not None]
+        hits = [h for h in hits if h[1] is not None and h[1].on_strip]
         if not hits:
             raise SimulationError(f"no contact wire above the pantograph at s = {s:.1f} m")
         wire, top = min(hits, key=lambda h: h[1].gap_m)  # the lowest wire touches first
@@ -136,13 +136,30 @@ def quasi_static_contact(state: StaticState, pant: PantographModel, passage: Pas
     return QuasiStaticContact(F, rise, sol.u, z3_rigid + rise, sol.taut)
 
 
+@dataclass(frozen=True)
+class Snapshots:
+    """Deformed shapes recorded during a run, for images (pantoexu render).
+
+    t [s] (F,); s_m [m] (F,) pantograph position; node_u_m [m] (F, N, 3) translation of
+    every FE node from the reference mesh (the static deflection included), float32;
+    head_m [m] (F, 3) global position of the head (strip centre).
+    """
+
+    t: np.ndarray
+    s_m: np.ndarray
+    node_u_m: np.ndarray
+    head_m: np.ndarray
+
+
 @dataclass
 class Run:
     """Time series of one simulated passage (both solvers fill it the same way).
 
     Arrays per recorded step: t [s], s [m] (pantograph position), force [N] (raw total
     contact force), lateral [m] (contact point on the strip, left +), arm_dz [m]
-    (T, A): vertical displacement of the CW at each steady arm relative to static.
+    (T, A): vertical displacement of the CW at each steady arm relative to static;
+    wire_force [N] (T, W): the contact force of each contact wire (one per section, in
+    section order; more than one is non-zero only in an overlap).
     """
 
     case: str
@@ -159,26 +176,52 @@ class Run:
     force: np.ndarray
     lateral: np.ndarray
     arm_dz: np.ndarray
+    wire_force: np.ndarray
     wall_time_s: float = 0.0
     info: dict = field(default_factory=dict)
+    snapshots: Snapshots | None = None
 
 
 class Recorder:
     """Preallocated arrays filled step by step."""
 
-    def __init__(self, n: int, n_arms: int):
+    def __init__(self, n: int, n_arms: int, n_wires: int):
         self.t = np.full(n, np.nan)
         self.force = np.full(n, np.nan)
         self.lateral = np.full(n, np.nan)
         self.arm_dz = np.full((n, n_arms), np.nan)
+        self.wire_force = np.full((n, n_wires), np.nan)
         self.k = 0
 
-    def add(self, t, force, lateral, arm_dz):
+    def add(self, t, wire_force, lateral, arm_dz):
         k = self.k
-        self.t[k], self.force[k], self.lateral[k] = t, force, lateral
+        self.t[k], self.lateral[k] = t, lateral
+        self.wire_force[k] = wire_force
+        self.force[k] = self.wire_force[k].sum()
         self.arm_dz[k] = arm_dz
         self.k += 1
 
     def trimmed(self):
+        """t, force, lateral, arm_dz, wire_force up to the last recorded step."""
         k = self.k
-        return self.t[:k], self.force[:k], self.lateral[:k], self.arm_dz[:k]
+        return self.t[:k], self.force[:k], self.lateral[:k], self.arm_dz[:k], self.wire_force[:k]
+
+
+class SnapshotRecorder:
+    """Keeps the deformed shape every `every_s` seconds of simulated time (0: never)."""
+
+    def __init__(self, every_s: float, dt_s: float):
+        self.every = max(1, int(round(every_s / dt_s))) if every_s > 0 else 0
+        self.frames = []
+
+    def due(self, step: int) -> bool:
+        return self.every > 0 and step % self.every == 0
+
+    def add(self, t: float, s: float, node_u: np.ndarray, head: np.ndarray) -> None:
+        self.frames.append((t, s, node_u.astype(np.float32), np.array(head, float)))
+
+    def result(self) -> Snapshots | None:
+        if not self.frames:
+            return None
+        t, s, u, h = zip(*self.frames)
+        return Snapshots(np.array(t), np.array(s), np.stack(u), np.stack(h))

@@ -16,13 +16,14 @@ summary.json is a complete one.
 from __future__ import annotations
 
 import io
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 from scipy.signal import butter, sosfiltfilt
 
-from .output import atomic_write_json, atomic_write_text
-from .passage import Run
+from .output import atomic_write_bytes, atomic_write_json, atomic_write_text
+from .passage import Run, Snapshots
 
 FMAX_LIMIT_N = 350.0
 STD_LIMIT_FRACTION = 0.3
@@ -45,8 +46,10 @@ def window_mask(run: Run) -> np.ndarray:
     return m
 
 
-def statistics(run: Run) -> dict:
-    """The summary of a run (keys fixed by issue 3)."""
+def statistics(run: Run, window_m: tuple[float, float] | None = None) -> dict:
+    """The summary of a run (keys fixed by issue 3) in its window, or in `window_m` [m]."""
+    if window_m is not None:
+        run = replace(run, window_m=(float(window_m[0]), float(window_m[1])))
     ff = filtered_force(run)
     w = window_mask(run)
     f = ff[w]
@@ -70,17 +73,24 @@ def statistics(run: Run) -> dict:
 
 
 def time_series_csv(run: Run) -> str:
+    """One row per step; with several contact wires (an overlap) also each wire's raw force."""
     ff = filtered_force(run)
     cols = ["t_s", "s_m", "force_raw_N", "force_filtered_N", "strip_lateral_m"]
     cols += [f"arm_{s:.0f}m_dz_m" for s in run.arm_s_m]
-    data = np.column_stack([run.t, run.s, run.force, ff, run.lateral, run.arm_dz])
+    data = [run.t, run.s, run.force, ff, run.lateral, run.arm_dz]
+    if run.wire_force.shape[1] > 1:
+        cols += [f"wire{i}_force_raw_N" for i in range(run.wire_force.shape[1])]
+        data.append(run.wire_force)
+    data = np.column_stack(data)
     buf = io.StringIO()
     np.savetxt(buf, data, delimiter=",", header=",".join(cols), comments="", fmt="%.9g")
     return buf.getvalue()
 
 
-def write_run(run: Run, out: str | Path) -> dict:
-    """contact_force.csv, contact_force.png and, last, summary.json in `out`."""
+def write_run(run: Run, out: str | Path, windows=()) -> dict:
+    """contact_force.csv, contact_force.png, windows.json (if further named `windows`
+    ((name, (start, end)), ...) are given), snapshots.npz (if the run kept snapshots)
+    and, last, summary.json in `out`."""
     from .plots import plot_contact_force
 
     out = Path(out)
@@ -88,12 +98,29 @@ def write_run(run: Run, out: str | Path) -> dict:
     summary = statistics(run)
     atomic_write_text(out / "contact_force.csv", time_series_csv(run))
     plot_contact_force(run, filtered_force(run), summary, out / "contact_force.png")
+    if windows:
+        atomic_write_json(out / "windows.json", {name: statistics(run, w) for name, w in windows})
+    if run.snapshots is not None:
+        atomic_write_bytes(out / "snapshots.npz", snapshots_npz(run.snapshots))
     atomic_write_json(out / "summary.json", summary)
     return summary
 
 
 def clear_run(out: str | Path) -> None:
     """Remove a previous summary.json so an interrupted new run cannot look complete."""
-    p = Path(out) / "summary.json"
-    if p.exists():
-        p.unlink()
+    for name in ("summary.json", "windows.json", "snapshots.npz"):
+        p = Path(out) / name
+        if p.exists():
+            p.unlink()
+
+
+def snapshots_npz(snaps: Snapshots) -> bytes:
+    """snapshots.npz: the arrays of Snapshots, compressed (node translations float32)."""
+    buf = io.BytesIO()
+    np.savez_compressed(buf, t=snaps.t, s_m=snaps.s_m, node_u_m=snaps.node_u_m, head_m=snaps.head_m)
+    return buf.getvalue()
+
+
+def read_snapshots(path: str | Path) -> Snapshots:
+    with np.load(path) as z:
+        return Snapshots(z["t"], z["s_m"], z["node_u_m"], z["head_m"])

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import sys
 
+import numpy as np
+
 from .catenary.statics import StaticState
 from .passage import Run
 
@@ -19,17 +21,21 @@ SOLVERS = ("exudyn", "cosim")
 
 def simulate(state: StaticState, solver: str = "exudyn", dt_s: float | None = None,
              uplift_N: float | None = None, start_m: float | None = None, end_m: float | None = None,
-             progress: bool = False) -> Run:
-    """Simulate the passage with the monolithic Exudyn model or the co-simulation reference."""
+             progress: bool = False, snapshot_every_s: float = 0.0) -> Run:
+    """Simulate the passage with the monolithic Exudyn model or the co-simulation reference.
+
+    snapshot_every_s > 0 keeps the deformed catenary that often (Run.snapshots, for images).
+    """
     if solver == "exudyn":
         from .monolithic import MonolithicModel
 
-        model = MonolithicModel(state, dt_s, uplift_N, start_m, end_m, progress)
+        model = MonolithicModel(state, dt_s, uplift_N, start_m, end_m, progress,
+                                snapshot_every_s=snapshot_every_s)
         return model.simulate()
     if solver == "cosim":
         from .cosim import CoSimulation
 
-        return CoSimulation(state, dt_s, uplift_N, start_m, end_m, progress).simulate()
+        return CoSimulation(state, dt_s, uplift_N, start_m, end_m, progress, snapshot_every_s).simulate()
     raise ValueError(f"solver {solver!r}; allowed: {', '.join(SOLVERS)}")
 
 
@@ -37,15 +43,19 @@ def tune_uplift(state: StaticState, mean_force_N: float, solver: str = "exudyn",
                 dt_s: float | None = None, max_runs: int = 6, progress: bool = False) -> tuple[float, dict]:
     """Static uplift F0 whose run gives mean contact force `mean_force_N` in the window.
 
-    Secant iteration on F0 (the mean force is close to linear in F0). Returns F0 and the
-    statistics of the last run.
+    Secant iteration on F0 (the mean force is close to linear in F0). Each run starts
+    where a full run starts and stops two spans after the window: the window's forces
+    do not depend on what comes later (causality; the zero-phase filter's end effect
+    dies out within a span). Returns F0 and the statistics of the last run.
     """
     from .results import statistics
 
+    poles = state.layout.pole_s_m
+    end_m = min(state.case.run.window_m[1] + 2.0 * float(np.median(np.diff(poles))), poles[-1] - 2.0)
     F0 = state.case.pantograph.static_force_N
     history = []
     for k in range(max_runs):
-        stats = statistics(simulate(state, solver, dt_s, F0))
+        stats = statistics(simulate(state, solver, dt_s, F0, end_m=end_m))
         mean = stats["contact_force_N"]["mean"]
         history.append((F0, mean))
         if progress:

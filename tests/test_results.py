@@ -13,7 +13,8 @@ from conftest import ROOT
 def _run(force, dt=1e-3, v=83.333):
     t = np.arange(len(force)) * dt
     return Run("synthetic", "exudyn", v * 3.6, dt, 10, 150.0, (100.0, 200.0), 20.0, np.array([150.0]),
-               t, t * v, np.asarray(force, float), np.sin(t), np.zeros((len(t), 1)))
+               t, t * v, np.asarray(force, float), np.sin(t), np.zeros((len(t), 1)),
+               np.asarray(force, float)[:, None])
 
 
 def test_statistics_of_a_known_signal():

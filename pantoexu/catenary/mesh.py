@@ -6,7 +6,8 @@ are pin-ended bars that share only the translations of the wire nodes they hang 
 a steady arm's hinge and a messenger support's ground end are fixed points, not nodes.
 
 Each section has one contact wire (CW) and one messenger wire (MW), each a polyline
-through its support points and dropper points, with `elements_between_droppers`
+through its own support points and dropper points (in an overlap two sections' wires
+run side by side through the same poles), with `elements_between_droppers`
 beam elements between consecutive key points.
 """
 from __future__ import annotations
@@ -84,14 +85,15 @@ def build_mesh(case: Case, layout: Layout) -> Mesh:
     n = 0
     for si, sec in enumerate(layout.sections):
         poles = range(sec.first_pole, sec.last_pole + 1)
-        drops = np.concatenate([layout.span_droppers(k) for k in range(sec.first_pole, sec.last_pole)])
+        span_drops = [layout.span_droppers(k, si) for k in range(sec.first_pole, sec.last_pole)]
+        drops = np.concatenate(span_drops)
         key_nodes = {}
-        for kind, sup, dpt in ((CW, layout.r_cw, layout.d_cw), (MW, layout.r_mw, layout.d_mw)):
+        for kind, sup, dpt in ((CW, sec.r_cw, layout.d_cw), (MW, sec.r_mw, layout.d_mw)):
             key, key_s = [], []
-            for k in range(sec.first_pole, sec.last_pole):
-                key += [sup[k:k + 1], dpt[layout.span_droppers(k)]]
-                key_s += [layout.pole_s_m[k:k + 1], layout.dropper_s_m[layout.span_droppers(k)]]
-            key.append(sup[sec.last_pole:sec.last_pole + 1])
+            for i, k in enumerate(range(sec.first_pole, sec.last_pole)):
+                key += [sup[i:i + 1], dpt[span_drops[i]]]
+                key_s += [layout.pole_s_m[k:k + 1], layout.dropper_s_m[span_drops[i]]]
+            key.append(sup[-1:])
             key_s.append(layout.pole_s_m[sec.last_pole:sec.last_pole + 1])
             pts = _polyline(np.vstack(key), n_sub)
             idx = n + np.arange(len(pts))

@@ -178,8 +178,9 @@ def _pole_results(layout: Layout, mesh: Mesh, reactions: np.ndarray) -> tuple[Po
         f_z = float(R[2])
         config = "pull-off" if lateral @ layout.pole_dir[site.pole] < 0 else "push-off"
         angle = float(np.degrees(np.arctan2(abs(f_z), np.linalg.norm(horiz))))
+        sec = layout.sections[site.section]
         out.append(PoleResult(site.pole, float(layout.pole_s_m[site.pole]),
-                              float(layout.stagger_m[site.pole]), f_lat, f_z, angle, config))
+                              float(sec.stagger_m[sec.at(site.pole)]), f_lat, f_z, angle, config))
     return tuple(out)
 
 
