@@ -35,7 +35,6 @@ _WIRE_COLOURS = [((0.80, 0.45, 0.10, 1.0), (0.45, 0.25, 0.05, 1.0)),
                  ((0.10, 0.45, 0.80, 1.0), (0.05, 0.25, 0.45, 1.0)),
                  ((0.15, 0.60, 0.25, 1.0), (0.08, 0.35, 0.12, 1.0))]
 _GREY, _DARK, _RED = (0.6, 0.6, 0.62, 1.0), (0.25, 0.25, 0.28, 1.0), (0.8, 0.1, 0.1, 1.0)
-_IMAGE_SIZE = (1280, 720)
 EYE = (-1.0, -0.6, 0.35)  # eye direction: along travel, towards the masts, up (camera from behind)
 
 
@@ -246,16 +245,16 @@ def _box(gr, centre, A, size, colour) -> dict:
 
 
 def _quiet(SC) -> None:
-    gen = SC.visualizationSettings.general
-    gen.drawCoordinateSystem = False
-    gen.drawWorldBasis = False
-    gen.showSolutionInformation = False
-    gen.showSolverInformation = False
-    gen.showSolverTime = False
-    gen.showComputationInfo = False
-    gen.renderWindowString = ""
-    SC.visualizationSettings.window.renderWindowSize = list(_IMAGE_SIZE)
-    SC.visualizationSettings.raytracer.showText = False
+    """No solver text, axes or logo in the image (Exudyn 1.13 setting names)."""
+    v = SC.visualizationSettings
+    v.view0.scene.drawCoordinateSystem = False
+    v.view0.scene.drawWorldBasis = False
+    v.view0.window.showComputationInfo = False
+    v.general.showSolutionInformation = False
+    v.general.showSolverInformation = False
+    v.general.showSolverTime = False
+    v.general.renderWindowString = ""
+    v.raytracer.advanced.showText = False
 
 
 def _camera(SC, centre: np.ndarray, eye_dir: np.ndarray, half_height_m: float) -> None:

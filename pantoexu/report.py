@@ -2,8 +2,8 @@
 
     pantoexu report DIR... --out REPORT_DIR
 
-Reads each DIR/summary.json and DIR/contact_force.csv (and DIR/statics.json when the
-run wrote one) and writes REPORT_DIR/report.md, contact_force.png (filtered force of
+Reads each DIR/summary.json and DIR/contact_force.csv (and DIR/statics.json and
+DIR/windows.json when the run wrote them) and writes REPORT_DIR/report.md, contact_force.png (filtered force of
 every run on shared axes, window and limit drawn), sweep.png (contact point on the strip
 against track position: the wire's zig-zag as the pantograph sees it) and, with statics,
 supports.png (lateral force and steady-arm angle per pole).
@@ -31,21 +31,25 @@ def load_run_dir(d: Path) -> dict:
     data["s"], data["filtered"], data["lateral"] = csv["s_m"], csv["force_filtered_N"], csv["strip_lateral_m"]
     st = d / "statics.json"
     data["statics"] = json.loads(st.read_text()) if st.exists() else None
+    win = d / "windows.json"
+    data["windows"] = json.loads(win.read_text()) if win.exists() else {}
     return data
 
 
 def table(runs: list[dict]) -> str:
-    head = ("| case | solver | F_m [N] | σ [N] | max [N] | min [N] | amplitude [N] | F_m+3σ [N] | F_m−3σ [N] "
-            "| loss [%] | steady-arm uplift [mm] | limits |")
-    rows = [head, "|" + "---|" * 12]
-    for r in runs:
-        s = r["summary"]
+    """One row per run and analysis window (the case's window, then any named windows)."""
+    head = ("| case | solver | window [m] | F_m [N] | σ [N] | max [N] | min [N] | amplitude [N] | F_m+3σ [N] "
+            "| F_m−3σ [N] | loss [%] | steady-arm uplift [mm] | limits |")
+    rows = [head, "|" + "---|" * 13]
+    entries = [e for r in runs for e in [(r["summary"], "")] + [(w, name) for name, w in r["windows"].items()]]
+    for s, name in entries:
         c = s["contact_force_N"]
         up = ", ".join(f"{a['pole_s_m']:.0f} m: {a['uplift_m'] * 1000:.1f}" for a in s["steady_arm_uplift_m"])
         lim = s["limits"]
         ok = ("F_max ok" if lim["fmax_ok"] else "**F_max > 350 N**") + ", " + \
              ("σ ok" if lim["std_ok"] else "**σ > 0.3 F_m**")
-        rows.append(f"| {s['case']} | {s['solver']} | {c['mean']:.1f} | {c['std']:.1f} | {c['max']:.1f} | "
+        w = f"{s['window_m'][0]:g}–{s['window_m'][1]:g}" + (f" ({name})" if name else "")
+        rows.append(f"| {s['case']} | {s['solver']} | {w} | {c['mean']:.1f} | {c['std']:.1f} | {c['max']:.1f} | "
                     f"{c['min']:.1f} | {c['amplitude']:.1f} | {c['stat_max']:.1f} | {c['stat_min']:.1f} | "
                     f"{s['contact_loss_percent']:.2f} | {up} | {ok} |")
     return "\n".join(rows) + "\n"
@@ -64,7 +68,7 @@ def write_report(dirs: list[str | Path], out: str | Path) -> Path:
         plot_report_supports([r for r in runs if r["statics"]], out / "supports.png")
         figures.append("supports.png")
     w = runs[0]["summary"]["window_m"]
-    md = ["# Contact quality report\n", f"Analysis window {w[0]:g}–{w[1]:g} m; statistics of the "
-          f"0–20 Hz filtered contact force; limits F_max ≤ 350 N, σ ≤ 0.3 F_m.\n", table(runs)]
+    md = ["# Contact quality report\n", f"Analysis window {w[0]:g}–{w[1]:g} m (and the cases' named windows); "
+          f"statistics of the 0–20 Hz filtered contact force; limits F_max ≤ 350 N, σ ≤ 0.3 F_m.\n", table(runs)]
     md += [f"![{f}]({f})\n" for f in figures]
     return atomic_write_text(out / "report.md", "\n".join(md))

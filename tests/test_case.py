@@ -37,6 +37,16 @@ FAULTS = {
     "poles beyond the track": ([(r"^n_spans = 22", "n_spans = 30")], "catenary.span_lengths_m"),
     "section out of range": ([(r"^\[catenary.contact_wire\]", "[[catenary.sections]]\nfirst_pole = 0\nlast_pole = 40\n\n[catenary.contact_wire]")],
                              "catenary.sections"),
+    "named window outside the line": ([(r"^uplift_allowance_m = 0.16", "uplift_allowance_m = 0.16\n[run.windows]\nfar = [1100.0, 1300.0]")],
+                                      "run.windows.far"),
+    "support override outside its section": (
+        [(r"^\[catenary.contact_wire\]", "[[catenary.sections]]\nfirst_pole = 0\nlast_pole = 22\n"
+          "[[catenary.sections.supports]]\npole = 23\nlateral_mm = 100.0\n\n[catenary.contact_wire]")],
+        "catenary.sections[0].supports[0].pole"),
+    "overlapping sections with coinciding wires": (
+        [(r"^\[catenary.contact_wire\]", "[[catenary.sections]]\nfirst_pole = 0\nlast_pole = 12\n"
+          "[[catenary.sections]]\nfirst_pole = 10\nlast_pole = 22\n\n[catenary.contact_wire]")],
+        "catenary.sections[1].supports"),
     "bad TOML": ([(r"^speed_kmh = 300.0", "speed_kmh = = 300")], "<syntax>"),
 }
 

@@ -13,14 +13,15 @@ def test_report_table_and_figures(tmp_path, capsys):
     for k, amp in enumerate((10.0, 40.0)):
         d = tmp_path / f"run{k}"
         t = np.arange(4000) * 1e-3
-        write_run(_run(150 + amp * np.sin(2 * np.pi * 2.5 * t)), d)
+        write_run(_run(150 + amp * np.sin(2 * np.pi * 2.5 * t)), d, windows=[("second", (120.0, 180.0))])
         (d / "statics.json").write_text(json.dumps({"poles": [
             {"s_m": 55.0, "stagger_m": 0.2, "f_lat_N": 320.0, "f_z_N": 66.0, "angle_deg": 11.6, "config": "push-off"}]}))
         dirs.append(str(d))
     out = tmp_path / "report"
     assert main(["report", *dirs, "--out", str(out)]) == 0
     md = (out / "report.md").read_text()
-    assert md.count("| synthetic | exudyn |") == 2
+    assert md.count("| synthetic | exudyn | 100–200 |") == 2
+    assert md.count("| synthetic | exudyn | 120–180 (second) |") == 2
     for f in ("contact_force.png", "sweep.png", "supports.png"):
         assert (out / f).stat().st_size > 5000 and f in md
 

@@ -86,3 +86,14 @@ def test_table_input_matches_segments():
     s = np.linspace(0, 300, 61)
     assert np.abs(t1.position(s) - t2.position(s)).max() < 1e-9
     assert np.abs(t1.frame(s) - t2.frame(s)).max() < 1e-9
+
+
+def test_clothoid_without_radius_leads_back_to_straight():
+    """The two-section line: left R 3000, a clothoid with no radius_m back to straight, right R 6000."""
+    from pantoexu.case import load_case
+    from conftest import ROOT
+
+    tr = Track.from_spec(load_case(ROOT / "cases" / "two_sections" / "line.toml").track)
+    k = tr.curvature(np.array([100.0, 300.0, 470.0, 520.0, 1000.0, 1700.0]))
+    assert np.allclose(k, [0.0, 1 / 3000, 0.5 / 3000, 0.0, 0.0, -1 / 6000], atol=1e-12)
+    assert np.allclose(tr.cant(np.array([300.0, 470.0, 600.0, 1700.0])), [120.0, 60.0, 0.0, 80.0])
