@@ -3,9 +3,12 @@
 - Catenary: one ObjectGenericODE2 over one NodeGenericODE2 per FE node (its free DOFs),
   with the sparse M, K (droppers taut, stress stiffening included) and C of the static
   state, and the constant load f0; it starts at the static displacement.
-- Pantograph: a base rigid body (Tait-Bryan rotation node) whose pose is prescribed by a GenericJoint offset
-  function following the track frame; three rigid bodies on prismatic joints along the
-  base normal; stage spring-dampers; the constant uplift on m1; gravity.
+- Pantograph: a base point whose position is prescribed along the track (coordinate
+  constraints with offset functions); three point masses on prismatic joints along the
+  base normal zeta(t) (two coordinate constraints each, re-aligned with the track frame
+  every step); stage spring-dampers; the uplift on m1 along zeta; gravity. No
+  rotational coordinates: the masses only translate along zeta, so the joints' reaction
+  moments do not enter the contact dynamics, and the mass matrix stays constant.
 - Droppers are taut in K; a slack dropper (N <= 0) gets the compensating load
   f^d = (N + beta k v) B (method.md 4) on its two vertical coordinates, and the
   strip-wire penalty contact (method.md 8) loads the crossing element's nodes and the
@@ -24,28 +27,63 @@ Example
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 import time
 
 import exudyn as exu
 import numpy as np
-from exudyn.utilities import (InertiaCuboid, LoadCoordinate, LoadForceVector, LoadTorqueVector,  # noqa: F401
-                              MarkerBodyRigid, MarkerNodeCoordinate, NodeGenericODE2, ObjectGenericODE2)
-from scipy.spatial.transform import Rotation
+from exudyn.utilities import (LoadCoordinate, LoadForceVector, MarkerBodyPosition, MarkerNodeCoordinate,
+                              MarkerNodeCoordinates, NodeGenericODE2, NodePointGround, ObjectConnectorCoordinate,
+                              ObjectConnectorCoordinateVector, ObjectGenericODE2)
 
 from .catenary.statics import StaticState
-from .contact import Dewirement, check_strip, contact
+from .contact import ContactPoint, Dewirement, check_strip, contact, nodal_load
 from .pantograph import G, PantographModel
 from .passage import (QuasiStaticContact, Recorder, Run, SimulationError, SnapshotRecorder, base_pose, plan_passage,
                       quasi_static_contact, rigid_wire_head_height, strip_ends)
 
-# Tait-Bryan nodes: with rotation-vector (Lie group) or Euler-parameter nodes the head ran
-# away after 10-14 s on curves (notes/dynamics.md); Rxyz costs a mass-matrix update per step
-ROTATION_NODE = exu.NodeType.RotationRxyz
+NEWMARK_BETA, NEWMARK_GAMMA = 0.25, 0.5
 STAGE_GAP_M = 0.15  # geometric spacing of m1, m2 below the head along zeta (no physical effect)
 RUNAWAY_M = 1.5  # a head or steady-arm displacement beyond this is a divergence
 SLACK_TOL_N = 1e-3  # a dropper changes state only when |N| exceeds this (no chattering at N = 0)
+
+
+class ContactCompliance:
+    """Compliance c [m/N] of the gap to the contact force within one Newmark step: the
+    catenary's (b^T S^-1 b at an element's midpoint, S the catenary's iteration matrix,
+    b the shape-function load of a unit force along zeta) plus the head's.
+
+    The contact force is explicit in Exudyn's Newton iteration (the Jacobian has no
+    contact stiffness), which contracts only by K c per iteration. With c known the
+    pre-Newton function can solve the contact's scalar equation instead: given the force
+    F_a the iterate q responded to, g(F) = g(q) + c (F - F_a), so F = K max(0, -g(F)) is
+    F = K max(0, -(g(q) - c F_a)) / (1 + K c). The converged state is the same.
+    """
+
+    def __init__(self, state: StaticState, pant: PantographModel, h: float, beta: float, gamma: float):
+        from scipy.sparse.linalg import splu
+
+        free = state.free
+        S = state.K[free][:, free] + gamma / (beta * h) * state.C[free][:, free] \
+            + state.M[free][:, free] / (beta * h * h)
+        self.lu = splu(S.tocsc())
+        self.pos = np.full(state.mesh.n_dofs, -1)
+        self.pos[free] = np.arange(len(free))
+        self.head = float(np.linalg.inv(pant.step_matrix(h, beta, gamma))[2, 2])
+        self.cache: dict[tuple[int, int], float] = {}
+
+    def of(self, w_i: int, wire, e: int, zeta: np.ndarray) -> float:
+        key = (w_i, e)
+        if key not in self.cache:
+            f = nodal_load(wire, e, 0.5, zeta)
+            dofs = (6 * wire.nodes[e:e + 2, None] + np.arange(6)).ravel()
+            b = np.zeros(self.lu.shape[0])
+            keep = self.pos[dofs] >= 0
+            b[self.pos[dofs][keep]] = f[keep]
+            self.cache[key] = float(b @ self.lu.solve(b))
+        return self.cache[key] + self.head
 
 
 def _sparse(csr) -> exu.MatrixContainer:
@@ -64,7 +102,7 @@ class MonolithicModel:
     def __init__(self, state: StaticState, dt_s: float | None = None, uplift_N: float | None = None,
                  start_m: float | None = None, end_m: float | None = None, progress: bool = False,
                  rigid_wire: bool = False, head_load=None, preload_force_N: float | None = None,
-                 snapshot_every_s: float = 0.0):
+                 snapshot_every_s: float = 0.0, contact_solve: bool = True):
         """snapshot_every_s: keep the deformed shape this often for images (0: never);
         rigid_wire: contact with the static wire held rigid (no load on the catenary);
         head_load(t) -> N: a force on the head along zeta instead of the contact (for
@@ -94,6 +132,9 @@ class MonolithicModel:
         self.mbs.Assemble()
         self._index_coordinates()
         self.settings = self._settings()
+        # the contact's own scalar solve in the Newton iteration (not with a rigid wire)
+        self.compliance = (ContactCompliance(state, self.pant, self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA)
+                           if contact_solve and not rigid_wire and head_load is None else None)
 
     # ------------------------------------------------------------------ catenary
     def _build_catenary(self):
@@ -132,6 +173,10 @@ class MonolithicModel:
 
     # ---------------------------------------------------------------- pantograph
     def _build_pantograph(self):
+        """Base and three masses as points: the base's coordinates are prescribed along
+        the track, each mass is held on the line base + z zeta(t) by two coordinate
+        constraints (the prismatic joint) re-aligned with the track frame every step.
+        No rotations: the mass matrix stays constant (notes/performance.md)."""
         mbs, pant, st, pas = self.mbs, self.pant, self.state, self.passage
         r0, A0 = base_pose(st, pant, pas.start_m)
         dr, _, dA = st.track.pose_rates(pas.start_m, [0, 0, pant.roof_height_m])
@@ -141,42 +186,27 @@ class MonolithicModel:
         z3 = self.start.z3_m
         self.z0 = np.array([z3 - 2 * STAGE_GAP_M, z3 - STAGE_GAP_M, z3])
         zeta = A0[:, 2]
-        ground = mbs.CreateGround()
-        node_type = ROTATION_NODE
 
-        def body(offset, mass, gravity):
+        def point(offset, mass, gravity):
             r = r0 + offset * zeta
             vel = v * dr + np.cross(omega, r - r0)
-            return mbs.CreateRigidBody(referencePosition=r, referenceRotationMatrix=A0,
-                                       initialVelocity=vel, initialAngularVelocity=omega,
-                                       inertia=InertiaCuboid(density=(mass or 1.0) / 0.2**3, sideLengths=[0.2] * 3),
-                                       gravity=[0, 0, -G] if gravity else [0, 0, 0], nodeType=node_type)
+            return mbs.CreateMassPoint(referencePosition=r.tolist(), initialVelocity=vel.tolist(),
+                                       mass=mass, gravity=[0, 0, -G] if gravity else [0, 0, 0])
 
-        self.base = body(0.0, 0.0, False)
+        self.base = point(0.0, 1.0, False)  # its mass does not matter: all coordinates prescribed
         self.r0_init, self.A0_init = r0, A0
-        track = st.track
-        h = [0.0, 0.0, pant.roof_height_m]
-        s0 = pas.start_m
-
-        cache = {}
-
-        def base_offset(mbs, t, itemNumber, par):
-            # called at every residual and Jacobian: evaluate the track once per time value
-            if cache.get("t") != t:
-                r, A = track.pose(s0 + v * t, h)
-                ang = Rotation.from_matrix(A @ A0.T).as_euler("XYZ")
-                d = r - r0
-                cache["t"], cache["value"] = t, [d[0], d[1], d[2], ang[0], ang[1], ang[2]]
-            return cache["value"]
-
-        mbs.CreateGenericJoint(itemNumbers=[ground, self.base], position=r0, constrainedAxes=[1] * 6,
-                               useGlobalFrame=True, offsetUserFunction=base_offset)
-        self.bodies = []
-        for k in range(3):
-            b = body(self.z0[k], pant.m[k], True)
-            mbs.CreateGenericJoint(itemNumbers=[self.base, b], position=r0 + self.z0[k] * zeta,
-                                   constrainedAxes=[1, 1, 0, 1, 1, 1], useGlobalFrame=False)
-            self.bodies.append(b)
+        self._prescribe_base(r0)
+        self.bodies = [point(self.z0[k], float(pant.m[k]), True) for k in range(3)]
+        base_coords = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=mbs.GetObject(self.base)["nodeNumber"]))
+        # ConnectorCoordinateVector acts on the markers' current positions (reference plus
+        # displacement; measured on Exudyn 1.13.6): S1 p_base - S0 p_mass = offset = 0 with
+        # S0 = S1 = [xi eta]^T keeps the mass on the base's normal line
+        self.line_constraints = []
+        for k, b in enumerate(self.bodies):
+            coords = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=mbs.GetObject(b)["nodeNumber"]))
+            self.line_constraints.append(mbs.AddObject(ObjectConnectorCoordinateVector(
+                markerNumbers=[coords, base_coords], scalingMarker0=A0[:, :2].T.tolist(),
+                scalingMarker1=A0[:, :2].T.tolist(), offset=[0.0, 0.0])))
         # stage springs, preloaded for static equilibrium at F0 on level track
         g_zeta = G * zeta[2]
         pre = pant.stage_preloads(self.start.force_N if self.head_load is None else 0.0, g_zeta)
@@ -190,10 +220,40 @@ class MonolithicModel:
             self.springs.append(mbs.CreateSpringDamper(
                 itemNumbers=[chain[k], chain[k + 1]], referenceLength=float(lengths[k]),
                 stiffness=float(pant.k[k]), damping=float(pant.c[k]), force=-float(pre[k])))
-        mbs.CreateForce(itemNumber=self.bodies[0], loadVector=[0, 0, pant.uplift_N], bodyFixed=True)
-        self.head_marker = mbs.AddMarker(MarkerBodyRigid(bodyNumber=self.bodies[2], localPosition=[0, 0, 0]))
+        self.uplift = mbs.CreateForce(itemNumber=self.bodies[0], loadVector=(pant.uplift_N * zeta).tolist())
+        self.head_marker = mbs.AddMarker(MarkerBodyPosition(bodyNumber=self.bodies[2], localPosition=[0, 0, 0]))
         self.head_force = mbs.AddLoad(LoadForceVector(markerNumber=self.head_marker, loadVector=[0, 0, 0]))
-        self.head_torque = mbs.AddLoad(LoadTorqueVector(markerNumber=self.head_marker, loadVector=[0, 0, 0]))
+
+    def _prescribe_base(self, r0):
+        """The base point follows the track: its three coordinates are constrained to the
+        track pose at t (evaluated once per time value)."""
+        mbs, st, pant = self.mbs, self.state, self.pant
+        node = mbs.GetObject(self.base)["nodeNumber"]
+        ground = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
+        track, h, s0, v = st.track, [0.0, 0.0, pant.roof_height_m], self.passage.start_m, self.passage.speed_mps
+        cache = {}
+
+        def offset(j):
+            def f(mbs, t, itemNumber, lOffset):
+                if cache.get("t") != t:
+                    cache["t"], cache["d"] = t, track.pose(s0 + v * t, h)[0] - r0
+                return float(cache["d"][j])
+            return f
+
+        g_marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+        for j in range(3):
+            n_marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=j))
+            mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=[g_marker, n_marker], offset=0.0,
+                                                    offsetUserFunction=offset(j)))
+
+    def _align_with_track(self, t):
+        """Re-align the prismatic constraints and the uplift with the track frame at t."""
+        A = self._frame_at(t)
+        rows = A[:, :2].T
+        for c in self.line_constraints:
+            self.mbs.SetObjectParameter(c, "scalingMarker0", rows.tolist())
+            self.mbs.SetObjectParameter(c, "scalingMarker1", rows.tolist())
+        self.mbs.SetLoadParameter(self.uplift, "loadVector", (self.pant.uplift_N * A[:, 2]).tolist())
 
     # ---------------------------------------------------------- contact, droppers
     def _build_contact_loads(self):
@@ -242,6 +302,8 @@ class MonolithicModel:
         self.slack = ~self.start.taut.copy()
         self.elements = [0] * len(self.passage.wires)
         self.load_element = [-1] * len(self.passage.wires)
+        self.applied_force = [0.0] * len(self.passage.wires)
+        self.residual_calls = 0
 
     # ------------------------------------------------------------- per residual
     def _base_at(self, t):
@@ -280,7 +342,6 @@ class MonolithicModel:
     def _apply_contact(self, pts, r3, zeta):
         mbs = self.mbs
         total_f = np.zeros(3)
-        total_m = np.zeros(3)
         for w_i, cp in enumerate(pts):
             loads = self.wire_loads[w_i]
             if cp is None or self.rigid_wire:
@@ -295,14 +356,11 @@ class MonolithicModel:
                 self.load_element[w_i] = cp.element
             for ld, mk, f in zip(loads, marks, cp.node_forces):
                 mbs.SetLoadParameter(ld, 'load', float(f) if mk >= 0 else 0.0)
-        for cp in pts:
-            if cp is None:
-                continue
-            fh = -cp.force_N * zeta
-            total_f += fh
-            total_m += np.cross(cp.r_d - r3, fh)
+        for w_i, cp in enumerate(pts):
+            self.applied_force[w_i] = cp.force_N if cp is not None and not self.rigid_wire else 0.0
+            if cp is not None:
+                total_f -= cp.force_N * zeta
         mbs.SetLoadParameter(self.head_force, 'loadVector', total_f.tolist())
-        mbs.SetLoadParameter(self.head_torque, 'loadVector', total_m.tolist())
 
     def _apply_droppers(self, q, v):
         """Compensating loads of the droppers in the slack set (fixed during a Newton solve)."""
@@ -348,7 +406,22 @@ class MonolithicModel:
         # an iterate off the strip carries no contact force there; a converged state
         # off the strip stops the run (checked in _record)
         pts, r3, zeta = self.evaluate_contact(q, t)
+        self.residual_calls += 1
+        if self.compliance is not None and newton_it > 0:
+            pts = [self._solve_contact(w_i, cp, zeta) for w_i, cp in enumerate(pts)]
         self._apply_contact(pts, r3, zeta)
+
+    def _solve_contact(self, w_i: int, cp: ContactPoint | None, zeta: np.ndarray) -> ContactPoint | None:
+        """The contact force of the step's linear model (ContactCompliance), from the
+        gap of an iterate that responded to the force applied before it."""
+        if cp is None or not cp.on_strip:
+            return cp
+        K = self.passage.contact_stiffness
+        wire = self.passage.wires[w_i]
+        c = self.compliance.of(w_i, wire, cp.element, zeta)
+        g_free = cp.gap_m - c * self.applied_force[w_i]
+        f = K * -g_free / (1.0 + K * c) if g_free < 0.0 else 0.0
+        return dataclasses.replace(cp, force_N=f, node_forces=nodal_load(wire, cp.element, cp.xi, f * zeta))
 
     # ------------------------------------------------------------------ stepping
     def _settings(self) -> exu.SimulationSettings:
@@ -357,8 +430,8 @@ class MonolithicModel:
         ti.numberOfSteps = self.passage.n_steps
         ti.endTime = self.passage.duration_s
         ti.generalizedAlpha.useNewmark = True
-        ti.generalizedAlpha.newmarkBeta = 0.25
-        ti.generalizedAlpha.newmarkGamma = 0.5
+        ti.generalizedAlpha.newmarkBeta = NEWMARK_BETA
+        ti.generalizedAlpha.newmarkGamma = NEWMARK_GAMMA
         ti.generalizedAlpha.useIndex2Constraints = False  # index 3: the rheonomic base joint needs it
         ti.generalizedAlpha.computeInitialAccelerations = True
         ti.newton.useModifiedNewton = True
@@ -429,8 +502,9 @@ class MonolithicModel:
                 except (SimulationError, Dewirement) as e:
                     self._failure = str(e)
                     return False
+            self._align_with_track(t)
             if int(round(t / dt)) % 200 == 0:
-                mbs.solverSignalJacobianUpdate = True  # the joints turn with the base on curves
+                mbs.solverSignalJacobianUpdate = True  # the prismatic constraints turn on curves
             now = time.perf_counter()
             if self.progress and now - last_report[0] > 2.0:
                 last_report[0] = now
@@ -438,7 +512,7 @@ class MonolithicModel:
                       f"{self.recorder.k / (now - t_wall):6.0f} steps/s", file=sys.stderr)
             return True
 
-        mbs.SetPreNewtonResidualUserFunction(self._pre_newton)
+        mbs.SetPreNewtonResidualUserFunction(lambda mbs, t, it, dit: self._pre_newton(mbs, t, it, dit))
         mbs.SetPreStepUserFunction(pre_step)
         mbs.SetPostNewtonUserFunction(self._post_newton)
         self._pre_newton(mbs, 0.0, 0, 0)  # loads at t = 0 enter the initial accelerations
@@ -465,7 +539,7 @@ class MonolithicModel:
                    self.snapshots.result())
 
     def head_position(self) -> np.ndarray:
-        """Current head displacement along zeta from its start [m] (rigid body, global)."""
+        """Current head displacement from its start [m] (global)."""
         q = self.mbs.systemData.GetODE2Coordinates(copy=False)
         h = self.head_gidx
         return np.array([q[h], q[h + 1], q[h + 2]])
@@ -474,5 +548,4 @@ class MonolithicModel:
         """Current position and rotation matrix of the base body."""
         node = self.mbs.GetObject(self.base)['nodeNumber']
         r = np.array(self.mbs.GetNodeOutput(node, exu.OutputVariableType.Position))
-        A = np.array(self.mbs.GetNodeOutput(node, exu.OutputVariableType.RotationMatrix)).reshape(3, 3)
-        return r, A
+        return r, self._frame_at(self.mbs.systemData.GetTime())

@@ -60,3 +60,12 @@ class PantographModel:
         kc = k + 1j * w * c
         Z = np.array([[kc[0] + kc[1], -kc[1], 0], [-kc[1], kc[1] + kc[2], -kc[2]], [0, -kc[2], kc[2]]])
         return Z - w**2 * np.diag(m)
+
+    def step_matrix(self, h: float, beta: float, gamma: float) -> np.ndarray:
+        """Newmark iteration matrix K + gamma/(beta h) C + M/(beta h^2) of the three masses
+        (base fixed) [N/m]; its inverse's [2, 2] entry is the head's compliance in a step."""
+        k, c = self.k, self.c
+
+        def chain(x):
+            return np.array([[x[0] + x[1], -x[1], 0], [-x[1], x[1] + x[2], -x[2]], [0, -x[2], x[2]]])
+        return chain(k) + gamma / (beta * h) * chain(c) + np.diag(self.m) / (beta * h * h)

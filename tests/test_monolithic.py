@@ -34,7 +34,11 @@ def short_run(short_state):
     return MonolithicModel(short_state).simulate()
 
 
-def test_base_follows_the_track_frame_on_a_canted_curve():
+def test_base_follows_the_track_and_the_masses_stay_on_its_normal():
+    """On the canted curve the base point follows the track and each mass stays on the
+    line base + z zeta(t) (the prismatic joint), while the frame yaws by 0.01 rad."""
+    import exudyn as exu
+
     st = _state(CURVE)
     m = MonolithicModel(st, start_m=60.0, end_m=75.0)
     run = m.simulate()
@@ -42,6 +46,9 @@ def test_base_follows_the_track_frame_on_a_canted_curve():
     r_exp, A_exp = st.track.pose(run.s[-1], [0.0, 0.0, st.case.pantograph.roof_height_m])
     assert np.linalg.norm(r - r_exp) < 1e-9
     assert np.abs(A - A_exp).max() < 1e-9
+    for b in m.bodies:
+        p = np.array(m.mbs.GetNodeOutput(m.mbs.GetObject(b)["nodeNumber"], exu.OutputVariableType.Position))
+        assert np.abs(A[:, :2].T @ (p - r)).max() < 1e-9
     # the frame is really canted: zeta leans 150 mm / 1.5 m towards the centre
     assert math.isclose(A[:, 1] @ np.cross([0, 0, 1.0], A[:, 0]) / np.linalg.norm(np.cross([0, 0, 1.0], A[:, 0])),
                         math.cos(math.asin(0.1)), rel_tol=1e-9)
