@@ -138,7 +138,9 @@ class Section:
 @dataclass(frozen=True)
 class StaggerRange:
     """Staggers (b1, b2) in mm, outside of the curve positive, from pole from_pole on.
-    Even pole numbers carry b1, odd ones b2 (pole 0 carries b1)."""
+    Even pole numbers carry b1, odd ones b2 (pole 0 carries b1). Where the outside
+    changes side (a straight between curves of opposite hands) the parity shifts by one
+    pole so that the zig-zag continues (layout._running_staggers)."""
 
     from_pole: int
     b1_mm: float

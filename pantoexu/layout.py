@@ -115,9 +115,11 @@ def _radius(track: Track, s: float) -> float:
     return np.inf if abs(k) < 1e-9 else 1.0 / abs(k)
 
 
-def design_staggers(case: Case, track: Track, pole_s: np.ndarray) -> np.ndarray:
-    """Design staggers [m], outside of the curve positive; even poles b1, odd poles b2."""
+def design_staggers(case: Case, track: Track, pole_s: np.ndarray, parity_shift=None) -> np.ndarray:
+    """Design staggers [m], outside of the curve positive; even poles b1, odd poles b2
+    (pole i + parity_shift[i] decides, see _running_staggers)."""
     cat = case.catenary
+    shift = np.zeros(len(pole_s), int) if parity_shift is None else np.asarray(parity_shift, int)
     b = np.empty(len(pole_s))
     for i, s in enumerate(pole_s):
         if cat.stagger_rule is not None:
@@ -130,8 +132,19 @@ def design_staggers(case: Case, track: Track, pole_s: np.ndarray) -> np.ndarray:
         else:
             rng = [st for st in cat.staggers if st.from_pole <= i][-1]
             pair = (rng.b1_mm, rng.b2_mm)
-        b[i] = pair[i % 2] / 1000.0
+        b[i] = pair[(i + shift[i]) % 2] / 1000.0
     return b
+
+
+def _running_staggers(case: Case, track: Track, pole_s: np.ndarray) -> np.ndarray:
+    """Design staggers along eta. "Outside of the curve" changes side where the line
+    passes from a curve to one of the other hand (on the straight between them, at the
+    pole nearest the midpoint); there the b1/b2 parity shifts by one pole, so that the
+    zig-zag continues instead of two poles in a row taking the same side."""
+    outside = track.outside_sign(pole_s)
+    flips = np.concatenate([[0], np.cumsum(outside[1:] != outside[:-1])])
+    parity_shifted = design_staggers(case, track, pole_s, parity_shift=flips)
+    return -outside * parity_shifted
 
 
 def _pole_directions(case: Case, track: Track, pole_s: np.ndarray) -> np.ndarray:
@@ -260,7 +273,7 @@ def build_layout(case: Case, track: Track) -> Layout:
     if pole_s[-1] > track.length_m + 1e-6:
         raise CaseError(case.file, "catenary.span_lengths_m", float(pole_s[-1]),
                         f"the last pole must lie on the track (length {track.length_m:g} m)")
-    stagger = -track.outside_sign(pole_s) * design_staggers(case, track, pole_s)
+    stagger = _running_staggers(case, track, pole_s)
     r_cw, r_mw = _support_points(case, track, pole_s, stagger, np.zeros_like(stagger))
     sections = _section_layouts(case, track, pole_s, stagger)
 

@@ -45,6 +45,7 @@ from .passage import (QuasiStaticContact, Recorder, Run, SimulationError, Snapsh
                       quasi_static_contact, rigid_wire_head_height, strip_ends)
 
 NEWMARK_BETA, NEWMARK_GAMMA = 0.25, 0.5
+DROPPER_SLOTS = 96  # droppers that may be slack at the same time
 STAGE_GAP_M = 0.15  # geometric spacing of m1, m2 below the head along zeta (no physical effect)
 RUNAWAY_M = 1.5  # a head or steady-arm displacement beyond this is a divergence
 SLACK_TOL_N = 1e-3  # a dropper changes state only when |N| exceeds this (no chattering at N = 0)
@@ -75,6 +76,7 @@ class ContactCompliance:
         self.cache: dict[tuple[int, int], float] = {}
 
     def of(self, w_i: int, wire, e: int, zeta: np.ndarray) -> float:
+        """c [m/N] for element e of contact wire w_i (one back-substitution the first time)."""
         key = (w_i, e)
         if key not in self.cache:
             f = nodal_load(wire, e, 0.5, zeta)
@@ -195,6 +197,7 @@ class MonolithicModel:
 
         self.base = point(0.0, 1.0, False)  # its mass does not matter: all coordinates prescribed
         self.r0_init, self.A0_init = r0, A0
+        self._aligned_frame = A0
         self._prescribe_base(r0)
         self.bodies = [point(self.z0[k], float(pant.m[k]), True) for k in range(3)]
         base_coords = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=mbs.GetObject(self.base)["nodeNumber"]))
@@ -227,17 +230,13 @@ class MonolithicModel:
     def _prescribe_base(self, r0):
         """The base point follows the track: its three coordinates are constrained to the
         track pose at t (evaluated once per time value)."""
-        mbs, st, pant = self.mbs, self.state, self.pant
+        mbs = self.mbs
         node = mbs.GetObject(self.base)["nodeNumber"]
         ground = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
-        track, h, s0, v = st.track, [0.0, 0.0, pant.roof_height_m], self.passage.start_m, self.passage.speed_mps
-        cache = {}
 
         def offset(j):
             def f(mbs, t, itemNumber, lOffset):
-                if cache.get("t") != t:
-                    cache["t"], cache["d"] = t, track.pose(s0 + v * t, h)[0] - r0
-                return float(cache["d"][j])
+                return float(self._base_at(t)[0][j] - r0[j])
             return f
 
         g_marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
@@ -249,6 +248,9 @@ class MonolithicModel:
     def _align_with_track(self, t):
         """Re-align the prismatic constraints and the uplift with the track frame at t."""
         A = self._frame_at(t)
+        if np.array_equal(A, self._aligned_frame):
+            return  # straight, level track: nothing turns (and no allocations in Exudyn)
+        self._aligned_frame = A
         rows = A[:, :2].T
         for c in self.line_constraints:
             self.mbs.SetObjectParameter(c, "scalingMarker0", rows.tolist())
@@ -278,8 +280,14 @@ class MonolithicModel:
         if not np.allclose(np.abs(e), 1.0, atol=1e-12):
             raise NotImplementedError("the Exudyn dropper path assumes vertical droppers")
         self.drop_dofs = 6 * st.mesh.dropper_nodes + 2  # (D, 2) [CW z, MW z]
-        self.drop_loads = [[self.mbs.AddLoad(LoadCoordinate(markerNumber=self._marker(int(d)), load=0.0))
-                            for d in pair] for pair in self.drop_dofs]
+        self.drop_markers = [[int(self._marker(int(d))) for d in pair] for pair in self.drop_dofs]
+        # a pool of load pairs re-targeted to the droppers that are slack: Exudyn evaluates
+        # every load in every residual, and one pair per dropper cost ~20 % of it
+        n_slots = min(len(self.drop_dofs), DROPPER_SLOTS)
+        self.slot_loads = [[self.mbs.AddLoad(LoadCoordinate(markerNumber=mk, load=0.0)) for mk in self.drop_markers[0]]
+                           for _ in range(n_slots)]
+        self.free_slots = list(range(n_slots))[::-1]
+        self.slot_of: dict[int, int] = {}
 
     def _index_coordinates(self):
         """Global ODE2 indices, available after Assemble."""
@@ -298,7 +306,6 @@ class MonolithicModel:
         self.k_drop = st.droppers.k(st.l0_m)
         self.N0_drop = st.droppers.N0(st.l0_m)
         self.beta = st.case.catenary.rayleigh_beta_s
-        self.drop_comp = np.zeros(len(self.k_drop))
         self.slack = ~self.start.taut.copy()
         self.elements = [0] * len(self.passage.wires)
         self.load_element = [-1] * len(self.passage.wires)
@@ -364,19 +371,30 @@ class MonolithicModel:
 
     def _apply_droppers(self, q, v):
         """Compensating loads of the droppers in the slack set (fixed during a Newton solve)."""
-        gi = self.drop_gidx
-        comp = np.zeros(len(self.k_drop))
-        sl = self.slack
-        if sl.any():
-            dz = q[gi[sl, 1]] - q[gi[sl, 0]]
-            dv = v[gi[sl, 1]] - v[gi[sl, 0]]
-            comp[sl] = self.N0_drop[sl] + self.k_drop[sl] * (dz + self.beta * dv)
-        mbs = self.mbs
-        for d in np.flatnonzero((comp != 0.0) | (self.drop_comp != 0.0)):
-            c = float(comp[d])
-            mbs.SetLoadParameter(self.drop_loads[d][0], 'load', -c)
-            mbs.SetLoadParameter(self.drop_loads[d][1], 'load', c)
-        self.drop_comp = comp
+        gi, sl, mbs = self.drop_gidx, self.slack, self.mbs
+        for d in [d for d in self.slot_of if not sl[d]]:  # taut again: free its slot
+            j = self.slot_of.pop(d)
+            for ld in self.slot_loads[j]:
+                mbs.SetLoadParameter(ld, 'load', 0.0)
+            self.free_slots.append(j)
+        idx = np.flatnonzero(sl)
+        if len(idx) == 0:
+            return
+        dz = q[gi[idx, 1]] - q[gi[idx, 0]]
+        dv = v[gi[idx, 1]] - v[gi[idx, 0]]
+        comp = self.N0_drop[idx] + self.k_drop[idx] * (dz + self.beta * dv)
+        for d, c in zip(idx.tolist(), comp.tolist()):
+            j = self.slot_of.get(d)
+            if j is None:
+                if not self.free_slots:
+                    raise SimulationError(f"more than {len(self.slot_loads)} droppers slack at once "
+                                          f"(monolithic.DROPPER_SLOTS)")
+                j = self.free_slots.pop()
+                self.slot_of[d] = j
+                for ld, mk in zip(self.slot_loads[j], self.drop_markers[d]):
+                    mbs.SetLoadParameter(ld, 'markerNumber', mk)
+            mbs.SetLoadParameter(self.slot_loads[j][0], 'load', -c)
+            mbs.SetLoadParameter(self.slot_loads[j][1], 'load', c)
 
     def _post_newton(self, mbs, t):
         """Update the slack set from the converged step; a change repeats the step
@@ -436,9 +454,10 @@ class MonolithicModel:
         ti.generalizedAlpha.computeInitialAccelerations = True
         ti.newton.useModifiedNewton = True
         ti.newton.modifiedNewtonJacUpdatePerStep = False
-        # contraction ~0.07 per iteration (contact stiffness not in the Jacobian): 1e-3 is
-        # reached in 3 iterations and changes the statistics by < 0.05 % (notes/dynamics.md)
-        ti.newton.relativeTolerance = 1e-3
+        # 1e-3 let a pantograph against a rigid wire on R = 1500 m gain energy and run away
+        # after 13 s (the force of an unconverged iterate is what the step keeps); 1e-4 runs
+        # it to the end and costs ~0.2 residuals per step more (notes/dynamics.md)
+        ti.newton.relativeTolerance = 1e-4
         ti.newton.absoluteTolerance = 1e-9
         ti.newton.maxIterations = 25
         ti.verboseMode = 0
@@ -512,7 +531,7 @@ class MonolithicModel:
                       f"{self.recorder.k / (now - t_wall):6.0f} steps/s", file=sys.stderr)
             return True
 
-        mbs.SetPreNewtonResidualUserFunction(lambda mbs, t, it, dit: self._pre_newton(mbs, t, it, dit))
+        mbs.SetPreNewtonResidualUserFunction(self._pre_newton)
         mbs.SetPreStepUserFunction(pre_step)
         mbs.SetPostNewtonUserFunction(self._post_newton)
         self._pre_newton(mbs, 0.0, 0, 0)  # loads at t = 0 enter the initial accelerations

@@ -128,7 +128,7 @@ def plot_report_supports(runs, path) -> None:
     """Lateral support force and steady-arm angle per pole, one line per run."""
     fig, ax = plt.subplots(2, 1, figsize=(11, 6), sharex=True)
     for i, r in enumerate(runs):
-        poles = r["statics"]["poles"]
+        poles = sorted(r["statics"]["poles"], key=lambda p: p["s_m"])  # sections in an overlap share poles
         s = [p["s_m"] for p in poles]
         ax[0].plot(s, [p["f_lat_N"] for p in poles], "o-", ms=3, color=f"C{i}", label=r["summary"]["case"])
         ax[1].plot(s, [p["angle_deg"] for p in poles], "o-", ms=3, color=f"C{i}")
@@ -139,6 +139,38 @@ def plot_report_supports(runs, path) -> None:
     ax[1].set_xlabel("pole position s [m]")
     ax[0].legend(fontsize=8)
     ax[1].legend(fontsize=8)
+    fig.tight_layout()
+    atomic_save_figure(fig, path, dpi=110)
+    plt.close(fig)
+
+
+def plot_report_wire_forces(runs, path) -> None:
+    """Each contact wire's raw force where the strip touches more than one (overlaps),
+    with the total filtered force; one panel per run that has several wires."""
+    runs = [r for r in runs if r["wire_forces"].shape[1] > 1]
+    fig, axes = plt.subplots(len(runs), 1, figsize=(11, 3.2 * len(runs) + 0.4), squeeze=False)
+    for ax, r in zip(axes[:, 0], runs):
+        wf, s = r["wire_forces"], r["s"]
+        both = (wf > 0).sum(axis=1) > 1
+        lo, hi = (s[both].min() - 80.0, s[both].max() + 80.0) if both.any() else (s[0], s[-1])
+        for i in range(wf.shape[1]):
+            ax.plot(s, wf[:, i], lw=0.7, color=f"C{i}", label=f"contact wire of section {i} (raw)")
+        ax.plot(s, r["filtered"], color="k", lw=1.1, label="total, filtered 0-20 Hz")
+        for name, w in r["windows"].items():
+            a, b = w["window_m"]
+            if b > lo and a < hi:
+                ax.axvspan(a, b, color="C2", alpha=0.12)
+                ax.text(0.5 * (a + b), 0.97, f"{name} window", transform=ax.get_xaxis_transform(),
+                        ha="center", va="top", fontsize=8)
+        ax.axhline(350.0, color="C3", ls="--", lw=0.8, label="350 N limit")
+        ax.set_xlim(lo, hi)
+        view = (s >= lo) & (s <= hi)
+        ax.set_ylim(min(0.0, float(wf[view].min())) - 20.0, max(400.0, 1.1 * float(wf[view].max())))
+        ax.set_xlabel("pantograph position s [m]")
+        ax.set_ylabel("contact force [N]")
+        ax.set_title(f"{r['summary']['case']}: both wires on the strip over "
+                     f"{s[both].min():.0f}-{s[both].max():.0f} m" if both.any() else r["summary"]["case"], fontsize=9)
+        ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
     atomic_save_figure(fig, path, dpi=110)
     plt.close(fig)

@@ -6,7 +6,9 @@ Reads each DIR/summary.json and DIR/contact_force.csv (and DIR/statics.json and
 DIR/windows.json when the run wrote them) and writes REPORT_DIR/report.md, contact_force.png (filtered force of
 every run on shared axes, window and limit drawn), sweep.png (contact point on the strip
 against track position: the wire's zig-zag as the pantograph sees it) and, with statics,
-supports.png (lateral force and steady-arm angle per pole).
+supports.png (lateral force and steady-arm angle per pole) and, for runs with several
+contact wires (overlaps), wire_forces.png (each wire's force where the strip touches
+more than one).
 """
 from __future__ import annotations
 
@@ -29,6 +31,9 @@ def load_run_dir(d: Path) -> dict:
     data = {"dir": d, "summary": json.loads(s.read_text())}
     csv = np.genfromtxt(d / "contact_force.csv", delimiter=",", names=True)
     data["s"], data["filtered"], data["lateral"] = csv["s_m"], csv["force_filtered_N"], csv["strip_lateral_m"]
+    wires = [n for n in csv.dtype.names if n.startswith("wire") and n.endswith("_force_raw_N")]
+    data["wire_forces"] = (np.column_stack([csv[n] for n in wires]) if wires
+                           else np.asarray(csv["force_raw_N"])[:, None])
     st = d / "statics.json"
     data["statics"] = json.loads(st.read_text()) if st.exists() else None
     win = d / "windows.json"
@@ -56,7 +61,7 @@ def table(runs: list[dict]) -> str:
 
 
 def write_report(dirs: list[str | Path], out: str | Path) -> Path:
-    from .plots import plot_report_forces, plot_report_supports, plot_report_sweep
+    from .plots import plot_report_forces, plot_report_supports, plot_report_sweep, plot_report_wire_forces
 
     runs = [load_run_dir(Path(d)) for d in dirs]
     out = Path(out)
@@ -64,6 +69,9 @@ def write_report(dirs: list[str | Path], out: str | Path) -> Path:
     plot_report_forces(runs, out / "contact_force.png")
     plot_report_sweep(runs, out / "sweep.png")
     figures = ["contact_force.png", "sweep.png"]
+    if any(r["wire_forces"].shape[1] > 1 for r in runs):
+        plot_report_wire_forces(runs, out / "wire_forces.png")
+        figures.append("wire_forces.png")
     if any(r["statics"] for r in runs):
         plot_report_supports([r for r in runs if r["statics"]], out / "supports.png")
         figures.append("supports.png")

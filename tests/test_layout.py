@@ -67,3 +67,16 @@ def test_rule_rows_and_rule_based_poles(tmp_path):
     assert math.isclose(lay.pole_s_m[-1], 1210.0) and spans.max() <= 63.0 + 1e-9
     assert len(spans) == math.ceil(1210 / 63)
     assert np.allclose(np.abs(lay.stagger_m), 0.2)
+
+
+def test_zigzag_continues_between_curves_of_opposite_hands():
+    """Between a left and a right curve 'outside' changes side; the stagger parity
+    shifts there so that no two poles in a row take the same side."""
+    from conftest import ROOT
+
+    case = load_case(ROOT / "cases" / "two_sections" / "line.toml")
+    tr = Track.from_spec(case.track)
+    lay = build_layout(case, tr)
+    outside = tr.outside_sign(lay.pole_s_m)
+    assert (outside[1:] != outside[:-1]).sum() == 1  # one change of side, on the straight
+    assert np.all(np.sign(lay.stagger_m[1:]) != np.sign(lay.stagger_m[:-1]))

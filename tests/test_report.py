@@ -30,3 +30,18 @@ def test_report_rejects_an_unfinished_run(tmp_path, capsys):
     (tmp_path / "half").mkdir()
     assert main(["report", str(tmp_path / "half"), "--out", str(tmp_path / "r")]) == 2
     assert "no summary.json" in capsys.readouterr().err
+
+
+def test_report_draws_each_wire_of_an_overlap(tmp_path):
+    import dataclasses
+
+    t = np.arange(4000) * 1e-3
+    run = _run(150 + 10 * np.sin(2 * np.pi * 2.5 * t))
+    share = np.clip((run.s - 130.0) / 40.0, 0.0, 1.0)  # hand-over from wire 0 to wire 1 over 130-170 m
+    run = dataclasses.replace(run, wire_force=np.column_stack([run.force * (1 - share), run.force * share]))
+    write_run(run, tmp_path / "run")
+    header = (tmp_path / "run" / "contact_force.csv").read_text().splitlines()[0]
+    assert header.endswith("wire0_force_raw_N,wire1_force_raw_N")
+    assert main(["report", str(tmp_path / "run"), "--out", str(tmp_path / "report")]) == 0
+    assert (tmp_path / "report" / "wire_forces.png").stat().st_size > 5000
+    assert "wire_forces.png" in (tmp_path / "report" / "report.md").read_text()

@@ -83,3 +83,17 @@ def test_statics_command_writes_json_and_png(tmp_path):
     assert len(data["droppers"]) == 198 and data["all_droppers_taut"] is True
     assert (tmp_path / "statics.png").stat().st_size > 10000
     assert not list(tmp_path.glob(".*part"))
+
+
+def test_pruning_drops_only_round_off(states):
+    """prune removes the rotation round-off entries (> 10 % of them) and nothing that
+    matters: the products with a displacement field agree to 1e-11."""
+    from pantoexu.catenary.assemble import assemble_wires, prune
+
+    st = states["r4000"]
+    K = assemble_wires(st.case, st.mesh).K.tocsr()
+    P = prune(K)
+    assert P.nnz < 0.9 * K.nnz
+    for u in (st.u, np.random.default_rng(0).standard_normal(K.shape[0])):
+        assert np.abs(P @ u - K @ u).max() < 1e-11 * np.abs(K @ u).max()
+    assert np.array_equal(P.diagonal(), K.diagonal())

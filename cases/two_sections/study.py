@@ -11,8 +11,9 @@
 5. writes a figure of both wires' contact forces through the overlap and (with --out)
    an image of the pantograph in the overlap's middle span.
 
---quick runs 600-1300 m only (the straight window and the overlap; about a third of the
-full run). A full run is about 20 min on a 2-core machine.
+--quick runs 900-1220 m only (the overlap with a 100 m run-in; a few minutes; its
+statistics differ from the full run's by the shorter run-in, notes/dynamics.md). A full
+run is 10-15 min on a 2-core machine.
 """
 import dataclasses
 import sys
@@ -83,11 +84,12 @@ def main(quick: bool, out: Path | None):
     overlap = windows["overlap"]
     state = pantoexu.initialise(case)
     describe_overlap(state)
-    extent = dict(start_m=600.0, end_m=1300.0) if quick else {}
+    extent = dict(start_m=900.0, end_m=1220.0) if quick else {}
     run = pantoexu.simulate(state, snapshot_every_s=0.1, **extent)
-    print(f"line [{'600-1300 m' if quick else 'whole line'}], uplift {run.uplift_force_N:.2f} N, "
+    print(f"line [{'900-1220 m' if quick else 'whole line'}], uplift {run.uplift_force_N:.2f} N, "
           f"{run.t[-1]:.1f} s simulated in {run.wall_time_s:.0f} s")
-    window_line("straight", pantoexu.statistics(run))
+    if run.s[0] <= case.run.window_m[0]:
+        window_line("straight", pantoexu.statistics(run))
     for name, w in case.run.windows:
         if run.s[0] <= w[0] and w[1] <= run.s[-1]:
             window_line(name, pantoexu.statistics(run, w))
@@ -103,7 +105,7 @@ def main(quick: bool, out: Path | None):
         print(f"wrote {out}/overlap_forces.png and {out}/overlap.png")
     # a variant made in code: lower the out-of-running wires
     low = pantoexu.initialise(lower_raise(case, 0.25))
-    run_low = pantoexu.simulate(low, start_m=600.0 if quick else None, end_m=overlap[1] + 60.0)
+    run_low = pantoexu.simulate(low, start_m=900.0 if quick else None, end_m=overlap[1] + 60.0)
     print("out-of-running ends raised 0.25 m instead of 0.40 m:")
     window_line("overlap", pantoexu.statistics(run_low, overlap))
     overlap_share(run_low, overlap)

@@ -141,3 +141,16 @@ def ground_springs(nodes: np.ndarray, k: float, n: int) -> sp.csr_matrix:
     for j in range(3):
         d[6 * nodes + j] = k
     return sp.diags(d).tocsr()
+
+
+def prune(A, rtol: float = 1e-12):
+    """A without the entries that are round-off: |A_ij| <= rtol sqrt(|A_ii A_jj|).
+
+    Rotating element matrices to global axes leaves ~14 % of the entries at 1e-16 of
+    their row's scale; they cost time in every product of the dynamic solvers
+    (notes/performance.md) and carry nothing.
+    """
+    A = A.tocoo()
+    d = np.sqrt(np.abs(A.diagonal()))
+    keep = np.abs(A.data) > rtol * d[A.row] * d[A.col]
+    return sp.csr_matrix((A.data[keep], (A.row[keep], A.col[keep])), shape=A.shape)

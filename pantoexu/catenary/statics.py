@@ -23,7 +23,7 @@ from scipy.sparse.linalg import splu
 from ..case import Case
 from ..layout import Layout
 from ..track import Track
-from .assemble import Droppers, assemble_wires, droppers, ground_bars, ground_springs, node_dofs
+from .assemble import Droppers, assemble_wires, droppers, ground_bars, ground_springs, node_dofs, prune
 from .mesh import Mesh
 
 G = 9.81
@@ -224,6 +224,7 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh) -> StaticSt
     K_full = (K_rel + drop.stiffness(l0, all_taut)).tocsr()
     C = (cat.rayleigh_alpha_1ps * M + cat.rayleigh_beta_s * K_full
          + ground_springs(mw_nodes, cat.messenger_support.damping_Ns_per_m, n)).tocsr()
+    M, K_full, C = prune(M), prune(K_full), prune(C)
     return StaticState(case, track, layout, mesh, M, K_full, C, f_rel + drop.load(l0, all_taut), fixed, drop,
                        l0, rel.u, rel.taut, _pole_results(layout, mesh, R_cw), hinge, F_arm,
                        float(np.max(np.linalg.norm(dev, axis=1))))
