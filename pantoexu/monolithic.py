@@ -46,21 +46,29 @@ from .passage import (QuasiStaticContact, Recorder, Run, SimulationError, Snapsh
 
 NEWMARK_BETA, NEWMARK_GAMMA = 0.25, 0.5
 DROPPER_SLOTS = 96  # droppers that may be slack at the same time
+JACOBIAN_REFRESH_STEPS = 200  # the kept LU is refreshed this often (the prismatic constraints turn)
 STAGE_GAP_M = 0.15  # geometric spacing of m1, m2 below the head along zeta (no physical effect)
 RUNAWAY_M = 1.5  # a head or steady-arm displacement beyond this is a divergence
 SLACK_TOL_N = 1e-3  # a dropper changes state only when |N| exceeds this (no chattering at N = 0)
 
 
-class ContactCompliance:
-    """Compliance c [m/N] of the gap to the contact force within one Newmark step: the
-    catenary's (b^T S^-1 b at an element's midpoint, S the catenary's iteration matrix,
-    b the shape-function load of a unit force along zeta) plus the head's.
+class StepCompliance:
+    """Compliances [m/N] within one Newmark step, for the loads the pre-Newton function
+    sets from the current iterate (S: the catenary's iteration matrix, droppers taut).
 
-    The contact force is explicit in Exudyn's Newton iteration (the Jacobian has no
-    contact stiffness), which contracts only by K c per iteration. With c known the
-    pre-Newton function can solve the contact's scalar equation instead: given the force
-    F_a the iterate q responded to, g(F) = g(q) + c (F - F_a), so F = K max(0, -g(F)) is
-    F = K max(0, -(g(q) - c F_a)) / (1 + K c). The converged state is the same.
+    - contact: c = b^T S^-1 b at the contact point (b: the shape-function load of a unit
+      force along zeta) plus the head's. The contact force is explicit in Exudyn's
+      Newton iteration (no contact stiffness in the Jacobian), which then contracts only
+      by K c per iteration. With c the pre-Newton function solves the contact's scalar
+      equation instead: given the force F_a the iterate q responded to,
+      g(F) = g(q) + c (F - F_a), so F = K max(0, -g(F)) is
+      F = K max(0, -(g(q) - c F_a)) / (1 + K c).
+    - slack dropper: c_d = e^T S^-1 e, e = e_MW,z - e_CW,z. Its compensating load
+      f = N0 + k (d + beta_R d'), where d grows by c_d per unit of f, is likewise solved:
+      f = (f(q) - k_e c_d f_a) / (1 - k_e c_d), k_e = k (1 + beta_R gamma / (beta h)).
+
+    The converged states are the same as with the plain iteration; only fewer
+    iterations are needed (notes/performance.md).
     """
 
     def __init__(self, state: StaticState, pant: PantographModel, h: float, beta: float, gamma: float):
@@ -73,19 +81,32 @@ class ContactCompliance:
         self.pos = np.full(state.mesh.n_dofs, -1)
         self.pos[free] = np.arange(len(free))
         self.head = float(np.linalg.inv(pant.step_matrix(h, beta, gamma))[2, 2])
-        self.cache: dict[tuple[int, int], float] = {}
+        self.cache: dict[tuple[int, int], np.ndarray] = {}
+        self.dropper_cache: dict[int, float] = {}
 
-    def of(self, w_i: int, wire, e: int, zeta: np.ndarray) -> float:
-        """c [m/N] for element e of contact wire w_i (one back-substitution the first time)."""
+    def of(self, w_i: int, wire, e: int, xi: float, zeta: np.ndarray) -> float:
+        """c [m/N] at xi of element e of contact wire w_i. The element's 12x12 block of
+        S^-1 is computed the first time the contact reaches it (12 back-substitutions)."""
         key = (w_i, e)
         if key not in self.cache:
-            f = nodal_load(wire, e, 0.5, zeta)
             dofs = (6 * wire.nodes[e:e + 2, None] + np.arange(6)).ravel()
-            b = np.zeros(self.lu.shape[0])
             keep = self.pos[dofs] >= 0
-            b[self.pos[dofs][keep]] = f[keep]
-            self.cache[key] = float(b @ self.lu.solve(b))
-        return self.cache[key] + self.head
+            E = np.zeros((self.lu.shape[0], 12))
+            E[self.pos[dofs][keep], np.flatnonzero(keep)] = 1.0
+            self.cache[key] = E.T @ self.lu.solve(E)
+        n = nodal_load(wire, e, xi, zeta)
+        return float(n @ self.cache[key] @ n) + self.head
+
+    def dropper(self, d: int, dofs: np.ndarray) -> float:
+        """c_d [m/N] of dropper d between its CW and MW vertical DOFs `dofs` (one
+        back-substitution the first time it slackens)."""
+        if d not in self.dropper_cache:
+            e = np.zeros(self.lu.shape[0])
+            for dof, sign in zip(dofs, (-1.0, 1.0)):
+                if self.pos[dof] >= 0:
+                    e[self.pos[dof]] = sign
+            self.dropper_cache[d] = float(e @ self.lu.solve(e))
+        return self.dropper_cache[d]
 
 
 def _sparse(csr) -> exu.MatrixContainer:
@@ -135,7 +156,7 @@ class MonolithicModel:
         self._index_coordinates()
         self.settings = self._settings()
         # the contact's own scalar solve in the Newton iteration (not with a rigid wire)
-        self.compliance = (ContactCompliance(state, self.pant, self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA)
+        self.compliance = (StepCompliance(state, self.pant, self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA)
                            if contact_solve and not rigid_wire and head_load is None else None)
 
     # ------------------------------------------------------------------ catenary
@@ -310,6 +331,7 @@ class MonolithicModel:
         self.elements = [0] * len(self.passage.wires)
         self.load_element = [-1] * len(self.passage.wires)
         self.applied_force = [0.0] * len(self.passage.wires)
+        self.drop_applied: dict[int, float] = {}
         self.residual_calls = 0
 
     # ------------------------------------------------------------- per residual
@@ -369,7 +391,7 @@ class MonolithicModel:
                 total_f -= cp.force_N * zeta
         mbs.SetLoadParameter(self.head_force, 'loadVector', total_f.tolist())
 
-    def _apply_droppers(self, q, v):
+    def _apply_droppers(self, q, v, newton_it: int = 0):
         """Compensating loads of the droppers in the slack set (fixed during a Newton solve)."""
         gi, sl, mbs = self.drop_gidx, self.slack, self.mbs
         for d in [d for d in self.slot_of if not sl[d]]:  # taut again: free its slot
@@ -377,13 +399,17 @@ class MonolithicModel:
             for ld in self.slot_loads[j]:
                 mbs.SetLoadParameter(ld, 'load', 0.0)
             self.free_slots.append(j)
+            self.drop_applied.pop(d, None)
         idx = np.flatnonzero(sl)
         if len(idx) == 0:
             return
         dz = q[gi[idx, 1]] - q[gi[idx, 0]]
         dv = v[gi[idx, 1]] - v[gi[idx, 0]]
         comp = self.N0_drop[idx] + self.k_drop[idx] * (dz + self.beta * dv)
+        if self.compliance is not None and newton_it > 0:
+            comp = self._solve_droppers(idx, comp)
         for d, c in zip(idx.tolist(), comp.tolist()):
+            self.drop_applied[d] = c
             j = self.slot_of.get(d)
             if j is None:
                 if not self.free_slots:
@@ -395,6 +421,19 @@ class MonolithicModel:
                     mbs.SetLoadParameter(ld, 'markerNumber', mk)
             mbs.SetLoadParameter(self.slot_loads[j][0], 'load', -c)
             mbs.SetLoadParameter(self.slot_loads[j][1], 'load', c)
+
+    def _solve_droppers(self, idx: np.ndarray, comp: np.ndarray) -> np.ndarray:
+        """The slack droppers' compensating loads of the step's linear model (StepCompliance)."""
+        h = self.passage.dt_s
+        out = comp.copy()
+        for i, d in enumerate(idx.tolist()):
+            applied = self.drop_applied.get(d)
+            if applied is None:
+                continue
+            ke_cd = self.k_drop[d] * (1.0 + self.beta * NEWMARK_GAMMA / (NEWMARK_BETA * h)) \
+                * self.compliance.dropper(d, self.drop_dofs[d])
+            out[i] = (comp[i] - ke_cd * applied) / (1.0 - ke_cd)
+        return out
 
     def _post_newton(self, mbs, t):
         """Update the slack set from the converged step; a change repeats the step
@@ -416,7 +455,7 @@ class MonolithicModel:
         sd = mbs.systemData
         q = sd.GetODE2Coordinates(copy=False)
         v = sd.GetODE2Coordinates_t(copy=False)
-        self._apply_droppers(q, v)
+        self._apply_droppers(q, v, newton_it if self.head_load is None else 0)
         if self.head_load is not None:
             f = float(self.head_load(t)) * self._frame_at(t)[:, 2]
             mbs.SetLoadParameter(self.head_force, 'loadVector', f.tolist())
@@ -436,7 +475,7 @@ class MonolithicModel:
             return cp
         K = self.passage.contact_stiffness
         wire = self.passage.wires[w_i]
-        c = self.compliance.of(w_i, wire, cp.element, zeta)
+        c = self.compliance.of(w_i, wire, cp.element, cp.xi, zeta)
         g_free = cp.gap_m - c * self.applied_force[w_i]
         f = K * -g_free / (1.0 + K * c) if g_free < 0.0 else 0.0
         return dataclasses.replace(cp, force_N=f, node_forces=nodal_load(wire, cp.element, cp.xi, f * zeta))
@@ -522,7 +561,7 @@ class MonolithicModel:
                     self._failure = str(e)
                     return False
             self._align_with_track(t)
-            if int(round(t / dt)) % 200 == 0:
+            if int(round(t / dt)) % JACOBIAN_REFRESH_STEPS == 0:
                 mbs.solverSignalJacobianUpdate = True  # the prismatic constraints turn on curves
             now = time.perf_counter()
             if self.progress and now - last_report[0] > 2.0:
