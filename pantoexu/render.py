@@ -124,8 +124,15 @@ def render_case(state: StaticState, out: str | Path, time_s: float | None = None
         return [render_frame(state, static_frame(state, state.case.run.window_m[0]), out, scale)]
     from .simulate import simulate
 
+    passage = plan_passage(state)
     end = state.case.run.window_m[1]
-    every = _snapshot_interval(state, end, frames)
+    if frames == 0:  # one image at time_s: run to it and keep only its shape
+        end = min(end, passage.start_m + passage.speed_mps * time_s)
+        if end <= passage.start_m:
+            raise RenderError(f"--time {time_s:g} s: the passage starts at t = 0 s (s = {passage.start_m:g} m)")
+        every = (end - passage.start_m) / passage.speed_mps
+    else:
+        every = _snapshot_interval(state, end, frames)
     run = simulate(state, solver, end_m=end, snapshot_every_s=every)
     return _render_selection(state, frames_from_snapshots(run.snapshots, run.t, run.force), out,
                              time_s, frames, scale)
@@ -133,9 +140,10 @@ def render_case(state: StaticState, out: str | Path, time_s: float | None = None
 
 # ---------------------------------------------------------------------------- helpers
 def _snapshot_interval(state: StaticState, end_m: float, frames: int) -> float:
+    """Snapshot spacing [s] that gives about `frames` shapes between start and end_m."""
     dt = state.case.run.dt_s
     duration = (end_m - plan_passage(state).start_m) / (state.case.run.speed_kmh / 3.6)
-    return dt if frames <= 1 else max(dt, duration / (frames - 1) * 0.999)
+    return duration if frames <= 1 else max(dt, duration / (frames - 1) * 0.999)
 
 
 def _render_selection(state, all_frames, out, time_s, frames, scale) -> list[Path]:

@@ -80,3 +80,13 @@ def test_run_directory_snapshots_render(tmp_path):
     [img] = render_run(run_dir, tmp_path / "mid.png", time_s=0.2)
     assert img.exists()
     assert main(["render", str(run_dir), "--out", str(tmp_path / "late.png"), "--time", "99"]) == 2
+
+
+def test_case_image_at_a_time_runs_only_to_it(tmp_path):
+    from pantoexu.render import render_case
+
+    st = initialise(load_case(_short_case(tmp_path)))
+    [img] = render_case(st, tmp_path / "t.png", time_s=0.1)
+    assert img.exists()
+    with pytest.raises(RenderError, match="outside the run's snapshots"):
+        render_case(st, tmp_path / "late.png", time_s=5.0)  # past the window's end (40 m)
