@@ -119,7 +119,8 @@ class MonolithicModel:
     """Build the Exudyn system for a static state; `simulate()` runs the passage.
 
     Attributes users may touch before simulating: `mbs`, `SC`, `settings`
-    (exu.SimulationSettings), `passage`.
+    (exu.SimulationSettings), `passage`. After it: `residual_calls` (residual
+    evaluations of the run, for benchmarks).
     """
 
     def __init__(self, state: StaticState, dt_s: float | None = None, uplift_N: float | None = None,
@@ -130,7 +131,10 @@ class MonolithicModel:
         rigid_wire: contact with the static wire held rigid (no load on the catenary);
         head_load(t) -> N: a force on the head along zeta instead of the contact (for
         frequency responses); preload_force_N: preloads of stages 2 and 3 for this contact
-        force instead of the equilibrium one (a deliberately disturbed start, for tests)."""
+        force instead of the equilibrium one (a deliberately disturbed start, for tests);
+        contact_solve: solve the contact force and the slack droppers' loads with the step
+        compliances inside the Newton iteration (StepCompliance; False: the plain
+        fixed-point iteration, same converged result, more iterations)."""
         case = state.case if uplift_N is None else state.case.with_uplift(uplift_N)
         self.state = state
         self.pant = PantographModel.from_spec(case.pantograph)
