@@ -159,3 +159,23 @@ def nodal_load(wire: WireGeometry, e: int, xi: float, force: np.ndarray) -> np.n
     node_f[6:9] = R.T @ np.array([xi * fl[0], h3 * fl[1], h3 * fl[2]])
     node_f[9:12] = R.T @ np.array([0.0, -h4 * L * fl[2], h4 * L * fl[1]])
     return node_f
+
+
+def nodal_load_basis(wire: WireGeometry, e: int, force: np.ndarray):
+    """W (12, 6) with nodal_load(wire, e, xi, force) = W @ shape_basis(xi): the nodal
+    load of a point force as a combination of the element's six shape functions."""
+    R, L = wire.R[e], wire.L[e]
+    fl = R @ force
+    axial = R.T @ np.array([fl[0], 0.0, 0.0])
+    trans = R.T @ np.array([0.0, fl[1], fl[2]])
+    rot = R.T @ np.array([0.0, -L * fl[2], L * fl[1]])
+    W = np.zeros((12, 6))
+    W[0:3, 0], W[6:9, 1] = axial, axial  # (1 - xi), xi
+    W[0:3, 2], W[3:6, 3] = trans, rot  # h1, h2
+    W[6:9, 4], W[9:12, 5] = trans, rot  # h3, h4
+    return W
+
+
+def shape_basis(xi: float) -> np.ndarray:
+    """[1 - xi, xi, h1, h2, h3, h4] at xi (the functions of nodal_load_basis)."""
+    return np.array([1.0 - xi, xi, *hermite(xi)])

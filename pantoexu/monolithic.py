@@ -39,7 +39,7 @@ from exudyn.utilities import (LoadCoordinate, LoadForceVector, MarkerBodyPositio
                               ObjectConnectorCoordinateVector, ObjectGenericODE2)
 
 from .catenary.statics import StaticState
-from .contact import ContactPoint, Dewirement, check_strip, contact, nodal_load
+from .contact import ContactPoint, Dewirement, check_strip, contact, nodal_load, nodal_load_basis, shape_basis
 from .pantograph import G, PantographModel
 from .passage import (QuasiStaticContact, Recorder, Run, SimulationError, SnapshotRecorder, base_pose, plan_passage,
                       quasi_static_contact, rigid_wire_head_height, strip_ends)
@@ -85,17 +85,18 @@ class StepCompliance:
         self.dropper_cache: dict[int, float] = {}
 
     def of(self, w_i: int, wire, e: int, xi: float, zeta: np.ndarray) -> float:
-        """c [m/N] at xi of element e of contact wire w_i. The element's 12x12 block of
-        S^-1 is computed the first time the contact reaches it (12 back-substitutions)."""
+        """c [m/N] at xi of element e of contact wire w_i: phi(xi)^T (W^T S^-1 W) phi(xi),
+        W the element's six shape-function loads (contact.nodal_load_basis), computed the
+        first time the contact reaches the element (six back-substitutions)."""
         key = (w_i, e)
         if key not in self.cache:
             dofs = (6 * wire.nodes[e:e + 2, None] + np.arange(6)).ravel()
             keep = self.pos[dofs] >= 0
-            E = np.zeros((self.lu.shape[0], 12))
-            E[self.pos[dofs][keep], np.flatnonzero(keep)] = 1.0
-            self.cache[key] = E.T @ self.lu.solve(E)
-        n = nodal_load(wire, e, xi, zeta)
-        return float(n @ self.cache[key] @ n) + self.head
+            W = np.zeros((self.lu.shape[0], 6))
+            W[self.pos[dofs][keep]] = nodal_load_basis(wire, e, zeta)[keep]
+            self.cache[key] = W.T @ self.lu.solve(W)
+        phi = shape_basis(xi)
+        return float(phi @ self.cache[key] @ phi) + self.head
 
     def dropper(self, d: int, dofs: np.ndarray) -> float:
         """c_d [m/N] of dropper d between its CW and MW vertical DOFs `dofs` (one
