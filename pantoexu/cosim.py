@@ -33,8 +33,8 @@ from scipy.sparse.linalg import splu
 
 from .catenary.beam import local_axes
 from .catenary.statics import StaticState
-from .pantograph import G, PantographModel
-from .passage import (Recorder, Run, SimulationError, SnapshotRecorder, base_pose, plan_passage, quasi_static_contact,
+from .pantograph import G
+from .passage import (Recorder, Run, SimulationError, SnapshotRecorder, base_pose, quasi_static_contact, solver_inputs,
                       strip_ends)
 
 BETA, GAMMA = 0.25, 0.5
@@ -95,10 +95,8 @@ class CoSimulation:
     def __init__(self, state: StaticState, dt_s: float | None = None, uplift_N: float | None = None,
                  start_m: float | None = None, end_m: float | None = None, progress: bool = False,
                  snapshot_every_s: float = 0.0):
-        case = state.case if uplift_N is None else state.case.with_uplift(uplift_N)
         self.state = state
-        self.pant = PantographModel.from_spec(case.pantograph)
-        self.passage = plan_passage(state, dt_s, start_m, end_m)
+        self.pant, self.passage = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
         self.progress = progress
         self.snapshot_every_s = snapshot_every_s
         self.start = quasi_static_contact(state, self.pant, self.passage, self.passage.start_m)

@@ -41,8 +41,8 @@ from exudyn.utilities import (LoadCoordinate, LoadForceVector, MarkerBodyPositio
 from .catenary.statics import StaticState
 from .contact import ContactPoint, Dewirement, check_strip, contact, nodal_load, nodal_load_basis, shape_basis
 from .pantograph import G, PantographModel
-from .passage import (QuasiStaticContact, Recorder, Run, SimulationError, SnapshotRecorder, base_pose, plan_passage,
-                      quasi_static_contact, rigid_wire_head_height, strip_ends)
+from .passage import (QuasiStaticContact, Recorder, Run, SimulationError, SnapshotRecorder, base_pose,
+                      quasi_static_contact, rigid_wire_head_height, solver_inputs, strip_ends)
 
 NEWMARK_BETA, NEWMARK_GAMMA = 0.25, 0.5
 DROPPER_SLOTS = 96  # droppers that may be slack at the same time
@@ -136,10 +136,8 @@ class MonolithicModel:
         contact_solve: solve the contact force and the slack droppers' loads with the step
         compliances inside the Newton iteration (StepCompliance; False: the plain
         fixed-point iteration, same converged result, more iterations)."""
-        case = state.case if uplift_N is None else state.case.with_uplift(uplift_N)
         self.state = state
-        self.pant = PantographModel.from_spec(case.pantograph)
-        self.passage = plan_passage(state, dt_s, start_m, end_m)
+        self.pant, self.passage = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
         self.progress = progress
         self.snapshot_every_s = snapshot_every_s
         self.rigid_wire, self.head_load = rigid_wire, head_load
@@ -222,7 +220,6 @@ class MonolithicModel:
                                        mass=mass, gravity=[0, 0, -G] if gravity else [0, 0, 0])
 
         self.base = point(0.0, 1.0, False)  # its mass does not matter: all coordinates prescribed
-        self.r0_init, self.A0_init = r0, A0
         self._aligned_frame = A0
         self._prescribe_base(r0)
         self.bodies = [point(self.z0[k], float(pant.m[k]), True) for k in range(3)]

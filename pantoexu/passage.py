@@ -59,6 +59,13 @@ def plan_passage(state: StaticState, dt_s: float | None = None, start_m: float |
                    case.catenary.contact_wire.radius_m, wires)
 
 
+def solver_inputs(state: StaticState, dt_s: float | None = None, uplift_N: float | None = None,
+                  start_m: float | None = None, end_m: float | None = None):
+    """The pantograph (with the uplift override) and the passage both solvers run."""
+    case = state.case if uplift_N is None else state.case.with_uplift(uplift_N)
+    return PantographModel.from_spec(case.pantograph), plan_passage(state, dt_s, start_m, end_m)
+
+
 def base_pose(state: StaticState, pant: PantographModel, s: float):
     """Base position r_0 and frame A at track position s (method.md 7)."""
     return state.track.pose(s, [0.0, 0.0, pant.roof_height_m])

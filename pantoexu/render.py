@@ -201,8 +201,7 @@ def _scene(state: StaticState, frame: Frame, scale: float, reach_m: float):
         g.append(_rod(gr, foot, top, 0.12, _GREY))
         g.append(_rod(gr, top - [0, 0, 0.5], lay.r_mw[p], 0.04, _GREY))
     g += _track(gr, state, frame.s_m, reach_m)
-    head, centre = _pantograph(gr, state, frame, scale, g)
-    r0, A = base_pose(state, PantographModel.from_spec(state.case.pantograph), frame.s_m)
+    centre, A = _pantograph(gr, state, frame, scale, g)
     # from behind and above, on the side away from the nearest masts
     pole_side = lay.pole_dir[int(np.argmin(np.abs(lay.pole_s_m - frame.s_m)))]
     eye = EYE[0] * A[:, 0] + EYE[1] * pole_side + EYE[2] * A[:, 2]
@@ -210,6 +209,7 @@ def _scene(state: StaticState, frame: Frame, scale: float, reach_m: float):
 
 
 def _pantograph(gr, state, frame: Frame, scale: float, g: list):
+    """Adds the car, frame and head to g; returns the camera centre and the track frame."""
     pant = PantographModel.from_spec(state.case.pantograph)
     r0, A = base_pose(state, pant, frame.s_m)
     zeta = A[:, 2]
@@ -222,7 +222,7 @@ def _pantograph(gr, state, frame: Frame, scale: float, g: list):
     knee = 0.5 * (r0 + head) + 0.9 * A[:, 0]
     g += [body, _rod(gr, r0 - 0.8 * A[:, 0], knee, 0.04, _DARK), _rod(gr, knee, head - 0.15 * zeta, 0.03, _DARK),
           _box(gr, head - 0.05 * zeta, A, (0.12, pant.strip_length_m, 0.06), _RED)]
-    return head, head + 0.4 * zeta
+    return head + 0.4 * zeta, A
 
 
 def _track(gr, state, s_m: float, reach_m: float) -> list:

@@ -1,4 +1,5 @@
-"""Shared helpers: case files edited as text, and a straight beam chain for FE checks."""
+"""Shared helpers: case files edited as text, a straight beam chain for FE checks, and the
+solver-agreement assertions of issue 4."""
 from __future__ import annotations
 
 import re
@@ -48,3 +49,18 @@ def straight_state():
     from pantoexu import initialise, load_case
 
     return initialise(load_case(STRAIGHT))
+
+
+def assert_solvers_agree(mono, ref):
+    """Issue 4's tolerances between the monolithic run and the reference: mean 0.5 %,
+    standard deviation 2 %, maximum 3 %, the same window, filtered forces correlated > 0.99."""
+    from pantoexu import statistics
+    from pantoexu.results import filtered_force, window_mask
+
+    a, b = statistics(mono)["contact_force_N"], statistics(ref)["contact_force_N"]
+    assert abs(a["mean"] / b["mean"] - 1) < 0.005
+    assert abs(a["std"] / b["std"] - 1) < 0.02
+    assert abs(a["max"] / b["max"] - 1) < 0.03
+    w = window_mask(mono)
+    assert np.array_equal(w, window_mask(ref))
+    assert np.corrcoef(filtered_force(mono)[w], filtered_force(ref)[w])[0, 1] > 0.99

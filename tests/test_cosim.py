@@ -8,8 +8,7 @@ import numpy as np
 import pytest
 
 from pantoexu import initialise, load_case, simulate, statistics
-from pantoexu.results import filtered_force, window_mask
-from conftest import ROOT
+from conftest import ROOT, assert_solvers_agree
 
 CASES = {"straight": ROOT / "tests" / "data" / "short_straight.toml",
          "curve": ROOT / "tests" / "data" / "short_curve.toml"}
@@ -22,14 +21,7 @@ def pair(request):
 
 
 def test_solvers_agree(pair):
-    mono, ref = pair
-    a, b = statistics(mono)["contact_force_N"], statistics(ref)["contact_force_N"]
-    assert abs(a["mean"] / b["mean"] - 1) < 0.005
-    assert abs(a["std"] / b["std"] - 1) < 0.02
-    assert abs(a["max"] / b["max"] - 1) < 0.03
-    w = window_mask(mono)
-    assert np.array_equal(w, window_mask(ref))
-    assert np.corrcoef(filtered_force(mono)[w], filtered_force(ref)[w])[0, 1] > 0.99
+    assert_solvers_agree(*pair)
 
 
 def test_droppers_slacken_in_both(pair):

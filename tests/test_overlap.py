@@ -8,11 +8,10 @@ the other.
 import numpy as np
 import pytest
 
-from pantoexu import initialise, load_case, simulate, statistics
+from pantoexu import initialise, load_case, simulate
 from pantoexu.case import CaseError, parse_case
 from pantoexu.contact import ContactPoint, Dewirement, check_strip
-from pantoexu.results import filtered_force, window_mask
-from conftest import ROOT
+from conftest import ROOT, assert_solvers_agree
 
 CASE = ROOT / "tests" / "data" / "short_overlap.toml"
 
@@ -79,12 +78,7 @@ def test_strip_touches_both_wires_and_hands_over(runs):
 
 def test_solvers_agree_in_the_overlap(runs):
     mono, ref = runs
-    a, b = statistics(mono)["contact_force_N"], statistics(ref)["contact_force_N"]
-    assert abs(a["mean"] / b["mean"] - 1) < 0.005
-    assert abs(a["std"] / b["std"] - 1) < 0.02
-    assert abs(a["max"] / b["max"] - 1) < 0.03
-    w = window_mask(mono)
-    assert np.corrcoef(filtered_force(mono)[w], filtered_force(ref)[w])[0, 1] > 0.99
+    assert_solvers_agree(mono, ref)
     # each wire's share agrees too
     for i in range(2):
         assert abs(mono.wire_force[:, i].mean() / ref.wire_force[:, i].mean() - 1) < 0.01
