@@ -39,10 +39,11 @@ from exudyn.utilities import (LoadCoordinate, LoadForceVector, MarkerBodyPositio
                               ObjectConnectorCoordinateVector, ObjectGenericODE2)
 
 from .catenary.statics import StaticState
-from .contact import ContactPoint, Dewirement, check_strip, contact, nodal_load, nodal_load_basis, shape_basis
-from .pantograph import G, PantographModel
+from .contact import Dewirement, check_strip, contact, nodal_load
+from .pantograph import G
 from .passage import (QuasiStaticContact, Recorder, Run, SimulationError, SnapshotRecorder, base_pose,
                       quasi_static_contact, rigid_wire_head_height, solver_inputs, strip_ends)
+from .step_compliance import ContactLoad, DropperLoads, StepCompliance
 
 NEWMARK_BETA, NEWMARK_GAMMA = 0.25, 0.5
 DROPPER_SLOTS = 96  # droppers that may be slack at the same time
@@ -50,64 +51,6 @@ JACOBIAN_REFRESH_STEPS = 200  # the kept LU is refreshed this often (the prismat
 STAGE_GAP_M = 0.15  # geometric spacing of m1, m2 below the head along zeta (no physical effect)
 RUNAWAY_M = 1.5  # a head or steady-arm displacement beyond this is a divergence
 SLACK_TOL_N = 1e-3  # a dropper changes state only when |N| exceeds this (no chattering at N = 0)
-
-
-class StepCompliance:
-    """Compliances [m/N] within one Newmark step, for the loads the pre-Newton function
-    sets from the current iterate (S: the catenary's iteration matrix, droppers taut).
-
-    - contact: c = b^T S^-1 b at the contact point (b: the shape-function load of a unit
-      force along zeta) plus the head's. The contact force is explicit in Exudyn's
-      Newton iteration (no contact stiffness in the Jacobian), which then contracts only
-      by K c per iteration. With c the pre-Newton function solves the contact's scalar
-      equation instead: given the force F_a the iterate q responded to,
-      g(F) = g(q) + c (F - F_a), so F = K max(0, -g(F)) is
-      F = K max(0, -(g(q) - c F_a)) / (1 + K c).
-    - slack dropper: c_d = e^T S^-1 e, e = e_MW,z - e_CW,z. Its compensating load
-      f = N0 + k (d + beta_R d'), where d grows by c_d per unit of f, is likewise solved:
-      f = (f(q) - k_e c_d f_a) / (1 - k_e c_d), k_e = k (1 + beta_R gamma / (beta h)).
-
-    The converged states are the same as with the plain iteration; only fewer
-    iterations are needed (notes/performance.md).
-    """
-
-    def __init__(self, state: StaticState, pant: PantographModel, h: float, beta: float, gamma: float):
-        from scipy.sparse.linalg import splu
-
-        free = state.free
-        S = state.K[free][:, free] + gamma / (beta * h) * state.C[free][:, free] \
-            + state.M[free][:, free] / (beta * h * h)
-        self.lu = splu(S.tocsc())
-        self.pos = np.full(state.mesh.n_dofs, -1)
-        self.pos[free] = np.arange(len(free))
-        self.head = float(np.linalg.inv(pant.step_matrix(h, beta, gamma))[2, 2])
-        self.cache: dict[tuple[int, int], np.ndarray] = {}
-        self.dropper_cache: dict[int, float] = {}
-
-    def of(self, w_i: int, wire, e: int, xi: float, zeta: np.ndarray) -> float:
-        """c [m/N] at xi of element e of contact wire w_i: phi(xi)^T (W^T S^-1 W) phi(xi),
-        W the element's six shape-function loads (contact.nodal_load_basis), computed the
-        first time the contact reaches the element (six back-substitutions)."""
-        key = (w_i, e)
-        if key not in self.cache:
-            dofs = (6 * wire.nodes[e:e + 2, None] + np.arange(6)).ravel()
-            keep = self.pos[dofs] >= 0
-            W = np.zeros((self.lu.shape[0], 6))
-            W[self.pos[dofs][keep]] = nodal_load_basis(wire, e, zeta)[keep]
-            self.cache[key] = W.T @ self.lu.solve(W)
-        phi = shape_basis(xi)
-        return float(phi @ self.cache[key] @ phi) + self.head
-
-    def dropper(self, d: int, dofs: np.ndarray) -> float:
-        """c_d [m/N] of dropper d between its CW and MW vertical DOFs `dofs` (one
-        back-substitution the first time it slackens)."""
-        if d not in self.dropper_cache:
-            e = np.zeros(self.lu.shape[0])
-            for dof, sign in zip(dofs, (-1.0, 1.0)):
-                if self.pos[dof] >= 0:
-                    e[self.pos[dof]] = sign
-            self.dropper_cache[d] = float(e @ self.lu.solve(e))
-        return self.dropper_cache[d]
 
 
 def _sparse(csr) -> exu.MatrixContainer:
@@ -241,6 +184,7 @@ class MonolithicModel:
         pre[1:] = pant.stage_preloads(self.preload_force_N, g_zeta)[1:]
         chain = [self.base] + self.bodies
         lengths = np.diff(np.concatenate([[0.0], self.z0]))
+        self.stage_pre, self.stage_len = pre, lengths
         self.springs = []
         for k in range(3):
             self.springs.append(mbs.CreateSpringDamper(
@@ -326,6 +270,15 @@ class MonolithicModel:
         self.head_gidx = mbs.GetNodeODE2Index(head_node)
         self.head_ref = np.array(mbs.GetNodeOutput(head_node, exu.OutputVariableType.Position,
                                                    configuration=exu.ConfigurationType.Reference))
+        n = len(st.free)
+        if not np.array_equal(self.gidx[st.free], np.arange(n)):
+            raise AssertionError("the catenary's coordinates are expected first, in free-DOF order")
+        self.n_cat = n
+        self.chain_gidx = [mbs.GetNodeODE2Index(mbs.GetObject(b)['nodeNumber']) for b in [self.base] + self.bodies]
+        self.chain_ref = [np.array(mbs.GetNodeOutput(mbs.GetObject(b)['nodeNumber'], exu.OutputVariableType.Position,
+                                                     configuration=exu.ConfigurationType.Reference))
+                          for b in [self.base] + self.bodies]
+        self.head_step_inverse = np.linalg.inv(self.pant.step_matrix(self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA))
         self.k_drop = st.droppers.k(st.l0_m)
         self.N0_drop = st.droppers.N0(st.l0_m)
         self.beta = st.case.catenary.rayleigh_beta_s
@@ -393,23 +346,25 @@ class MonolithicModel:
                 total_f -= cp.force_N * zeta
         mbs.SetLoadParameter(self.head_force, 'loadVector', total_f.tolist())
 
-    def _apply_droppers(self, q, v, newton_it: int = 0):
-        """Compensating loads of the droppers in the slack set (fixed during a Newton solve)."""
-        gi, sl, mbs = self.drop_gidx, self.slack, self.mbs
-        for d in [d for d in self.slot_of if not sl[d]]:  # taut again: free its slot
+    def _dropper_loads(self, q, v) -> tuple[np.ndarray, np.ndarray]:
+        """The droppers in the slack set (fixed during a Newton solve) and their
+        compensating loads f = N0 + k (d + beta_R d') [N] from the iterate."""
+        idx = np.flatnonzero(self.slack)
+        gi = self.drop_gidx[idx]
+        dz = q[gi[:, 1]] - q[gi[:, 0]]
+        dv = v[gi[:, 1]] - v[gi[:, 0]]
+        return idx, self.N0_drop[idx] + self.k_drop[idx] * (dz + self.beta * dv)
+
+    def _apply_droppers(self, idx: np.ndarray, comp: np.ndarray):
+        """Set the slack droppers' loads `comp` on their pool slots; free the slots of
+        droppers that are taut again."""
+        sl, mbs = self.slack, self.mbs
+        for d in [d for d in self.slot_of if not sl[d]]:
             j = self.slot_of.pop(d)
             for ld in self.slot_loads[j]:
                 mbs.SetLoadParameter(ld, 'load', 0.0)
             self.free_slots.append(j)
             self.drop_applied.pop(d, None)
-        idx = np.flatnonzero(sl)
-        if len(idx) == 0:
-            return
-        dz = q[gi[idx, 1]] - q[gi[idx, 0]]
-        dv = v[gi[idx, 1]] - v[gi[idx, 0]]
-        comp = self.N0_drop[idx] + self.k_drop[idx] * (dz + self.beta * dv)
-        if self.compliance is not None and newton_it > 0:
-            comp = self._solve_droppers(idx, comp)
         for d, c in zip(idx.tolist(), comp.tolist()):
             self.drop_applied[d] = c
             j = self.slot_of.get(d)
@@ -423,19 +378,6 @@ class MonolithicModel:
                     mbs.SetLoadParameter(ld, 'markerNumber', mk)
             mbs.SetLoadParameter(self.slot_loads[j][0], 'load', -c)
             mbs.SetLoadParameter(self.slot_loads[j][1], 'load', c)
-
-    def _solve_droppers(self, idx: np.ndarray, comp: np.ndarray) -> np.ndarray:
-        """The slack droppers' compensating loads of the step's linear model (StepCompliance)."""
-        h = self.passage.dt_s
-        out = comp.copy()
-        for i, d in enumerate(idx.tolist()):
-            applied = self.drop_applied.get(d)
-            if applied is None:
-                continue
-            ke_cd = self.k_drop[d] * (1.0 + self.beta * NEWMARK_GAMMA / (NEWMARK_BETA * h)) \
-                * self.compliance.dropper(d, self.drop_dofs[d])
-            out[i] = (comp[i] - ke_cd * applied) / (1.0 - ke_cd)
-        return out
 
     def _post_newton(self, mbs, t):
         """Update the slack set from the converged step; a change repeats the step
@@ -457,8 +399,9 @@ class MonolithicModel:
         sd = mbs.systemData
         q = sd.GetODE2Coordinates(copy=False)
         v = sd.GetODE2Coordinates_t(copy=False)
-        self._apply_droppers(q, v, newton_it if self.head_load is None else 0)
+        idx, comp = self._dropper_loads(q, v)
         if self.head_load is not None:
+            self._apply_droppers(idx, comp)
             f = float(self.head_load(t)) * self._frame_at(t)[:, 2]
             mbs.SetLoadParameter(self.head_force, 'loadVector', f.tolist())
             return
@@ -466,21 +409,63 @@ class MonolithicModel:
         # off the strip stops the run (checked in _record)
         pts, r3, zeta = self.evaluate_contact(q, t)
         self.residual_calls += 1
-        if self.compliance is not None and newton_it > 0:
-            pts = [self._solve_contact(w_i, cp, zeta) for w_i, cp in enumerate(pts)]
+        if self.compliance is not None:
+            # first iteration: the predictor has not responded to any load yet
+            a = sd.GetODE2Coordinates_tt(copy=False) if newton_it == 0 else None
+            pts, comp = self._solve_step_loads(pts, zeta, idx, comp, q, v, a, t)
+        self._apply_droppers(idx, comp)
         self._apply_contact(pts, r3, zeta)
 
-    def _solve_contact(self, w_i: int, cp: ContactPoint | None, zeta: np.ndarray) -> ContactPoint | None:
-        """The contact force of the step's linear model (ContactCompliance), from the
-        gap of an iterate that responded to the force applied before it."""
-        if cp is None or not cp.on_strip:
-            return cp
-        K = self.passage.contact_stiffness
-        wire = self.passage.wires[w_i]
-        c = self.compliance.of(w_i, wire, cp.element, cp.xi, zeta)
-        g_free = cp.gap_m - c * self.applied_force[w_i]
-        f = K * -g_free / (1.0 + K * c) if g_free < 0.0 else 0.0
-        return dataclasses.replace(cp, force_N=f, node_forces=nodal_load(wire, cp.element, cp.xi, f * zeta))
+    def _solve_step_loads(self, pts: list, zeta: np.ndarray, idx: np.ndarray, comp: np.ndarray, q, v, a, t):
+        """Contact forces and slack-dropper loads of the step's linear model
+        (step_compliance). a: the accelerations of a predictor that has not responded to
+        any load (first iteration of a step), None for an iterate that responded to the
+        loads applied before it."""
+        h = self.passage.dt_s
+        k_e = self.k_drop[idx] * (1.0 + self.beta * NEWMARK_GAMMA / (NEWMARK_BETA * h))
+        drops = DropperLoads(comp, np.array([self.drop_applied.get(d, 0.0) for d in idx.tolist()]),
+                             k_e, idx, self.drop_dofs[idx])
+        on = [w for w, cp in enumerate(pts) if cp is not None and cp.on_strip]
+        contacts = [ContactLoad(pts[w].gap_m, self.applied_force[w],
+                                self.compliance.element(w, self.passage.wires[w], pts[w].element, zeta), pts[w].xi)
+                    for w in on]
+        predictor = None
+        if a is not None:
+            n = self.n_cat
+            predictor = (q[:n], v[:n], a[:n])
+            head = self._head_step(q, v, a, t, zeta)
+            for c in contacts:  # the predictor's own step, without the contact loads
+                c.gap_m -= head
+                c.applied_N = 0.0
+        forces, comp = self.compliance.solve(contacts, drops, self.passage.contact_stiffness, predictor)
+        pts = list(pts)
+        for w, f in zip(on, forces.tolist()):
+            wire, cp = self.passage.wires[w], pts[w]
+            pts[w] = dataclasses.replace(cp, force_N=f, node_forces=nodal_load(wire, cp.element, cp.xi, f * zeta))
+        return pts, comp
+
+    def _head_step(self, q, v, a, t, zeta) -> float:
+        """The head's displacement along zeta [m] that Exudyn's Newton step from this
+        iterate makes without a contact force: the three masses' residuals along zeta
+        (stage spring-dampers as Exudyn's SpringDamper, gravity, uplift, inertia) and the
+        base's offset from its prescribed position, through the pantograph's step matrix."""
+        P = [self.chain_ref[k] + np.array([q[g], q[g + 1], q[g + 2]]) for k, g in enumerate(self.chain_gidx)]
+        V = [np.array([v[g], v[g + 1], v[g + 2]]) for g in self.chain_gidx]
+        pant, h = self.pant, self.passage.dt_s
+        tension = [0.0] * 4  # stage s between chain[s] and chain[s + 1]; none above the head
+        for s in range(3):
+            d = P[s + 1] - P[s]
+            length = math.sqrt(d @ d)
+            tension[s] = pant.k[s] * (length - self.stage_len[s]) + pant.c[s] * ((V[s + 1] - V[s]) @ d) / length \
+                - self.stage_pre[s]
+        R = np.empty(3)
+        for k in range(3):
+            g = self.chain_gidx[k + 1]
+            acc = a[g] * zeta[0] + a[g + 1] * zeta[1] + a[g + 2] * zeta[2]
+            R[k] = tension[k + 1] - tension[k] - pant.m[k] * (G * zeta[2] + acc)
+        base_dz = (self._base_at(t)[0] - P[0]) @ zeta
+        R[0] += pant.uplift_N + (pant.k[0] + NEWMARK_GAMMA / (NEWMARK_BETA * h) * pant.c[0]) * base_dz
+        return float(self.head_step_inverse[2] @ R)
 
     # ------------------------------------------------------------------ stepping
     def _settings(self) -> exu.SimulationSettings:

@@ -1,0 +1,267 @@
+"""The loads set from the Newton iterate, solved with the step's linear model (issue 6).
+
+The monolithic model sets two kinds of loads from the current Newton iterate: the
+strip-wire contact forces and the compensating loads of the slack droppers. Exudyn's
+Jacobian does not contain them, so applied plainly they would be a fixed-point
+iteration that contracts only by ~0.1 per iteration (penalty and dropper stiffness
+against the nodes' inertia at dt = 1 ms). Instead, given the loads z_a the iterate
+responded to, every load is the solution of the step's linear model
+
+    gap_j(z) = gap_j(q) + sum_k C_jk (z_k - z_a,k)              contact j: F_j = K max(0, -gap_j)
+    f_i(z)   = f_i(q)   + k_e,i sum_k C_ik (z_k - z_a,k)        slack dropper i
+
+with C the compliances [m/N] between the loads within one Newmark step: C = B^T S^-1 B
+(S the catenary's iteration matrix K + gamma/(beta h) C + M/(beta h^2), droppers taut;
+B the loads' unit vectors) plus the head's compliance between contacts (they push the
+same head). k_e = k (1 + beta_R gamma / (beta h)) is the dropper's stiffness within a
+step, elastic plus Rayleigh viscous. Solving the contacts and the droppers together
+matters: a slack dropper next to the contact changes its gap, and solved one at a time
+each correction spoils the other's (notes/performance.md).
+
+In the first iteration of a step the iterate (Exudyn's predictor) has not yet responded
+to any load: there the catenary's share of the Newton step it will take, S^-1 r with r
+its residual at the predictor, enters the gaps and dropper elongations (y_j^T r with
+y_j = S^-1 b_j), and the caller adds the pantograph's share. With this prediction the
+loads are right from the first iteration and most steps converge after one solve
+(two residuals).
+
+Within one step S is dominated by the mass term M/(beta h^2): the response y = S^-1 b
+to a point load decays to 1e-12 of its peak within ~25 m of the load at dt = 1 ms. So
+every influence is solved on a patch of the catenary around its load (grown until the
+response at the patch edge is below PATCH_TOL of its peak), and y^T r needs r only on
+the patch. The loads' values are then right to about PATCH_TOL; Exudyn's residual check
+decides convergence on the whole system, so this changes iteration counts, never the
+converged state.
+
+Units: N, m; vectors in the catenary's free-DOF numbering.
+"""
+from __future__ import annotations
+
+from collections import OrderedDict
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.sparse.linalg import splu
+
+from .catenary.statics import StaticState
+from .contact import WireGeometry, nodal_load_basis, shape_basis
+from .pantograph import PantographModel
+
+PATCH_REACH_M = 30.0  # first guess of how far a response must be kept; grown until PATCH_TOL holds
+PATCH_MARGIN_M = 15.0  # loads this far from a patch's centre share its factorisation
+PATCH_TOL = 1e-11  # largest response at the patch edge relative to its peak
+PATCHES_KEPT = 8
+ELEMENTS_KEPT = 16  # influences of the last contact elements
+DROPPERS_KEPT = 256  # influences of the last slack droppers
+
+
+class Patch:
+    """The catenary's DOFs within `radius` [m] of `centre`: the LU of their block of S
+    (the rest held fixed) and their rows of K, C, M, f0 for residuals."""
+
+    def __init__(self, sc: "StepCompliance", centre: np.ndarray, radius: float):
+        dist = np.sqrt(((sc.dof_xyz - centre) ** 2).sum(axis=1))
+        self.centre, self.radius = centre, radius
+        self.rows = np.flatnonzero(dist <= radius)
+        self.whole = len(self.rows) == sc.n
+        self.edge = dist[self.rows] > radius - 0.2 * PATCH_REACH_M
+        self.lu = splu(sc.S[self.rows][:, self.rows].tocsc())
+        self.K, self.C, self.M = sc.K[self.rows], sc.C[self.rows], sc.M[self.rows]
+        self.f0 = sc.f0[self.rows]
+        self._r_key, self._r = None, None
+
+    def residual(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+        """f0 - K q - C v - M a on the patch rows (computed once per predictor)."""
+        key = (id(q), id(v), id(a))
+        if key != self._r_key:
+            self._r_key, self._r = key, self.f0 - self.K @ q - self.C @ v - self.M @ a
+        return self._r
+
+
+@dataclass
+class Influence:
+    """S^-1 of a few unit loads, X (r, k) on the rows of its patch (zero beyond)."""
+
+    patch: Patch
+    X: np.ndarray
+
+    def values(self, x: np.ndarray, at: np.ndarray) -> np.ndarray:
+        """Response combination X @ x at free-DOF positions `at` (-1 or outside the patch: 0)."""
+        rows = self.patch.rows
+        i = np.minimum(np.searchsorted(rows, at), len(rows) - 1)
+        hit = (rows[i] == at) & (at >= 0)
+        return np.where(hit, self.X[i] @ x, 0.0)
+
+    def project(self, x: np.ndarray, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> float:
+        """(X x)^T (f0 - K q - C v - M a): the residual at (q, v, a) [N] seen by the response X x."""
+        return float((self.X @ x) @ self.patch.residual(q, v, a))
+
+
+@dataclass
+class ElementLoad:
+    """The six shape-function loads W (12, 6) of one contact element (contact.nodal_load_basis),
+    its DOFs' free positions `dofs` (12,) (-1: fixed), and their influence."""
+
+    dofs: np.ndarray
+    W: np.ndarray
+    influence: Influence
+
+
+@dataclass
+class ContactLoad:
+    """One contact in the step solve: gap of the iterate [m], applied force [N], element, position."""
+
+    gap_m: float
+    applied_N: float
+    element: ElementLoad
+    xi: float
+
+
+@dataclass
+class DropperLoads:
+    """The slack droppers in the step solve: explicit loads of the iterate f(q) [N], the
+    loads the iterate responded to [N], step stiffnesses k_e [N/m], indices and their
+    (CW z, MW z) DOFs (mesh numbering)."""
+
+    f_q: np.ndarray
+    applied: np.ndarray
+    k_e: np.ndarray
+    index: np.ndarray
+    dofs: np.ndarray
+
+
+class StepCompliance:
+    """The catenary's step matrix, local influences of the loads, and their coupled solve."""
+
+    def __init__(self, state: StaticState, pant: PantographModel, h: float, beta: float, gamma: float):
+        free = state.free
+        self.K, self.C, self.M = (A[free][:, free].tocsr() for A in (state.K, state.C, state.M))
+        self.S = (self.K + gamma / (beta * h) * self.C + self.M / (beta * h * h)).tocsr()
+        self.f0 = state.f0[free]
+        self.n = len(free)
+        self.pos = np.full(state.mesh.n_dofs, -1)
+        self.pos[free] = np.arange(len(free))
+        self.dof_xyz = state.mesh.xyz[free // 6]
+        self.head = float(np.linalg.inv(pant.step_matrix(h, beta, gamma))[2, 2])
+        self._elements: OrderedDict[tuple[int, int], ElementLoad] = OrderedDict()
+        self._droppers: OrderedDict[int, Influence] = OrderedDict()
+        self._patches: list[Patch] = []
+        self.reach = PATCH_REACH_M
+        self.local_solves = 0
+
+    # ------------------------------------------------------------ influences
+    def _influence(self, load_rows: np.ndarray, loads: np.ndarray, centre: np.ndarray) -> Influence:
+        """S^-1 of the loads (columns of `loads` on free rows `load_rows`) on a patch
+        around `centre` [m]; the patches grow until the response at their edge is below
+        PATCH_TOL of the peak (or a patch is the whole catenary)."""
+        while True:
+            patch = next((pt for pt in self._patches if np.linalg.norm(pt.centre - centre) <= PATCH_MARGIN_M), None)
+            if patch is None:
+                patch = Patch(self, centre, self.reach + PATCH_MARGIN_M)
+                self._patches.insert(0, patch)
+                del self._patches[PATCHES_KEPT:]
+            B = np.zeros((len(patch.rows), loads.shape[1]))
+            B[np.searchsorted(patch.rows, load_rows)] = loads
+            X = patch.lu.solve(B)
+            self.local_solves += 1
+            mag = np.abs(X).max(axis=1)
+            if patch.whole or not patch.edge.any() or mag[patch.edge].max() <= PATCH_TOL * mag.max():
+                return Influence(patch, X)
+            self.reach *= 1.5
+            self._patches.clear()
+
+    def element(self, w_i: int, wire: WireGeometry, e: int, zeta: np.ndarray) -> ElementLoad:
+        """Loads and influence of element e of contact wire w_i (solved the first time;
+        the last ELEMENTS_KEPT are kept). zeta: the strip normal, which turns only slowly
+        along the track."""
+        key = (w_i, e)
+        el = self._elements.get(key)
+        if el is None:
+            dofs = self.pos[(6 * wire.nodes[e:e + 2, None] + np.arange(6)).ravel()]
+            keep = dofs >= 0
+            W = nodal_load_basis(wire, e, zeta)
+            el = ElementLoad(dofs, W, self._influence(dofs[keep], W[keep], 0.5 * (wire.x0[e] + wire.x0[e + 1])))
+            self._elements[key] = el
+            if len(self._elements) > ELEMENTS_KEPT:
+                self._elements.popitem(last=False)
+        else:
+            self._elements.move_to_end(key)
+        return el
+
+    def dropper(self, d: int, dofs: np.ndarray) -> Influence:
+        """Influence of dropper d's load direction e_d = e_MW,z - e_CW,z, `dofs` = (CW z,
+        MW z) (solved the first time; the last DROPPERS_KEPT are kept)."""
+        infl = self._droppers.get(d)
+        if infl is None:
+            rows = self.pos[dofs]
+            keep = rows >= 0
+            signs = np.array([[-1.0], [1.0]])[keep]
+            centre = self.dof_xyz[rows[keep]].mean(axis=0)
+            infl = self._influence(rows[keep], signs, centre)
+            self._droppers[d] = infl
+            if len(self._droppers) > DROPPERS_KEPT:
+                self._droppers.popitem(last=False)
+        else:
+            self._droppers.move_to_end(d)
+        return infl
+
+    # ------------------------------------------------------------------ solve
+    def solve(self, contacts: list[ContactLoad], droppers: DropperLoads, stiffness: float,
+              predictor: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Contact forces (m,) and slack-dropper loads (p,) [N] of the step's linear model.
+
+        Contacts follow the penalty law F = K max(0, -gap) (active set iterated until
+        consistent); droppers are linear. See the module docstring for the equations.
+        predictor: the catenary's (q, v, a) (free DOFs) at a predictor that has not
+        responded to its loads, with the contacts' applied_N 0 and their gap_m including
+        the head's share of the step; None for an iterate that has responded."""
+        m, p = len(contacts), len(droppers.index)
+        phi = [shape_basis(c.xi) for c in contacts]
+        b = [c.element.W @ ph for c, ph in zip(contacts, phi)]
+        x = [self.dropper(int(d), dofs) for d, dofs in zip(droppers.index, droppers.dofs)]
+        ends = self.pos[droppers.dofs]  # (p, 2) free positions of each dropper's CW z, MW z
+        one = np.ones(1)
+
+        def at_droppers(infl: Influence, comb: np.ndarray) -> np.ndarray:
+            vals = infl.values(comb, ends.ravel()).reshape(-1, 2)
+            return vals[:, 1] - vals[:, 0]
+
+        C = np.empty((m + p, m + p))
+        for k, ck in enumerate(contacts):
+            infl = ck.element.influence
+            for j, cj in enumerate(contacts):
+                C[j, k] = b[j] @ infl.values(phi[k], cj.element.dofs) + self.head
+            C[m:, k] = at_droppers(infl, phi[k])
+        for i in range(p):
+            C[m:, m + i] = at_droppers(x[i], one)
+            C[:m, m + i] = C[m + i, :m]
+        z_a = np.concatenate([[c.applied_N for c in contacts], droppers.applied])
+        gap_q = np.array([c.gap_m for c in contacts])
+        f_q = droppers.f_q
+        if predictor is not None:
+            # the catenary's own Newton step y^T r, r with the droppers' applied loads
+            seen = np.array([c.element.influence.project(ph, *predictor) for c, ph in zip(contacts, phi)]
+                            + [xi.project(one, *predictor) for xi in x])
+            seen += C[:, m:] @ droppers.applied
+            gap_q = gap_q + seen[:m]
+            f_q = f_q + droppers.k_e * seen[m:]
+        # droppers: (I - k_e C_dd) dz - k_e C_dc dF = f(q) - f_a
+        A = np.zeros((m + p, m + p))
+        rhs = np.zeros(m + p)
+        A[m:] = -droppers.k_e[:, None] * C[m:]
+        A[m:, m:] += np.eye(p)
+        rhs[m:] = f_q - droppers.applied
+        # contacts: active dF/K + C_c. dz = -gap(q) - F_a/K; inactive dF = -F_a
+        active = gap_q - C[:m, :m] @ z_a[:m] < 0.0
+        for _ in range(2 * m + 1):
+            for j in range(m):
+                A[j] = C[j] if active[j] else 0.0
+                A[j, j] += 1.0 / stiffness if active[j] else 1.0
+                rhs[j] = -gap_q[j] - z_a[j] / stiffness if active[j] else -z_a[j]
+            z = z_a + np.linalg.solve(A, rhs)
+            gap = gap_q + C[:m] @ (z - z_a)
+            now = np.where(active, z[:m] > 0.0, gap < 0.0)
+            if np.array_equal(now, active):
+                break
+            active = now
+        return np.maximum(z[:m], 0.0), z[m:]
