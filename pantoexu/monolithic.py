@@ -4,7 +4,7 @@
   with the sparse M, K (droppers taut, stress stiffening included) and C of the static
   state, and the constant load f0; it starts at the static displacement.
 - Pantograph: a base point whose position is prescribed along the track (coordinate
-  constraints with offset functions); three point masses on prismatic joints along the
+  constraints, their offsets set before every step); three point masses on prismatic joints along the
   base normal zeta(t) (two coordinate constraints each, re-aligned with the track frame
   every step); stage spring-dampers; the uplift on m1 along zeta; gravity. No
   rotational coordinates: the masses only translate along zeta, so the joints' reaction
@@ -13,7 +13,9 @@
   f^d = (N + beta k v) B (method.md 4) on its two vertical coordinates, and the
   strip-wire penalty contact (method.md 8) loads the crossing element's nodes and the
   head. Both are computed from the current Newton iterate in Exudyn's pre-Newton
-  residual function, so they are implicit (not lagged by a step).
+  residual function, so they are implicit (not lagged by a step), and solved with the
+  step's linear model (step_compliance): in the first iteration from the predictor's own
+  Newton step, so that most steps take one solve.
 - Time integration: Exudyn's implicit Newmark (beta 1/4, gamma 1/2) with modified
   Newton and a sparse LU factorisation kept for the run.
 
@@ -47,7 +49,9 @@ from .step_compliance import ContactLoad, DropperLoads, StepCompliance
 
 NEWMARK_BETA, NEWMARK_GAMMA = 0.25, 0.5
 DROPPER_SLOTS = 96  # droppers that may be slack at the same time
-JACOBIAN_REFRESH_STEPS = 200  # the kept LU is refreshed this often (the prismatic constraints turn)
+JACOBIAN_TURN_RAD = 1e-4  # the kept LU is refreshed when zeta has turned this much since ...
+JACOBIAN_MIN_STEPS = 25  # ... but not more often (a refresh costs about five steps)
+JACOBIAN_MAX_STEPS = 1000  # and at least this often
 STAGE_GAP_M = 0.15  # geometric spacing of m1, m2 below the head along zeta (no physical effect)
 RUNAWAY_M = 1.5  # a head or steady-arm displacement beyond this is a divergence
 SLACK_TOL_N = 1e-3  # a dropper changes state only when |N| exceeds this (no chattering at N = 0)
@@ -76,14 +80,17 @@ class MonolithicModel:
         head_load(t) -> N: a force on the head along zeta instead of the contact (for
         frequency responses); preload_force_N: preloads of stages 2 and 3 for this contact
         force instead of the equilibrium one (a deliberately disturbed start, for tests);
-        contact_solve: solve the contact force and the slack droppers' loads with the step
-        compliances inside the Newton iteration (StepCompliance; False: the plain
+        contact_solve: solve the contact forces and the slack droppers' loads with the step's
+        linear model inside the Newton iteration (step_compliance; False: the plain
         fixed-point iteration, same converged result, more iterations)."""
         self.state = state
         self.pant, self.passage = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
         self.progress = progress
         self.snapshot_every_s = snapshot_every_s
         self.rigid_wire, self.head_load = rigid_wire, head_load
+        # base pose at every step time, evaluated along the track at once
+        steps = np.arange(self.passage.n_steps + 1) * self.passage.dt_s
+        self._pose_r, self._pose_A = base_pose(state, self.pant, self.passage.s_at(steps))
         # start in static equilibrium of pantograph and elastic (or rigid) catenary
         if rigid_wire or head_load is not None:
             z3, _, _, _ = rigid_wire_head_height(state, self.pant, self.passage, self.passage.start_m)
@@ -164,6 +171,8 @@ class MonolithicModel:
 
         self.base = point(0.0, 1.0, False)  # its mass does not matter: all coordinates prescribed
         self._aligned_frame = A0
+        self._rows = A0[:, :2].T.copy()
+        self._jacobian_step, self._jacobian_zeta, self.jacobian_refreshes = 0, zeta.copy(), 0
         self._prescribe_base(r0)
         self.bodies = [point(self.z0[k], float(pant.m[k]), True) for k in range(3)]
         base_coords = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=mbs.GetObject(self.base)["nodeNumber"]))
@@ -196,21 +205,24 @@ class MonolithicModel:
 
     def _prescribe_base(self, r0):
         """The base point follows the track: its three coordinates are constrained to the
-        track pose at t (evaluated once per time value)."""
+        track pose; the constraints' offsets are set before every step (they depend on t
+        only, and Exudyn evaluates them at the step's end time)."""
         mbs = self.mbs
         node = mbs.GetObject(self.base)["nodeNumber"]
         ground = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
-
-        def offset(j):
-            def f(mbs, t, itemNumber, lOffset):
-                return float(self._base_at(t)[0][j] - r0[j])
-            return f
-
         g_marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+        self.base_r0 = r0
+        self.base_constraints = []
         for j in range(3):
             n_marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=j))
-            mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=[g_marker, n_marker], offset=0.0,
-                                                    offsetUserFunction=offset(j)))
+            self.base_constraints.append(mbs.AddObject(ObjectConnectorCoordinate(
+                markerNumbers=[g_marker, n_marker], offset=0.0)))
+
+    def _move_base(self, t):
+        """Set the base constraints' offsets to the track pose at t."""
+        r = self._base_at(t)[0]
+        for j, c in enumerate(self.base_constraints):
+            self.mbs.SetObjectParameter(c, "offset", float(r[j] - self.base_r0[j]))
 
     def _align_with_track(self, t):
         """Re-align the prismatic constraints and the uplift with the track frame at t."""
@@ -218,11 +230,35 @@ class MonolithicModel:
         if np.array_equal(A, self._aligned_frame):
             return  # straight, level track: nothing turns (and no allocations in Exudyn)
         self._aligned_frame = A
-        rows = A[:, :2].T
+        rows = self._constraint_rows(A[:, 2])
         for c in self.line_constraints:
             self.mbs.SetObjectParameter(c, "scalingMarker0", rows.tolist())
             self.mbs.SetObjectParameter(c, "scalingMarker1", rows.tolist())
         self.mbs.SetLoadParameter(self.uplift, "loadVector", (self.pant.uplift_N * A[:, 2]).tolist())
+
+    def _refresh_jacobian(self, mbs, step: int, zeta: np.ndarray):
+        """Ask Exudyn for a new Jacobian when the prismatic joints' direction has turned
+        by JACOBIAN_TURN_RAD since the kept one (its constraint rows are then stale enough
+        to cost a Newton iteration per step), at most every JACOBIAN_MIN_STEPS steps."""
+        since = step - self._jacobian_step
+        turned = math.acos(min(1.0, float(zeta @ self._jacobian_zeta)))
+        if since >= JACOBIAN_MAX_STEPS or (since >= JACOBIAN_MIN_STEPS and turned > JACOBIAN_TURN_RAD):
+            mbs.solverSignalJacobianUpdate = True
+            self._jacobian_step, self._jacobian_zeta = step, zeta.copy()
+            self.jacobian_refreshes += 1
+
+    def _constraint_rows(self, zeta: np.ndarray) -> np.ndarray:
+        """Two orthonormal rows spanning the plane normal to zeta, turned as little as
+        possible from the previous ones (2, 3). Any such pair makes the same prismatic
+        joint; turning them with the track's yaw instead (xi, eta) would make the kept
+        Jacobian's constraint rows stale ten times faster on a canted curve, where zeta
+        itself turns only by the yaw rate times the cant angle."""
+        rows = []
+        for r in self._rows:
+            r = r - (r @ zeta) * zeta - sum((r @ p) * p for p in rows)
+            rows.append(r / math.sqrt(r @ r))
+        self._rows = np.array(rows)
+        return self._rows
 
     # ---------------------------------------------------------- contact, droppers
     def _build_contact_loads(self):
@@ -288,10 +324,15 @@ class MonolithicModel:
         self.applied_force = [0.0] * len(self.passage.wires)
         self.drop_applied: dict[int, float] = {}
         self.residual_calls = 0
+        self._last_contact = None
 
     # ------------------------------------------------------------- per residual
     def _base_at(self, t):
-        """Prescribed base position and frame (cached per time value: many residuals share one t)."""
+        """Prescribed base position and frame at t: from the table of step times, or
+        evaluated (cached per time value: many calls share one t)."""
+        k = int(round(t / self.passage.dt_s))
+        if 0 <= k < len(self._pose_r) and abs(t - k * self.passage.dt_s) <= 1e-9:
+            return self._pose_r[k], self._pose_A[k]
         if t != getattr(self, "_base_t", None):
             self._base_t = t
             self._base = base_pose(self.state, self.pant, float(self.passage.s_at(t)))
@@ -408,6 +449,7 @@ class MonolithicModel:
         # an iterate off the strip carries no contact force there; a converged state
         # off the strip stops the run (checked in _record)
         pts, r3, zeta = self.evaluate_contact(q, t)
+        self._last_contact = (t, self._contact_key(q, pts), (pts, r3, zeta))
         self.residual_calls += 1
         if self.compliance is not None:
             # first iteration: the predictor has not responded to any load yet
@@ -481,9 +523,11 @@ class MonolithicModel:
         ti.newton.useModifiedNewton = True
         ti.newton.modifiedNewtonJacUpdatePerStep = False
         # 1e-3 let a pantograph against a rigid wire on R = 1500 m gain energy and run away
-        # after 13 s (the force of an unconverged iterate is what the step keeps); 1e-4 runs
-        # it to the end and costs ~0.2 residuals per step more (notes/dynamics.md)
-        ti.newton.relativeTolerance = 1e-4
+        # after 13 s (the force of an unconverged iterate is what the step keeps); 1e-4 left
+        # a bias of up to 0.3 % in the statistics on the R = 4000 m curve (the kept Jacobian
+        # has the prismatic joints' old directions); 1e-5 matches a 1e-10 run to 0.002 N at
+        # the same cost there, and straight steps still take one solve (notes/performance.md)
+        ti.newton.relativeTolerance = 1e-5
         ti.newton.absoluteTolerance = 1e-9
         ti.newton.maxIterations = 25
         ti.verboseMode = 0
@@ -496,9 +540,32 @@ class MonolithicModel:
         ss.show.computationTime = False
         return ss
 
+    def _contact_key(self, q, pts) -> tuple:
+        """The coordinates a contact evaluation depends on (head and crossing elements)."""
+        h = self.head_gidx
+        key = [q[h], q[h + 1], q[h + 2]]
+        for gi, cp in zip(self.wire_gidx, pts):
+            if cp is not None:
+                g = gi[cp.element:cp.element + 2].ravel()
+                key.extend(q[g[g >= 0]].tolist())
+        return tuple(key)
+
+    def _converged_contact(self, q, t):
+        """The contact at the accepted state of the step ending at t: the last residual's
+        evaluation when the coordinates are unchanged since (Exudyn accepts the iterate
+        of its last residual), else evaluated again."""
+        last = self._last_contact
+        if last is not None and last[0] == t and last[1] == self._contact_key(q, last[2][0]):
+            pts, r3, zeta = last[2]
+            for w_i, cp in enumerate(pts):
+                if cp is not None:
+                    self.elements[w_i] = cp.element
+            return pts, r3, zeta
+        return self.evaluate_contact(q, t, converged=True)
+
     def _record(self, t):
         q = self.mbs.systemData.GetODE2Coordinates(copy=False)
-        pts, r3, zeta = self.evaluate_contact(q, t, converged=True)
+        pts, r3, zeta = self._converged_contact(q, t)
         try:
             on = check_strip(pts, self.pant.strip_length_m / 2)
         except Dewirement as e:
@@ -547,9 +614,9 @@ class MonolithicModel:
                 except (SimulationError, Dewirement) as e:
                     self._failure = str(e)
                     return False
+            self._move_base(t)
             self._align_with_track(t)
-            if int(round(t / dt)) % JACOBIAN_REFRESH_STEPS == 0:
-                mbs.solverSignalJacobianUpdate = True  # the prismatic constraints turn on curves
+            self._refresh_jacobian(mbs, int(round(t / dt)), self._frame_at(t)[:, 2])
             now = time.perf_counter()
             if self.progress and now - last_report[0] > 2.0:
                 last_report[0] = now

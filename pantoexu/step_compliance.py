@@ -41,6 +41,7 @@ from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
 from .catenary.statics import StaticState
@@ -56,8 +57,8 @@ DROPPERS_KEPT = 256  # influences of the last slack droppers
 
 
 class Patch:
-    """The catenary's DOFs within `radius` [m] of `centre`: the LU of their block of S
-    (the rest held fixed) and their rows of K, C, M, f0 for residuals."""
+    """The catenary's DOFs within `radius` [m] of `centre` and the LU of their block of S
+    (the rest held fixed)."""
 
     def __init__(self, sc: "StepCompliance", centre: np.ndarray, radius: float):
         dist = np.sqrt(((sc.dof_xyz - centre) ** 2).sum(axis=1))
@@ -66,35 +67,33 @@ class Patch:
         self.whole = len(self.rows) == sc.n
         self.edge = dist[self.rows] > radius - 0.2 * PATCH_REACH_M
         self.lu = splu(sc.S[self.rows][:, self.rows].tocsc())
-        self.K, self.C, self.M = sc.K[self.rows], sc.C[self.rows], sc.M[self.rows]
-        self.f0 = sc.f0[self.rows]
-        self._r_key, self._r = None, None
-
-    def residual(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
-        """f0 - K q - C v - M a on the patch rows (computed once per predictor)."""
-        key = (id(q), id(v), id(a))
-        if key != self._r_key:
-            self._r_key, self._r = key, self.f0 - self.K @ q - self.C @ v - self.M @ a
-        return self._r
 
 
 @dataclass
 class Influence:
-    """S^-1 of a few unit loads, X (r, k) on the rows of its patch (zero beyond)."""
+    """S^-1 of a few unit loads, kept on the rows where it is not negligible (zero beyond).
 
-    patch: Patch
+    rows (r,): sorted free-DOF positions; X (r, k): the responses there; own (k, k):
+    their values at the loads' own DOFs (the loads' compliances); KCM (r, 3n): those
+    rows of [K C M], f0 (r,): of the constant load, for residuals."""
+
+    rows: np.ndarray
     X: np.ndarray
+    own: np.ndarray
+    KCM: object
+    f0: np.ndarray
 
     def values(self, x: np.ndarray, at: np.ndarray) -> np.ndarray:
-        """Response combination X @ x at free-DOF positions `at` (-1 or outside the patch: 0)."""
-        rows = self.patch.rows
+        """Response combination X @ x at free-DOF positions `at` (-1 or not kept: 0)."""
+        rows = self.rows
         i = np.minimum(np.searchsorted(rows, at), len(rows) - 1)
         hit = (rows[i] == at) & (at >= 0)
         return np.where(hit, self.X[i] @ x, 0.0)
 
-    def project(self, x: np.ndarray, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> float:
-        """(X x)^T (f0 - K q - C v - M a): the residual at (q, v, a) [N] seen by the response X x."""
-        return float((self.X @ x) @ self.patch.residual(q, v, a))
+    def project(self, x: np.ndarray, qva: np.ndarray) -> float:
+        """(X x)^T (f0 - [K C M] qva): the residual [N] of the catenary's state qva =
+        [q, v, a] seen by the response X x."""
+        return float((self.X @ x) @ (self.f0 - self.KCM @ qva))
 
 
 @dataclass
@@ -135,8 +134,9 @@ class StepCompliance:
 
     def __init__(self, state: StaticState, pant: PantographModel, h: float, beta: float, gamma: float):
         free = state.free
-        self.K, self.C, self.M = (A[free][:, free].tocsr() for A in (state.K, state.C, state.M))
-        self.S = (self.K + gamma / (beta * h) * self.C + self.M / (beta * h * h)).tocsr()
+        K, C, M = (A[free][:, free].tocsr() for A in (state.K, state.C, state.M))
+        self.S = (K + gamma / (beta * h) * C + M / (beta * h * h)).tocsr()
+        self.KCM = sp.hstack([K, C, M]).tocsr()
         self.f0 = state.f0[free]
         self.n = len(free)
         self.pos = np.full(state.mesh.n_dofs, -1)
@@ -166,7 +166,10 @@ class StepCompliance:
             self.local_solves += 1
             mag = np.abs(X).max(axis=1)
             if patch.whole or not patch.edge.any() or mag[patch.edge].max() <= PATCH_TOL * mag.max():
-                return Influence(patch, X)
+                keep = mag > PATCH_TOL * mag.max()
+                rows = patch.rows[keep]
+                own = loads.T @ X[np.searchsorted(patch.rows, load_rows)]
+                return Influence(rows, X[keep], own, self.KCM[rows], self.f0[rows])
             self.reach *= 1.5
             self._patches.clear()
 
@@ -217,31 +220,30 @@ class StepCompliance:
         the head's share of the step; None for an iterate that has responded."""
         m, p = len(contacts), len(droppers.index)
         phi = [shape_basis(c.xi) for c in contacts]
-        b = [c.element.W @ ph for c, ph in zip(contacts, phi)]
         x = [self.dropper(int(d), dofs) for d, dofs in zip(droppers.index, droppers.dofs)]
-        ends = self.pos[droppers.dofs]  # (p, 2) free positions of each dropper's CW z, MW z
+        ends = self.pos[droppers.dofs].ravel()  # free positions of each dropper's CW z, MW z
+        sign = np.tile([-1.0, 1.0], p)
         one = np.ones(1)
-
-        def at_droppers(infl: Influence, comb: np.ndarray) -> np.ndarray:
-            vals = infl.values(comb, ends.ravel()).reshape(-1, 2)
-            return vals[:, 1] - vals[:, 0]
-
         C = np.empty((m + p, m + p))
         for k, ck in enumerate(contacts):
             infl = ck.element.influence
             for j, cj in enumerate(contacts):
-                C[j, k] = b[j] @ infl.values(phi[k], cj.element.dofs) + self.head
-            C[m:, k] = at_droppers(infl, phi[k])
+                if j == k:  # phi^T (W^T S^-1 W) phi
+                    C[k, k] = phi[k] @ infl.own @ phi[k] + self.head
+                else:
+                    C[j, k] = (cj.element.W @ phi[j]) @ infl.values(phi[k], cj.element.dofs) + self.head
+            if p:
+                C[m:, k] = C[k, m:] = (sign * infl.values(phi[k], ends)).reshape(p, 2).sum(axis=1)
         for i in range(p):
-            C[m:, m + i] = at_droppers(x[i], one)
-            C[:m, m + i] = C[m + i, :m]
+            C[m:, m + i] = (sign * x[i].values(one, ends)).reshape(p, 2).sum(axis=1)
         z_a = np.concatenate([[c.applied_N for c in contacts], droppers.applied])
         gap_q = np.array([c.gap_m for c in contacts])
         f_q = droppers.f_q
         if predictor is not None:
             # the catenary's own Newton step y^T r, r with the droppers' applied loads
-            seen = np.array([c.element.influence.project(ph, *predictor) for c, ph in zip(contacts, phi)]
-                            + [xi.project(one, *predictor) for xi in x])
+            qva = np.concatenate(predictor)
+            seen = np.array([c.element.influence.project(ph, qva) for c, ph in zip(contacts, phi)]
+                            + [xi.project(one, qva) for xi in x])
             seen += C[:, m:] @ droppers.applied
             gap_q = gap_q + seen[:m]
             f_q = f_q + droppers.k_e * seen[m:]

@@ -1,0 +1,75 @@
+"""The step solve of the loads set from the Newton iterate (pantoexu/step_compliance.py, issue 6)."""
+import dataclasses
+
+import numpy as np
+import pytest
+from scipy.sparse.linalg import splu
+
+from pantoexu import initialise, load_case, step_compliance
+from pantoexu.monolithic import NEWMARK_BETA, NEWMARK_GAMMA, MonolithicModel
+from pantoexu.pantograph import PantographModel
+from pantoexu.passage import plan_passage
+from conftest import ROOT
+
+SHORT = ROOT / "tests" / "data" / "short_straight.toml"
+
+
+@pytest.fixture(scope="module")
+def state():
+    return initialise(load_case(SHORT))
+
+
+def _compliance(state):
+    pant = PantographModel.from_spec(state.case.pantograph)
+    return step_compliance.StepCompliance(state, pant, state.case.run.dt_s, NEWMARK_BETA, NEWMARK_GAMMA)
+
+
+@pytest.mark.parametrize("reach_m", [step_compliance.PATCH_REACH_M, 3.0])
+def test_local_influences_equal_the_whole_catenarys(state, monkeypatch, reach_m):
+    """An element's compliances W^T S^-1 W and a dropper's response, solved on a patch,
+    equal those of the whole catenary's S; a first reach far too short (3 m) grows until
+    the response at the patch edge is negligible, and the result is the same."""
+    monkeypatch.setattr(step_compliance, "PATCH_REACH_M", reach_m)
+    sc = _compliance(state)
+    lu = splu(sc.S.tocsc())
+    wire = plan_passage(state).wires[0]
+    zeta = np.array([0.0, 0.0, 1.0])
+    e = len(wire.L) // 2
+    el = sc.element(0, wire, e, zeta)
+    if reach_m < 10:
+        assert sc.reach > 10.0  # it had to grow
+    keep = el.dofs >= 0
+    W = np.zeros((sc.n, 6))
+    W[el.dofs[keep]] = el.W[keep]
+    Y = lu.solve(W)
+    G = W.T @ Y
+    assert np.abs(el.influence.own - G).max() < 1e-9 * np.abs(G).max()
+    probe = np.arange(0, sc.n, 7)
+    for col in range(6):
+        x = np.eye(6)[col]
+        assert np.abs(el.influence.values(x, probe) - Y[probe, col]).max() < 1e-9 * np.abs(Y).max()
+    d = len(state.mesh.dropper_nodes) // 2
+    dofs = 6 * state.mesh.dropper_nodes[d] + 2
+    infl = sc.dropper(d, dofs)
+    e_d = np.zeros(sc.n)
+    e_d[sc.pos[dofs]] = [-1.0, 1.0]
+    x_d = lu.solve(e_d)
+    assert np.abs(infl.values(np.ones(1), probe) - x_d[probe]).max() < 1e-9 * np.abs(x_d).max()
+
+
+def test_step_solve_converges_in_one_newton_solve_to_the_plain_iterations_state(state):
+    """With the loads predicted from the predictor's own Newton step and solved together,
+    almost every step needs one solve (two residuals) where the plain fixed-point iteration
+    needs three or more; both converge to the same states. The uplift is raised so that
+    droppers next to the contact slacken (the coupled case)."""
+    case = dataclasses.replace(state.case, pantograph=dataclasses.replace(state.case.pantograph, static_force_N=250.0))
+    st = initialise(case)
+    runs, calls = {}, {}
+    for solve in (True, False):
+        m = MonolithicModel(st, start_m=95.0, end_m=125.0, contact_solve=solve)
+        runs[solve] = m.simulate()
+        calls[solve] = m.residual_calls / (len(runs[solve].t) - 1)
+    assert runs[True].info["max_slack_droppers"] >= 2
+    assert calls[True] < 2.3 and calls[False] > 3.0, calls
+    F = runs[False].force
+    assert np.abs(runs[True].force - F).max() < 1e-3 * F.max()
