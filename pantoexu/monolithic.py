@@ -4,9 +4,9 @@
   with the sparse M, K (droppers taut, stress stiffening included) and C of the static
   state, and the constant load f0; it starts at the static displacement.
 - Pantograph: a base point whose position is prescribed along the track (coordinate
-  constraints, their offsets set before every step); three point masses on prismatic joints along the
-  base normal zeta(t) (two coordinate constraints each, re-aligned with the track frame
-  every step); stage spring-dampers; the uplift on m1 along zeta; gravity. No
+  constraints, their offsets set before every step); three point masses on prismatic
+  joints along the base normal zeta(t) (two coordinate constraints each, re-aligned with
+  zeta every step); stage spring-dampers; the uplift on m1 along zeta; gravity. No
   rotational coordinates: the masses only translate along zeta, so the joints' reaction
   moments do not enter the contact dynamics, and the mass matrix stays constant.
 - Droppers are taut in K; a slack dropper (N <= 0) gets the compensating load
@@ -151,7 +151,7 @@ class MonolithicModel:
     def _build_pantograph(self):
         """Base and three masses as points: the base's coordinates are prescribed along
         the track, each mass is held on the line base + z zeta(t) by two coordinate
-        constraints (the prismatic joint) re-aligned with the track frame every step.
+        constraints (the prismatic joint) re-aligned with zeta(t) every step.
         No rotations: the mass matrix stays constant (notes/performance.md)."""
         mbs, pant, st, pas = self.mbs, self.pant, self.state, self.passage
         r0, A0 = base_pose(st, pant, pas.start_m)
@@ -178,7 +178,8 @@ class MonolithicModel:
         base_coords = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=mbs.GetObject(self.base)["nodeNumber"]))
         # ConnectorCoordinateVector acts on the markers' current positions (reference plus
         # displacement; measured on Exudyn 1.13.6): S1 p_base - S0 p_mass = offset = 0 with
-        # S0 = S1 = [xi eta]^T keeps the mass on the base's normal line
+        # S0 = S1 = two rows normal to zeta (first [xi eta]^T) keeps the mass on the base's
+        # normal line
         self.line_constraints = []
         for k, b in enumerate(self.bodies):
             coords = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=mbs.GetObject(b)["nodeNumber"]))
@@ -225,7 +226,7 @@ class MonolithicModel:
             self.mbs.SetObjectParameter(c, "offset", float(r[j] - self.base_r0[j]))
 
     def _align_with_track(self, t):
-        """Re-align the prismatic constraints and the uplift with the track frame at t."""
+        """Re-align the prismatic constraints and the uplift with zeta at t."""
         A = self._frame_at(t)
         if np.array_equal(A, self._aligned_frame):
             return  # straight, level track: nothing turns (and no allocations in Exudyn)
