@@ -68,7 +68,7 @@ class MonolithicModel:
 
     Attributes users may touch before simulating: `mbs`, `SC`, `settings`
     (exu.SimulationSettings), `passage`. After it: `residual_calls` (residual
-    evaluations of the run, for benchmarks).
+    evaluations of the run) and `jacobian_refreshes`, for benchmarks.
     """
 
     def __init__(self, state: StaticState, dt_s: float | None = None, uplift_N: float | None = None,

@@ -147,7 +147,6 @@ class StepCompliance:
         self._droppers: OrderedDict[int, Influence] = OrderedDict()
         self._patches: list[Patch] = []
         self.reach = PATCH_REACH_M
-        self.local_solves = 0
 
     # ------------------------------------------------------------ influences
     def _influence(self, load_rows: np.ndarray, loads: np.ndarray, centre: np.ndarray) -> Influence:
@@ -163,7 +162,6 @@ class StepCompliance:
             B = np.zeros((len(patch.rows), loads.shape[1]))
             B[np.searchsorted(patch.rows, load_rows)] = loads
             X = patch.lu.solve(B)
-            self.local_solves += 1
             mag = np.abs(X).max(axis=1)
             if patch.whole or not patch.edge.any() or mag[patch.edge].max() <= PATCH_TOL * mag.max():
                 keep = mag > PATCH_TOL * mag.max()
