@@ -108,7 +108,7 @@ class MonolithicModel:
         self.mbs.Assemble()
         self._index_coordinates()
         self.settings = self._settings()
-        # the contact's own scalar solve in the Newton iteration (not with a rigid wire)
+        # the loads' step solve in the Newton iteration (not with a rigid wire or a head load)
         self.compliance = (StepCompliance(state, self.pant, self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA)
                            if contact_solve and not rigid_wire and head_load is None else None)
 
@@ -303,22 +303,23 @@ class MonolithicModel:
         arm_nodes = np.array([a.cw_node for a in st.mesh.arms], int)
         self.arm_gidx = self.gidx[6 * arm_nodes + 2]
         self.arm_static = st.u[6 * arm_nodes + 2]
-        head_node = mbs.GetObject(self.bodies[2])['nodeNumber']
-        self.head_gidx = mbs.GetNodeODE2Index(head_node)
-        self.head_ref = np.array(mbs.GetNodeOutput(head_node, exu.OutputVariableType.Position,
-                                                   configuration=exu.ConfigurationType.Reference))
         n = len(st.free)
         if not np.array_equal(self.gidx[st.free], np.arange(n)):
             raise AssertionError("the catenary's coordinates are expected first, in free-DOF order")
         self.n_cat = n
-        self.chain_gidx = [mbs.GetNodeODE2Index(mbs.GetObject(b)['nodeNumber']) for b in [self.base] + self.bodies]
-        self.chain_ref = [np.array(mbs.GetNodeOutput(mbs.GetObject(b)['nodeNumber'], exu.OutputVariableType.Position,
+        # base, m1, m2, m3 (the head): ODE2 indices and reference positions
+        chain_nodes = [mbs.GetObject(b)['nodeNumber'] for b in [self.base] + self.bodies]
+        self.chain_gidx = [mbs.GetNodeODE2Index(nd) for nd in chain_nodes]
+        self.chain_ref = [np.array(mbs.GetNodeOutput(nd, exu.OutputVariableType.Position,
                                                      configuration=exu.ConfigurationType.Reference))
-                          for b in [self.base] + self.bodies]
+                          for nd in chain_nodes]
+        self.head_gidx, self.head_ref = self.chain_gidx[3], self.chain_ref[3]
         self.head_step_inverse = np.linalg.inv(self.pant.step_matrix(self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA))
         self.k_drop = st.droppers.k(st.l0_m)
         self.N0_drop = st.droppers.N0(st.l0_m)
         self.beta = st.case.catenary.rayleigh_beta_s
+        # a dropper's stiffness within one step, elastic plus Rayleigh viscous (step_compliance)
+        self.k_step_drop = self.k_drop * (1.0 + self.beta * NEWMARK_GAMMA / (NEWMARK_BETA * self.passage.dt_s))
         self.slack = ~self.start.taut.copy()
         self.elements = [0] * len(self.passage.wires)
         self.load_element = [-1] * len(self.passage.wires)
@@ -464,10 +465,8 @@ class MonolithicModel:
         (step_compliance). a: the accelerations of a predictor that has not responded to
         any load (first iteration of a step), None for an iterate that responded to the
         loads applied before it."""
-        h = self.passage.dt_s
-        k_e = self.k_drop[idx] * (1.0 + self.beta * NEWMARK_GAMMA / (NEWMARK_BETA * h))
         drops = DropperLoads(comp, np.array([self.drop_applied.get(d, 0.0) for d in idx.tolist()]),
-                             k_e, idx, self.drop_dofs[idx])
+                             self.k_step_drop[idx], idx, self.drop_dofs[idx])
         on = [w for w, cp in enumerate(pts) if cp is not None and cp.on_strip]
         contacts = [ContactLoad(pts[w].gap_m, self.applied_force[w],
                                 self.compliance.element(w, self.passage.wires[w], pts[w].element, zeta), pts[w].xi)

@@ -56,13 +56,31 @@ ELEMENTS_KEPT = 16  # influences of the last contact elements
 DROPPERS_KEPT = 256  # influences of the last slack droppers
 
 
+class Recent(OrderedDict):
+    """The last `size` items made on demand, by key (least recently used dropped first)."""
+
+    def __init__(self, size: int):
+        super().__init__()
+        self.size = size
+
+    def get_or_make(self, key, make):
+        item = self.get(key)
+        if item is None:
+            item = self[key] = make()
+            if len(self) > self.size:
+                self.popitem(last=False)
+        else:
+            self.move_to_end(key)
+        return item
+
+
 class Patch:
     """The catenary's DOFs within `radius` [m] of `centre` and the LU of their block of S
     (the rest held fixed)."""
 
     def __init__(self, sc: "StepCompliance", centre: np.ndarray, radius: float):
         dist = np.sqrt(((sc.dof_xyz - centre) ** 2).sum(axis=1))
-        self.centre, self.radius = centre, radius
+        self.centre = centre
         self.rows = np.flatnonzero(dist <= radius)
         self.whole = len(self.rows) == sc.n
         self.edge = dist[self.rows] > radius - 0.2 * PATCH_REACH_M
@@ -143,8 +161,8 @@ class StepCompliance:
         self.pos[free] = np.arange(len(free))
         self.dof_xyz = state.mesh.xyz[free // 6]
         self.head = float(np.linalg.inv(pant.step_matrix(h, beta, gamma))[2, 2])
-        self._elements: OrderedDict[tuple[int, int], ElementLoad] = OrderedDict()
-        self._droppers: OrderedDict[int, Influence] = OrderedDict()
+        self._elements = Recent(ELEMENTS_KEPT)
+        self._droppers = Recent(DROPPERS_KEPT)
         self._patches: list[Patch] = []
         self.reach = PATCH_REACH_M
 
@@ -159,14 +177,15 @@ class StepCompliance:
                 patch = Patch(self, centre, self.reach + PATCH_MARGIN_M)
                 self._patches.insert(0, patch)
                 del self._patches[PATCHES_KEPT:]
+            at = np.searchsorted(patch.rows, load_rows)
             B = np.zeros((len(patch.rows), loads.shape[1]))
-            B[np.searchsorted(patch.rows, load_rows)] = loads
+            B[at] = loads
             X = patch.lu.solve(B)
             mag = np.abs(X).max(axis=1)
             if patch.whole or not patch.edge.any() or mag[patch.edge].max() <= PATCH_TOL * mag.max():
                 keep = mag > PATCH_TOL * mag.max()
                 rows = patch.rows[keep]
-                own = loads.T @ X[np.searchsorted(patch.rows, load_rows)]
+                own = loads.T @ X[at]
                 return Influence(rows, X[keep], own, self.KCM[rows], self.f0[rows])
             self.reach *= 1.5
             self._patches.clear()
@@ -175,36 +194,22 @@ class StepCompliance:
         """Loads and influence of element e of contact wire w_i (solved the first time;
         the last ELEMENTS_KEPT are kept). zeta: the strip normal, which turns only slowly
         along the track."""
-        key = (w_i, e)
-        el = self._elements.get(key)
-        if el is None:
+        def make() -> ElementLoad:
             dofs = self.pos[(6 * wire.nodes[e:e + 2, None] + np.arange(6)).ravel()]
             keep = dofs >= 0
             W = nodal_load_basis(wire, e, zeta)
-            el = ElementLoad(dofs, W, self._influence(dofs[keep], W[keep], 0.5 * (wire.x0[e] + wire.x0[e + 1])))
-            self._elements[key] = el
-            if len(self._elements) > ELEMENTS_KEPT:
-                self._elements.popitem(last=False)
-        else:
-            self._elements.move_to_end(key)
-        return el
+            return ElementLoad(dofs, W, self._influence(dofs[keep], W[keep], 0.5 * (wire.x0[e] + wire.x0[e + 1])))
+        return self._elements.get_or_make((w_i, e), make)
 
     def dropper(self, d: int, dofs: np.ndarray) -> Influence:
         """Influence of dropper d's load direction e_d = e_MW,z - e_CW,z, `dofs` = (CW z,
         MW z) (solved the first time; the last DROPPERS_KEPT are kept)."""
-        infl = self._droppers.get(d)
-        if infl is None:
+        def make() -> Influence:
             rows = self.pos[dofs]
             keep = rows >= 0
             signs = np.array([[-1.0], [1.0]])[keep]
-            centre = self.dof_xyz[rows[keep]].mean(axis=0)
-            infl = self._influence(rows[keep], signs, centre)
-            self._droppers[d] = infl
-            if len(self._droppers) > DROPPERS_KEPT:
-                self._droppers.popitem(last=False)
-        else:
-            self._droppers.move_to_end(d)
-        return infl
+            return self._influence(rows[keep], signs, self.dof_xyz[rows[keep]].mean(axis=0))
+        return self._droppers.get_or_make(d, make)
 
     # ------------------------------------------------------------------ solve
     def solve(self, contacts: list[ContactLoad], droppers: DropperLoads, stiffness: float,
