@@ -12,7 +12,13 @@ other, on the same mesh and time step:
 
 ratio = limit steps/s / monolithic steps/s; realtime_factor = simulated / wall time.
 
-    pantoexu bench [--spans 5 11 22 44] [--steps 300] [--json FILE]
+With --dynamic-spans B A each row gets a second one for the moving catenary window
+(pantoexu.window), case "<case> window B,A": steps/s over two spans mid-line, the
+window's rebuilds at the poles included (the run's one-time start excluded); dofs and
+the limit on the window's DOFs (the same reduced model), and also
+ratio_to_whole_line_limit, against the whole line's limit loop.
+
+    pantoexu bench [--spans 5 11 22 44] [--steps 300] [--json FILE] [--dynamic-spans B A]
 """
 from __future__ import annotations
 
@@ -29,6 +35,7 @@ from .contact import contact
 from .model import initialise
 from .monolithic import MonolithicModel
 from .passage import base_pose, plan_passage, strip_ends
+from .window import simulate_windowed, span_window
 
 CASES = Path(__file__).resolve().parents[1] / "cases" / "curve_insertion"
 BETA, GAMMA = 0.25, 0.5
@@ -64,6 +71,18 @@ def monolithic_steps_per_s(state, steps: int) -> tuple[float, int]:
     model = MonolithicModel(state, start_m=a, end_m=b)
     run = model.simulate()
     return (len(run.t) - 1) / run.wall_time_s, len(model.mbs.systemData.GetODE2Coordinates())
+
+
+def windowed_steps_per_s(state, spans: tuple[int, int], steps: int) -> tuple[float, int, object]:
+    """Steps/s of the moving window over max(steps, two spans) mid-line (rebuilds included,
+    the one-time start excluded), its largest DOF count and the window state mid-line."""
+    span = float(np.median(np.diff(state.layout.pole_s_m)))
+    steps = max(steps, int(round(2 * span / (state.case.run.speed_kmh / 3.6) / state.case.run.dt_s)))
+    a, b = _passage_middle(state, steps)
+    run = simulate_windowed(state, *spans, start_m=a, end_m=b)
+    k = int(np.searchsorted(state.layout.pole_s_m, a)) - 1
+    wall = run.wall_time_s - run.info["dynamic_spans"]["setup_s"]
+    return (len(run.t) - 1) / wall, run.dofs, span_window(state, k, *spans)
 
 
 def limit_steps_per_s(state, steps: int) -> float:
@@ -106,7 +125,7 @@ def limit_steps_per_s(state, steps: int) -> float:
     return steps / (time.perf_counter() - t0)
 
 
-def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None) -> list[dict]:
+def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None, dynamic_spans: tuple[int, int] | None = None) -> list[dict]:
     out = out or sys.stdout
     rows = []
     print(f"{'case':10s} {'spans':>5s} {'dofs':>7s} {'dt_s':>8s} {'steps/s':>9s} {'RTF':>7s} "
@@ -123,4 +142,13 @@ def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None) -> list[dict]:
             rows.append(row)
             print(f"{name:10s} {n:5d} {dofs:7d} {dt:8.1e} {mono:9.1f} {mono * dt:7.3f} {limit:9.1f} "
                   f"{limit / mono:6.2f}", file=out, flush=True)
+            if dynamic_spans is not None:
+                w_rate, w_dofs, w_state = windowed_steps_per_s(state, dynamic_spans, steps)
+                w_limit = limit_steps_per_s(w_state, steps)
+                label = f"{name} window {dynamic_spans[0]},{dynamic_spans[1]}"
+                rows.append({"case": label, "spans": n, "dofs": w_dofs, "dt_s": dt, "steps_per_s": w_rate,
+                             "realtime_factor": w_rate * dt, "limit_steps_per_s": w_limit, "ratio": w_limit / w_rate,
+                             "ratio_to_whole_line_limit": limit / w_rate})
+                print(f"{label:10s} {n:5d} {w_dofs:7d} {dt:8.1e} {w_rate:9.1f} {w_rate * dt:7.3f} {w_limit:9.1f} "
+                      f"{w_limit / w_rate:6.2f}  (whole-line limit / window: {limit / w_rate:.2f})", file=out, flush=True)
     return rows

@@ -201,6 +201,9 @@ class RunSpec:
     start_m: float | None  # pantograph start position; None: chosen from the window
     uplift_allowance_m: float
     windows: tuple[tuple[str, tuple[float, float]], ...] = ()  # further named analysis windows
+    # (behind, ahead) [spans]: the monolithic model with the moving catenary window
+    # (pantoexu.window); None: the whole catenary dynamic
+    dynamic_spans: tuple[int, int] | None = None
 
 
 @dataclass(frozen=True)
@@ -498,9 +501,20 @@ def _read_run(r: _Reader, line_m: float) -> RunSpec:
         start_m=r.number("start_m", None) if r.has("start_m") else None,
         uplift_allowance_m=r.number("uplift_allowance_m", 0.16, positive=True),
         windows=_read_windows(r.sub("windows", {})),
+        dynamic_spans=_read_dynamic_spans(r),
     )
     r.finish()
     return run
+
+
+def _read_dynamic_spans(r: _Reader) -> tuple[int, int] | None:
+    """[run] dynamic_spans = [behind, ahead]: whole spans >= 0 (absent: the whole line)."""
+    v = r.numbers("dynamic_spans", None, length=2)
+    if v is None:
+        return None
+    if any(int(x) != x or x < 0 for x in v):
+        raise r.fail("dynamic_spans", list(v), "[behind, ahead]: whole numbers of spans >= 0")
+    return int(v[0]), int(v[1])
 
 
 def _read_windows(r: _Reader) -> tuple[tuple[str, tuple[float, float]], ...]:

@@ -87,7 +87,13 @@ def _cmd_run(args) -> int:
     print(f"simulating with {args.solver} ...", file=sys.stderr)
     atomic_write_json(out / "statics.json", statics_summary(state))
     atomic_write_text(out / "case.toml", Path(args.case).read_text())  # for pantoexu render
-    run = simulate(state, args.solver, args.dt, args.uplift, progress=True, snapshot_every_s=args.snapshots)
+    spans = _dynamic_spans(args, case)
+    snapshots = args.snapshots if args.snapshots is not None else (0.0 if spans else 0.1)
+    if spans:
+        print(f"  moving catenary window: {spans[0]} spans behind, {spans[1]} ahead (no snapshots)",
+              file=sys.stderr)
+    run = simulate(state, args.solver, args.dt, args.uplift, progress=True, snapshot_every_s=snapshots,
+                   dynamic_spans=spans)  # spans already resolved from the options and the case
     summary = write_run(run, out, case.run.windows)
     _print_window(f"{case.name} [{args.solver}]", summary)
     for name, w in case.run.windows:
@@ -95,6 +101,28 @@ def _cmd_run(args) -> int:
     print(f"  {summary['simulated_time_s']:.2f} s simulated in {summary['wall_time_s']:.1f} s "
           f"({time.perf_counter() - t0:.1f} s in all); wrote {out}/summary.json, contact_force.csv, contact_force.png")
     return 0
+
+
+class UsageError(Exception):
+    """Options that do not go together (exit status 2, like a bad case)."""
+
+
+def _dynamic_spans(args, case):
+    """The moving window of the run: --whole-line, else --dynamic-spans, else the case's
+    [run] dynamic_spans (which the co-simulation reference ignores: it runs the whole line)."""
+    if args.whole_line:
+        return None
+    if args.dynamic_spans is not None:
+        if args.solver != "exudyn":
+            raise UsageError(f"--dynamic-spans {' '.join(map(str, args.dynamic_spans))}: the moving window is "
+                             f"for --solver exudyn only; the co-simulation reference runs the whole line")
+        spans = tuple(args.dynamic_spans)
+    else:
+        spans = case.run.dynamic_spans if args.solver == "exudyn" else None
+    if spans and args.snapshots:
+        raise UsageError(f"--snapshots {args.snapshots:g}: snapshots need the whole catenary dynamic; "
+                         f"add --whole-line (or --snapshots 0)")
+    return spans
 
 
 def _cmd_tune(args) -> int:
@@ -129,7 +157,7 @@ def _cmd_bench(args) -> int:
     for n in args.spans:
         if n < 3:
             raise CaseError("<bench>", "--spans", n, "at least 3 spans")
-    rows = bench(tuple(args.spans), args.steps)
+    rows = bench(tuple(args.spans), args.steps, dynamic_spans=tuple(args.dynamic_spans) if args.dynamic_spans else None)
     if args.json:
         atomic_write_json(args.json, {"rows": rows})
     return 0
@@ -182,9 +210,13 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--solver", choices=("exudyn", "cosim"), default="exudyn")
     r.add_argument("--uplift", type=_positive("--uplift"), help="static uplift force F0 [N] (overrides the case)")
     r.add_argument("--dt", type=_positive("--dt"), help="time step [s] (overrides the case)")
-    r.add_argument("--snapshots", type=_non_negative("--snapshots"), default=0.1,
+    r.add_argument("--snapshots", type=_non_negative("--snapshots"),
                    help="keep the deformed catenary every this many seconds for 'pantoexu render' "
-                        "(snapshots.npz; 0: none; default 0.1)")
+                        "(snapshots.npz; 0: none; default 0.1, none with the moving window)")
+    r.add_argument("--dynamic-spans", type=_non_negative("--dynamic-spans", integer=True), nargs=2,
+                   metavar=("BEHIND", "AHEAD"), help="only these spans around the pantograph dynamic "
+                   "(the moving catenary window; overrides the case's [run] dynamic_spans)")
+    r.add_argument("--whole-line", action="store_true", help="the whole catenary dynamic, whatever the case says")
     r.set_defaults(func=_cmd_run)
     t = sub.add_parser("tune", help="find the static uplift that gives a mean contact force")
     t.add_argument("case")
@@ -210,6 +242,8 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--spans", type=int, nargs="+", default=[5, 11, 22, 44])
     b.add_argument("--steps", type=int, default=300, help="time steps measured per row")
     b.add_argument("--json", help="also write the rows to this JSON file")
+    b.add_argument("--dynamic-spans", type=_non_negative("--dynamic-spans", integer=True), nargs=2,
+                   metavar=("BEHIND", "AHEAD"), help="also measure the moving catenary window")
     b.set_defaults(func=_cmd_bench)
     return p
 
@@ -218,7 +252,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except CaseError as e:
+    except (CaseError, UsageError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     except SimulationError as e:

@@ -57,6 +57,34 @@ RUNAWAY_M = 1.5  # a head or steady-arm displacement beyond this is a divergence
 SLACK_TOL_N = 1e-3  # a dropper changes state only when |N| exceeds this (no chattering at N = 0)
 
 
+@dataclasses.dataclass
+class Handover:
+    """The state a model ends its passage in, for a next model to go on from (the moving
+    catenary window, pantoexu.window): everything the equations carry from step to step.
+
+    u, v (n_dofs,): catenary displacement [m] and velocity [m/s] in mesh numbering (DOFs
+    a model did not have: their static values); chain_r, chain_v (4, 3): positions [m] and
+    velocities [m/s] of base, m1, m2, m3 (global); z0, stage_len, stage_pre: the
+    pantograph's set-up (the springs' reference lengths and preloads); rows (2, 3): the
+    prismatic joints' constraint rows; slack (D,), drop_applied: the slack set and the
+    loads it had; applied_force, elements: per contact wire, the last contact force [N]
+    and element."""
+
+    u: np.ndarray
+    v: np.ndarray
+    chain_r: np.ndarray
+    chain_v: np.ndarray
+    z0: np.ndarray
+    stage_len: np.ndarray
+    stage_pre: np.ndarray
+    rows: np.ndarray
+    slack: np.ndarray
+    drop_applied: dict
+    applied_force: list
+    elements: list
+    start_force_N: float
+
+
 def _sparse(csr) -> exu.MatrixContainer:
     mc = exu.MatrixContainer()
     mc.SetWithSparseMatrix(csr.tocsr())
@@ -74,7 +102,8 @@ class MonolithicModel:
     def __init__(self, state: StaticState, dt_s: float | None = None, uplift_N: float | None = None,
                  start_m: float | None = None, end_m: float | None = None, progress: bool = False,
                  rigid_wire: bool = False, head_load=None, preload_force_N: float | None = None,
-                 snapshot_every_s: float = 0.0, contact_solve: bool = True):
+                 snapshot_every_s: float = 0.0, contact_solve: bool = True,
+                 start: QuasiStaticContact | None = None, handover: Handover | None = None):
         """snapshot_every_s: keep the deformed shape this often for images (0: never);
         rigid_wire: contact with the static wire held rigid (no load on the catenary);
         head_load(t) -> N: a force on the head along zeta instead of the contact (for
@@ -82,7 +111,13 @@ class MonolithicModel:
         force instead of the equilibrium one (a deliberately disturbed start, for tests);
         contact_solve: solve the contact forces and the slack droppers' loads with the step's
         linear model inside the Newton iteration (step_compliance; False: the plain
-        fixed-point iteration, same converged result, more iterations)."""
+        fixed-point iteration, same converged result, more iterations); start: the static
+        start to use instead of the state's own (a window of the catenary starts from the
+        whole line's); handover: go on from the state another model ended in (then the
+        passage must start where that one ended).
+
+        The state's fixed DOFs are held at state.u (zero at supports; a catenary window
+        holds the DOFs outside it at their static displacement)."""
         self.state = state
         self.pant, self.passage = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
         self.progress = progress
@@ -92,7 +127,13 @@ class MonolithicModel:
         steps = np.arange(self.passage.n_steps + 1) * self.passage.dt_s
         self._pose_r, self._pose_A = base_pose(state, self.pant, self.passage.s_at(steps))
         # start in static equilibrium of pantograph and elastic (or rigid) catenary
-        if rigid_wire or head_load is not None:
+        self.handover = handover
+        if handover is not None:
+            self.start = QuasiStaticContact(handover.start_force_N, 0.0, handover.u, float(handover.z0[2]),
+                                            ~handover.slack)
+        elif start is not None:
+            self.start = start
+        elif rigid_wire or head_load is not None:
             z3, _, _, _ = rigid_wire_head_height(state, self.pant, self.passage, self.passage.start_m)
             self.start = QuasiStaticContact(self.pant.F0, 0.0, state.u, z3, state.taut)
         else:
@@ -119,14 +160,16 @@ class MonolithicModel:
         node_of_dof = free // 6
         counts = np.bincount(node_of_dof, minlength=st.mesh.n_nodes)
         u0 = self.start.u[free]
-        self.cat_nodes = []
+        v0 = self.handover.v[free] if self.handover is not None else np.zeros(len(free))
+        self.cat_nodes = []  # Exudyn node of every FE node with free DOFs
+        self.cat_node_of = np.full(st.mesh.n_nodes, -1)  # position in cat_nodes (-1: none)
         start = 0
-        for k in range(st.mesh.n_nodes):
+        for k in np.flatnonzero(counts):
             c = int(counts[k])
-            q = u0[start:start + c]
+            self.cat_node_of[k] = len(self.cat_nodes)
             self.cat_nodes.append(mbs.AddNode(NodeGenericODE2(
                 numberOfODE2Coordinates=c, referenceCoordinates=[0.0] * c,
-                initialCoordinates=q.tolist(), initialCoordinates_t=[0.0] * c)))
+                initialCoordinates=u0[start:start + c].tolist(), initialCoordinates_t=v0[start:start + c].tolist())))
             start += c
         # position of every FE DOF inside its node (-1: fixed)
         self.local = np.full(st.mesh.n_dofs, -1)
@@ -144,7 +187,7 @@ class MonolithicModel:
             forceVector=st.f0[free].tolist(), jacobianUserFunction=jacobian))
 
     def _marker(self, dof: int):
-        node = self.cat_nodes[dof // 6]
+        node = self.cat_nodes[self.cat_node_of[dof // 6]]
         return self.mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=int(self.local[dof])))
 
     # ---------------------------------------------------------------- pantograph
@@ -160,21 +203,25 @@ class MonolithicModel:
         omega_skew = v * dA @ A0.T
         omega = np.array([omega_skew[2, 1], omega_skew[0, 2], omega_skew[1, 0]])
         z3 = self.start.z3_m
-        self.z0 = np.array([z3 - 2 * STAGE_GAP_M, z3 - STAGE_GAP_M, z3])
+        ho = self.handover
+        self.z0 = ho.z0 if ho is not None else np.array([z3 - 2 * STAGE_GAP_M, z3 - STAGE_GAP_M, z3])
         zeta = A0[:, 2]
 
-        def point(offset, mass, gravity):
-            r = r0 + offset * zeta
-            vel = v * dr + np.cross(omega, r - r0)
+        def point(k, offset, mass, gravity):
+            if ho is not None:  # where the previous model left it
+                r, vel = ho.chain_r[k], ho.chain_v[k]
+            else:
+                r = r0 + offset * zeta
+                vel = v * dr + np.cross(omega, r - r0)
             return mbs.CreateMassPoint(referencePosition=r.tolist(), initialVelocity=vel.tolist(),
                                        mass=mass, gravity=[0, 0, -G] if gravity else [0, 0, 0])
 
-        self.base = point(0.0, 1.0, False)  # its mass does not matter: all coordinates prescribed
+        self.base = point(0, 0.0, 1.0, False)  # its mass does not matter: all coordinates prescribed
         self._aligned_frame = A0
-        self._rows = A0[:, :2].T.copy()
+        self._rows = ho.rows.copy() if ho is not None else A0[:, :2].T.copy()
         self._jacobian_step, self._jacobian_zeta, self.jacobian_refreshes = 0, zeta.copy(), 0
         self._prescribe_base(r0)
-        self.bodies = [point(self.z0[k], float(pant.m[k]), True) for k in range(3)]
+        self.bodies = [point(k + 1, self.z0[k], float(pant.m[k]), True) for k in range(3)]
         base_coords = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=mbs.GetObject(self.base)["nodeNumber"]))
         # ConnectorCoordinateVector acts on the markers' current positions (reference plus
         # displacement; measured on Exudyn 1.13.6): S1 p_base - S0 p_mass = offset = 0 with
@@ -184,8 +231,8 @@ class MonolithicModel:
         for k, b in enumerate(self.bodies):
             coords = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=mbs.GetObject(b)["nodeNumber"]))
             self.line_constraints.append(mbs.AddObject(ObjectConnectorCoordinateVector(
-                markerNumbers=[coords, base_coords], scalingMarker0=A0[:, :2].T.tolist(),
-                scalingMarker1=A0[:, :2].T.tolist(), offset=[0.0, 0.0])))
+                markerNumbers=[coords, base_coords], scalingMarker0=self._rows.tolist(),
+                scalingMarker1=self._rows.tolist(), offset=[0.0, 0.0])))
         # stage springs, preloaded for static equilibrium at F0 on level track
         g_zeta = G * zeta[2]
         pre = pant.stage_preloads(self.start.force_N if self.head_load is None else 0.0, g_zeta)
@@ -194,6 +241,8 @@ class MonolithicModel:
         pre[1:] = pant.stage_preloads(self.preload_force_N, g_zeta)[1:]
         chain = [self.base] + self.bodies
         lengths = np.diff(np.concatenate([[0.0], self.z0]))
+        if ho is not None:
+            pre, lengths = ho.stage_pre, ho.stage_len
         self.stage_pre, self.stage_len = pre, lengths
         self.springs = []
         for k in range(3):
@@ -284,11 +333,15 @@ class MonolithicModel:
         if not np.allclose(np.abs(e), 1.0, atol=1e-12):
             raise NotImplementedError("the Exudyn dropper path assumes vertical droppers")
         self.drop_dofs = 6 * st.mesh.dropper_nodes + 2  # (D, 2) [CW z, MW z]
-        self.drop_markers = [[int(self._marker(int(d))) for d in pair] for pair in self.drop_dofs]
+        # droppers with a held end (outside a catenary window) stay as they are in K: taut
+        self.drop_live = (self.local[self.drop_dofs] >= 0).all(axis=1)
+        self.drop_markers = [[int(self._marker(int(d))) for d in pair] if live else None
+                             for pair, live in zip(self.drop_dofs, self.drop_live)]
         # a pool of load pairs re-targeted to the droppers that are slack: Exudyn evaluates
         # every load in every residual, and one pair per dropper cost ~20 % of it
         n_slots = min(len(self.drop_dofs), DROPPER_SLOTS)
-        self.slot_loads = [[self.mbs.AddLoad(LoadCoordinate(markerNumber=mk, load=0.0)) for mk in self.drop_markers[0]]
+        first = self.drop_markers[int(np.argmax(self.drop_live))]
+        self.slot_loads = [[self.mbs.AddLoad(LoadCoordinate(markerNumber=mk, load=0.0)) for mk in first]
                            for _ in range(n_slots)]
         self.free_slots = list(range(n_slots))[::-1]
         self.slot_of: dict[int, int] = {}
@@ -297,7 +350,10 @@ class MonolithicModel:
         """Global ODE2 indices, available after Assemble."""
         st, mbs = self.state, self.mbs
         start = np.array([mbs.GetNodeODE2Index(nd) for nd in self.cat_nodes])
-        self.gidx = np.where(self.local >= 0, start[np.arange(st.mesh.n_dofs) // 6] + self.local, -1)
+        node = self.cat_node_of[np.arange(st.mesh.n_dofs) // 6]
+        self.gidx = np.where(self.local >= 0, start[np.maximum(node, 0)] + self.local, -1)
+        # what a DOF the model does not have stays at (zero at supports, static outside a window)
+        self.wire_static = [st.u[6 * w.nodes[:, None] + np.arange(6)] for w in self.passage.wires]
         self.wire_gidx = [self.gidx[6 * w.nodes[:, None] + np.arange(6)] for w in self.passage.wires]
         self.drop_gidx = self.gidx[self.drop_dofs]
         arm_nodes = np.array([a.cw_node for a in st.mesh.arms], int)
@@ -320,11 +376,15 @@ class MonolithicModel:
         self.beta = st.case.catenary.rayleigh_beta_s
         # a dropper's stiffness within one step, elastic plus Rayleigh viscous (step_compliance)
         self.k_step_drop = self.k_drop * (1.0 + self.beta * NEWMARK_GAMMA / (NEWMARK_BETA * self.passage.dt_s))
-        self.slack = ~self.start.taut.copy()
+        self.slack = ~self.start.taut & self.drop_live
         self.elements = [0] * len(self.passage.wires)
         self.load_element = [-1] * len(self.passage.wires)
         self.applied_force = [0.0] * len(self.passage.wires)
         self.drop_applied: dict[int, float] = {}
+        ho = self.handover
+        if ho is not None:  # the loads the handed-over state responded to
+            self.elements, self.applied_force = list(ho.elements), list(ho.applied_force)
+            self.drop_applied = {d: c for d, c in ho.drop_applied.items() if self.slack[d]}
         self.residual_calls = 0
         self._last_contact = None
 
@@ -355,10 +415,10 @@ class MonolithicModel:
         ra, rb = strip_ends(r3, A, self.pant.strip_length_m)
         zeta = A[:, 2]
         pts = []
-        for w_i, (wire, gi) in enumerate(zip(self.passage.wires, self.wire_gidx)):
-            def nodal(k, gi=gi):
+        for w_i, (wire, gi, u0) in enumerate(zip(self.passage.wires, self.wire_gidx, self.wire_static)):
+            def nodal(k, gi=gi, u0=u0):
                 g = gi[k]
-                return np.array([q[j] if j >= 0 else 0.0 for j in g])
+                return np.where(g >= 0, q[g], u0[k])
             cp = contact(wire, nodal, ra, rb, zeta, self.passage.contact_stiffness,
                          self.passage.wire_radius_m, self.elements[w_i])
             pts.append(cp)
@@ -434,6 +494,7 @@ class MonolithicModel:
         new = self.slack.copy()
         new[N < -SLACK_TOL_N] = True
         new[N > SLACK_TOL_N] = False
+        new &= self.drop_live
         changed = int((new != self.slack).sum())
         self.slack = new
         return [float(changed), -1.0]
@@ -574,7 +635,7 @@ class MonolithicModel:
         force = sum(wire_force)
         active = [p for p in on if p.force_N > 0] or on
         lateral = sum(p.lateral_m * p.force_N for p in active) / force if force > 0 else active[0].lateral_m
-        arm = q[self.arm_gidx] - self.arm_static
+        arm = np.where(self.arm_gidx >= 0, q[self.arm_gidx] - self.arm_static, 0.0)
         head_dz = float((r3 - self._base_at(t)[0]) @ zeta) - self.z0[2]
         if not (math.isfinite(force) and np.all(np.isfinite(arm))):
             raise SimulationError(f"the solution is no longer finite at t = {t:.4f} s "
@@ -587,7 +648,8 @@ class MonolithicModel:
                 f"moved {arm[worst]:+.2f} m (limit {RUNAWAY_M} m)")
         if self.snapshots.due(self.recorder.k):
             g = self.gidx.reshape(-1, 6)[:, :3]
-            self.snapshots.add(t, float(self.passage.s_at(t)), np.where(g >= 0, q[np.maximum(g, 0)], 0.0), r3)
+            u0 = self.state.u.reshape(-1, 6)[:, :3]
+            self.snapshots.add(t, float(self.passage.s_at(t)), np.where(g >= 0, q[np.maximum(g, 0)], u0), r3)
         self.recorder.add(t, wire_force, lateral, arm)
         self.max_slack = max(self.max_slack, int(self.slack.sum()))
 
@@ -627,7 +689,9 @@ class MonolithicModel:
         mbs.SetPreNewtonResidualUserFunction(self._pre_newton)
         mbs.SetPreStepUserFunction(pre_step)
         mbs.SetPostNewtonUserFunction(self._post_newton)
-        self._pre_newton(mbs, 0.0, 0, 0)  # loads at t = 0 enter the initial accelerations
+        # loads at t = 0 enter the initial accelerations; a handed-over state has responded
+        # to its loads (not a predictor)
+        self._pre_newton(mbs, 0.0, 0 if self.handover is None else 1, 0)
         try:
             ok = mbs.SolveDynamic(self.settings, solverType=exu.DynamicSolverType.GeneralizedAlpha)
         except Exception as e:  # Exudyn raises on Newton failure or a user-function error
@@ -649,6 +713,19 @@ class MonolithicModel:
                    {"integrator": "Newmark beta=1/4 gamma=1/2, modified Newton",
                     "max_slack_droppers": self.max_slack, "start_force_N": self.start.force_N},
                    self.snapshots.result())
+
+    def handover_state(self) -> Handover:
+        """The current state, for a next model to go on from (after simulate())."""
+        sd = self.mbs.systemData
+        q, v = sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t()
+        free, n = self.state.free, self.n_cat
+        u_all, v_all = self.state.u.copy(), np.zeros(self.state.mesh.n_dofs)
+        u_all[free], v_all[free] = q[:n], v[:n]
+        chain_r = np.array([ref + q[g:g + 3] for ref, g in zip(self.chain_ref, self.chain_gidx)])
+        chain_v = np.array([v[g:g + 3] for g in self.chain_gidx])
+        return Handover(u_all, v_all, chain_r, chain_v, self.z0.copy(), np.array(self.stage_len, float),
+                        np.array(self.stage_pre, float), self._rows.copy(), self.slack.copy(), dict(self.drop_applied),
+                        list(self.applied_force), list(self.elements), self.start.force_N)
 
     def head_position(self) -> np.ndarray:
         """Current head displacement from its start [m] (global)."""

@@ -133,7 +133,7 @@ def render_case(state: StaticState, out: str | Path, time_s: float | None = None
         every = (end - passage.start_m) / passage.speed_mps
     else:
         every = _snapshot_interval(state, end, frames)
-    run = simulate(state, solver, end_m=end, snapshot_every_s=every)
+    run = simulate(state, solver, end_m=end, snapshot_every_s=every, dynamic_spans=None)  # images need it all
     return _render_selection(state, frames_from_snapshots(run.snapshots, run.t, run.force), out,
                              time_s, frames, scale)
 

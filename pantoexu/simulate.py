@@ -21,11 +21,29 @@ SOLVERS = ("exudyn", "cosim")
 
 def simulate(state: StaticState, solver: str = "exudyn", dt_s: float | None = None,
              uplift_N: float | None = None, start_m: float | None = None, end_m: float | None = None,
-             progress: bool = False, snapshot_every_s: float = 0.0) -> Run:
+             progress: bool = False, snapshot_every_s: float = 0.0,
+             dynamic_spans: tuple[int, int] | None | str = "case") -> Run:
     """Simulate the passage with the monolithic Exudyn model or the co-simulation reference.
 
     snapshot_every_s > 0 keeps the deformed catenary that often (Run.snapshots, for images).
+    dynamic_spans (behind, ahead): the monolithic model with only those spans around the
+    pantograph dynamic (pantoexu.window); None: the whole catenary; "case": the case's
+    [run] dynamic_spans for the Exudyn solver (the reference always runs the whole line).
     """
+    if isinstance(dynamic_spans, str):
+        if dynamic_spans != "case":
+            raise ValueError(f"dynamic_spans {dynamic_spans!r}; allowed: (behind, ahead), None or 'case'")
+        dynamic_spans = state.case.run.dynamic_spans if solver == "exudyn" else None
+    if dynamic_spans is not None:
+        if solver != "exudyn":
+            raise ValueError(f"dynamic_spans {tuple(dynamic_spans)}: the moving window is for the solver "
+                             f"'exudyn' only (the co-simulation reference always runs the whole line), not {solver!r}")
+        if snapshot_every_s > 0:
+            raise ValueError("snapshots need the whole catenary: run without dynamic_spans to keep them")
+        from .window import simulate_windowed
+
+        return simulate_windowed(state, *dynamic_spans, dt_s=dt_s, uplift_N=uplift_N, start_m=start_m,
+                                 end_m=end_m, progress=progress)
     if solver == "exudyn":
         from .monolithic import MonolithicModel
 

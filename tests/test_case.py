@@ -47,6 +47,10 @@ FAULTS = {
         [(r"^\[catenary.contact_wire\]", "[[catenary.sections]]\nfirst_pole = 0\nlast_pole = 12\n"
           "[[catenary.sections]]\nfirst_pole = 10\nlast_pole = 22\n\n[catenary.contact_wire]")],
         "catenary.sections[1].supports"),
+    "fractional dynamic spans": ([(r"^uplift_allowance_m = 0.16", "uplift_allowance_m = 0.16\ndynamic_spans = [1.5, 3]")],
+                                 "run.dynamic_spans"),
+    "negative dynamic spans": ([(r"^uplift_allowance_m = 0.16", "uplift_allowance_m = 0.16\ndynamic_spans = [-1, 3]")],
+                               "run.dynamic_spans"),
     "bad TOML": ([(r"^speed_kmh = 300.0", "speed_kmh = = 300")], "<syntax>"),
 }
 

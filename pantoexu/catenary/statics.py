@@ -58,7 +58,7 @@ class StaticState:
     K: sp.csr_matrix  # released, all droppers taut
     C: sp.csr_matrix  # Rayleigh alpha M + beta K plus support dampers
     f0: np.ndarray  # constant load of the all-taut linear system
-    fixed: np.ndarray  # (n,) bool: DOFs held at zero
+    fixed: np.ndarray  # (n,) bool: DOFs held at u (zero at supports; pantoexu.window holds more)
     droppers: Droppers
     l0_m: np.ndarray  # unstressed dropper lengths
     u: np.ndarray  # static displacement from the mesh reference

@@ -1,0 +1,123 @@
+"""The moving catenary window: only the spans around the pantograph dynamic (issue 6).
+
+While the pantograph runs through span k (pole k to pole k + 1), the catenary DOFs from
+`behind` spans behind it to `ahead` spans ahead of it, plus a `sponge` span at either
+cut end, are dynamic; the rest is held at its static displacement (its load on the
+window enters the constant load f0). In the sponge spans, waves leaving the window are
+absorbed instead of reflected at the held DOFs: extra mass-proportional damping
+sigma(d) M_ii with sigma = SPONGE_1PS (d / sponge)^2, d the depth into the layer. Where
+the window reaches an end of the line, the line's own anchors bound it (no sponge).
+
+At every pole the window moves: the monolithic model is built for the new window and
+goes on from the state the last one ended in (monolithic.Handover): DOFs kept keep their
+displacement and velocity, new ones start static; the pantograph, the slack set and the
+loads carry over. A window that covers the whole line therefore reproduces the whole-line
+run (tests/test_window.py), and the cost per step depends on the window, not on the
+line's length.
+
+What it changes: waves that leave the window are gone, so their reflections at the
+line's anchors and far droppers never come back. The window (2 behind, 3 ahead, 1 sponge)
+gives the whole line's statistics within 1 % on the curve-insertion cases; smaller ones
+do not (notes/performance.md, "The moving catenary window").
+
+Example
+-------
+>>> import pantoexu                                                      # doctest: +SKIP
+>>> state = pantoexu.initialise(pantoexu.load_case("cases/curve_insertion/straight.toml"))  # doctest: +SKIP
+>>> run = pantoexu.simulate(state, dynamic_spans=(2, 3))                  # doctest: +SKIP
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+
+import numpy as np
+import scipy.sparse as sp
+
+from .catenary.statics import StaticState
+from .monolithic import MonolithicModel
+from .passage import Run, quasi_static_contact, solver_inputs
+
+SPONGE_1PS = 30.0  # peak damping rate of the sponge layer [1/s]
+SPONGE_SPANS = 1  # sponge layer at each cut end of the window [spans]
+
+
+def window_state(state: StaticState, lo_m: float, hi_m: float, sponge_lo_m: float = 0.0,
+                 sponge_hi_m: float = 0.0) -> StaticState:
+    """The static state with only the DOFs of FE nodes at track position lo_m <= s <= hi_m
+    dynamic; the others held at their static displacement (fixed, at state.u). The sponge
+    layers are the first sponge_lo_m and the last sponge_hi_m [m] of the window (0: none).
+
+    For MonolithicModel with a `start` or `handover` from the whole line: the static
+    solvers (catenary.statics, passage.quasi_static_contact) take fixed DOFs as zero."""
+    n = state.mesh.n_dofs
+    s = state.mesh.node_s_m[np.arange(n) // 6]
+    held = ((s < lo_m) | (s > hi_m)) & ~state.fixed
+    f0 = state.f0 - state.K[:, np.flatnonzero(held)] @ state.u[held]
+    depth = np.zeros(n)
+    if sponge_lo_m > 0:
+        depth = np.maximum(depth, (lo_m + sponge_lo_m - s) / sponge_lo_m)
+    if sponge_hi_m > 0:
+        depth = np.maximum(depth, (s - (hi_m - sponge_hi_m)) / sponge_hi_m)
+    depth = np.where(held | state.fixed, 0.0, np.clip(depth, 0.0, 1.0))
+    C = (state.C + sp.diags(SPONGE_1PS * depth**2 * state.M.diagonal())).tocsr()
+    return dataclasses.replace(state, fixed=state.fixed | held, f0=f0, C=C)
+
+
+def span_window(state: StaticState, k: int, behind: int, ahead: int, sponge: int = SPONGE_SPANS) -> StaticState:
+    """window_state for the pantograph in span k (pole k to k + 1)."""
+    poles = state.layout.pole_s_m
+    lo_i, hi_i = k - behind - sponge, k + 1 + ahead + sponge
+    lo, s_lo = (-math.inf, 0.0) if lo_i <= 0 else (poles[lo_i], poles[lo_i + sponge] - poles[lo_i])
+    hi, s_hi = (math.inf, 0.0) if hi_i >= len(poles) - 1 else (poles[hi_i], poles[hi_i] - poles[hi_i - sponge])
+    return window_state(state, lo, hi, s_lo, s_hi)
+
+
+def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float | None = None,
+                      uplift_N: float | None = None, start_m: float | None = None, end_m: float | None = None,
+                      progress: bool = False) -> Run:
+    """The monolithic model's passage with the moving window (behind, ahead) [spans].
+
+    Starts, like the whole-line run, from the whole line's static state with the
+    pantograph pressed on. Returns one Run over the whole passage (dofs: the largest
+    window's coordinates)."""
+    for name, val in (("behind", behind), ("ahead", ahead)):
+        if int(val) != val or val < 0:
+            raise ValueError(f"dynamic_spans {name} = {val!r}; allowed: a whole number of spans >= 0")
+    t_wall = time.perf_counter()
+    pant, pas = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
+    start = quasi_static_contact(state, pant, pas, pas.start_m)
+    setup_s = time.perf_counter() - t_wall  # the whole line's start, once per run
+    poles = state.layout.pole_s_m
+    step = pas.speed_mps * pas.dt_s
+    # the window moves at the first step on or after each pole
+    moves = {int(math.ceil((p - pas.start_m) / step - 1e-9)) for p in poles if pas.start_m < p < pas.end_m}
+    cuts = sorted({0, pas.n_steps} | {m for m in moves if 0 < m < pas.n_steps})
+    runs, handover, max_dofs = [], None, 0
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        s_a, s_b = float(pas.s_at(a * pas.dt_s)), float(pas.s_at(b * pas.dt_s))
+        k = int(np.searchsorted(poles, s_a + 0.5 * step)) - 1
+        model = MonolithicModel(span_window(state, k, int(behind), int(ahead)), pas.dt_s, uplift_N, s_a, s_b,
+                                progress, start=start if handover is None else None, handover=handover)
+        runs.append(model.simulate())
+        handover = model.handover_state()
+        max_dofs = max(max_dofs, runs[-1].dofs)
+    return _joined(runs, cuts, pas.dt_s, max_dofs, time.perf_counter() - t_wall, setup_s, (int(behind), int(ahead)))
+
+
+def _joined(runs: list[Run], cuts: list[int], dt: float, dofs: int, wall: float, setup_s: float, spans) -> Run:
+    """One Run from the windows' runs (each starts where the last ended: drop its first sample)."""
+    parts = [runs[0]] + [dataclasses.replace(r, t=r.t + a * dt) for r, a in zip(runs[1:], cuts[1:-1])]
+
+    def cat(name):
+        arrays = [getattr(r, name) for r in parts]
+        return np.concatenate([arrays[0]] + [x[1:] for x in arrays[1:]])
+
+    info = dict(runs[0].info)
+    info["max_slack_droppers"] = max(r.info["max_slack_droppers"] for r in runs)
+    info["dynamic_spans"] = {"behind": spans[0], "ahead": spans[1], "sponge": SPONGE_SPANS,
+                             "sponge_1ps": SPONGE_1PS, "windows": len(runs), "setup_s": setup_s}
+    return dataclasses.replace(runs[0], dofs=dofs, t=cat("t"), s=cat("s"), force=cat("force"), lateral=cat("lateral"),
+                               arm_dz=cat("arm_dz"), wire_force=cat("wire_force"), wall_time_s=wall, info=info,
+                               snapshots=None)

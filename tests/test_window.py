@@ -1,0 +1,96 @@
+"""The moving catenary window (pantoexu/window.py, issue 6)."""
+import numpy as np
+import pytest
+
+from pantoexu import initialise, load_case, simulate, statistics
+from pantoexu.bench import CASES, case_with_spans
+from pantoexu.cli import main
+from pantoexu.monolithic import MonolithicModel
+from pantoexu.window import SPONGE_1PS, span_window, window_state
+from conftest import ROOT
+
+SHORT = ROOT / "tests" / "data" / "short_straight.toml"
+
+
+@pytest.fixture(scope="module")
+def short():
+    return initialise(load_case(SHORT))
+
+
+@pytest.fixture(scope="module")
+def eleven():
+    return initialise(case_with_spans(load_case(CASES / "straight.toml"), 11, False))
+
+
+def test_held_dofs_keep_the_static_state_in_equilibrium(eleven):
+    """Holding the DOFs outside the window at their static displacement: the window's
+    static displacement still solves its own system (droppers taut), and the sponge
+    damping sits only in the window's end spans."""
+    st = eleven
+    poles = st.layout.pole_s_m
+    w = span_window(st, 5, 2, 3)
+    free, held = w.free, w.fixed & ~st.fixed
+    assert held.any() and len(free) < len(st.free)
+    r = w.K[free][:, free] @ st.u[free] - w.f0[free]
+    assert np.abs(r).max() < 1e-8 * np.abs(w.f0[free]).max()
+    extra = np.asarray((w.C - st.C).diagonal())
+    s = st.mesh.node_s_m[np.arange(st.mesh.n_dofs) // 6]
+    lo, hi = poles[2], poles[10]  # window: spans 2..9, sponges in spans 2 and 9
+    assert np.all(w.fixed[(s < lo) | (s > hi)]) and not np.any(w.fixed[free])
+    assert np.all(extra >= 0.0)
+    ends = ~w.fixed & ((s == lo) | (s == hi))  # depth 1: the full sponge rate
+    assert ends.any() and np.allclose(extra[ends], SPONGE_1PS * st.M.diagonal()[ends])
+    assert not np.any((extra > 0) & (s >= poles[3]) & (s <= poles[9]))
+
+
+def test_a_window_over_the_whole_line_reproduces_the_whole_line_run(short):
+    """Rebuilt at every pole and going on from the handed-over state, a window that
+    covers everything gives the whole-line run: the handover carries the full state."""
+    poles = short.layout.pole_s_m
+    a, b = poles[0] + 2.0, poles[2] + 20.0
+    full = MonolithicModel(short, start_m=a, end_m=b).simulate()
+    win = simulate(short, start_m=a, end_m=b, dynamic_spans=(10, 10))
+    assert win.info["dynamic_spans"]["windows"] == 3
+    assert len(win.t) == len(full.t) and np.allclose(win.s, full.s, atol=1e-9)
+    assert np.abs(win.force - full.force).max() < 1e-3  # N (Newton tolerance)
+    assert np.abs(win.arm_dz - full.arm_dz).max() < 1e-8  # m
+
+
+def test_a_window_of_two_behind_three_ahead_keeps_the_statistics(eleven):
+    """Eleven spans, the pantograph over spans 1..6: the (2, 3) window (8 of 11 spans
+    dynamic) keeps the statistics of spans 4..6 within 1 %, and it has fewer DOFs."""
+    poles = eleven.layout.pole_s_m
+    a, b = poles[0] + 2.0, poles[7]
+    full = MonolithicModel(eleven, start_m=a, end_m=b).simulate()
+    win = simulate(eleven, start_m=a, end_m=b, dynamic_spans=(2, 3))
+    assert win.dofs < 0.8 * full.dofs
+    window = (poles[4], poles[6])
+    sf, sw = statistics(full, window), statistics(win, window)
+    for key in ("mean", "std", "max", "min"):
+        f, w = sf["contact_force_N"][key], sw["contact_force_N"][key]
+        assert abs(w - f) <= 0.01 * abs(f), (key, f, w)
+    uf = max(x["uplift_m"] for x in sf["steady_arm_uplift_m"])
+    uw = max(x["uplift_m"] for x in sw["steady_arm_uplift_m"])
+    assert abs(uw - uf) <= 0.01 * uf
+
+
+def test_window_state_outside_everything_is_the_state(short):
+    w = window_state(short, -np.inf, np.inf)
+    assert np.array_equal(w.fixed, short.fixed)
+    assert np.array_equal(w.f0, short.f0)
+    assert abs(w.C - short.C).max() == 0.0
+
+
+@pytest.mark.parametrize("args, text", [
+    (["--solver", "cosim", "--dynamic-spans", "2", "3"], "for --solver exudyn only"),
+    (["--dynamic-spans", "2", "3", "--snapshots", "0.1"], "snapshots need the whole catenary"),
+])
+def test_cli_refuses_what_the_window_cannot_do(args, text, tmp_path, capsys):
+    assert main(["run", str(SHORT), "--out", str(tmp_path)] + args) == 2
+    err = capsys.readouterr().err
+    assert text in err and "Traceback" not in err
+
+
+def test_simulate_refuses_the_window_for_the_reference(short):
+    with pytest.raises(ValueError, match="exudyn' only"):
+        simulate(short, "cosim", dynamic_spans=(2, 3))
