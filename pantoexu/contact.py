@@ -48,7 +48,7 @@ class ContactPoint:
     gap_m: float
     force_N: float  # normal force, >= 0 (0 off the strip)
     r_d: np.ndarray  # strip point (3,), on the strip's line (beyond its ends if off the strip)
-    node_forces: np.ndarray  # (12,) generalized forces on the element's two nodes (global)
+    node_forces: np.ndarray | None  # (12,) generalized forces on the element's two nodes (global); None: not asked for
     on_strip: bool = True  # False: the wire crosses the strip's line beyond the strip ends
 
 
@@ -94,13 +94,14 @@ def crossing(wire: WireGeometry, nodal, ra: np.ndarray, rb: np.ndarray, start: i
 
 
 def contact(wire: WireGeometry, nodal, ra: np.ndarray, rb: np.ndarray,
-            zeta: np.ndarray, K: float, r_wire: float, start: int) -> ContactPoint | None:
+            zeta: np.ndarray, K: float, r_wire: float, start: int, loads: bool = True) -> ContactPoint | None:
     """Contact of the strip a-b (normal zeta) with one wire.
 
     nodal(k) -> (6,): displacement and rotation of wire node k (global). Returns None
     if the strip's projection does not cross this wire (off its ends). A wire crossing
     the strip's line beyond the strip ends carries no force (on_strip False); whether
-    that is a dewirement is for :func:`check_strip` to judge.
+    that is a dewirement is for :func:`check_strip` to judge. loads=False leaves
+    node_forces None (for a caller that sets the force itself).
     """
     hit = crossing(wire, nodal, ra, rb, start)
     if hit is None:
@@ -123,7 +124,8 @@ def contact(wire: WireGeometry, nodal, ra: np.ndarray, rb: np.ndarray,
     gap = (r_c - r_d) @ zeta - r_wire
     f = K * -gap if gap < 0.0 and on_strip else 0.0
     lateral = float(u_ab @ (r_d - 0.5 * (ra + rb)))
-    return ContactPoint(e, xi, lateral, float(gap), float(f), r_d, nodal_load(wire, e, xi, f * zeta), on_strip)
+    return ContactPoint(e, xi, lateral, float(gap), float(f), r_d,
+                        nodal_load(wire, e, xi, f * zeta) if loads else None, on_strip)
 
 
 def check_strip(points: list, half_length_m: float) -> list:

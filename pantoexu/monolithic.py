@@ -55,6 +55,10 @@ JACOBIAN_MAX_STEPS = 1000  # and at least this often
 STAGE_GAP_M = 0.15  # geometric spacing of m1, m2 below the head along zeta (no physical effect)
 RUNAWAY_M = 1.5  # a head or steady-arm displacement beyond this is a divergence
 SLACK_TOL_N = 1e-3  # a dropper changes state only when |N| exceeds this (no chattering at N = 0)
+# the loads predicted in a step's first iteration are kept for its convergence check when
+# they match the converged state's to this (else the step is repeated with loads re-solved
+# in every iteration); below the force differences the Newton tolerance itself leaves
+PREDICTED_LOAD_TOL_N = 1e-3
 
 
 @dataclasses.dataclass
@@ -380,6 +384,7 @@ class MonolithicModel:
         self.elements = [0] * len(self.passage.wires)
         self.load_element = [-1] * len(self.passage.wires)
         self.applied_force = [0.0] * len(self.passage.wires)
+        self.applied_at = [(-1, 0.0)] * len(self.passage.wires)  # (element, xi) of the applied contact loads
         self.drop_applied: dict[int, float] = {}
         ho = self.handover
         if ho is not None:  # the loads the handed-over state responded to
@@ -387,6 +392,9 @@ class MonolithicModel:
             self.drop_applied = {d: c for d, c in ho.drop_applied.items() if self.slack[d]}
         self.residual_calls = 0
         self._last_contact = None
+        self._predicted = False  # the last pre-Newton call solved the loads from a predictor
+        self._kept_prediction = False  # the iterate Exudyn checks has the predicted loads
+        self.predictions_refused = 0
 
     # ------------------------------------------------------------- per residual
     def _base_at(self, t):
@@ -420,7 +428,7 @@ class MonolithicModel:
                 g = gi[k]
                 return np.where(g >= 0, q[g], u0[k])
             cp = contact(wire, nodal, ra, rb, zeta, self.passage.contact_stiffness,
-                         self.passage.wire_radius_m, self.elements[w_i])
+                         self.passage.wire_radius_m, self.elements[w_i], loads=self.compliance is None)
             pts.append(cp)
             if cp is not None and converged:
                 self.elements[w_i] = cp.element
@@ -445,6 +453,7 @@ class MonolithicModel:
                 mbs.SetLoadParameter(ld, 'load', float(f) if mk >= 0 else 0.0)
         for w_i, cp in enumerate(pts):
             self.applied_force[w_i] = cp.force_N if cp is not None and not self.rigid_wire else 0.0
+            self.applied_at[w_i] = (cp.element, cp.xi) if cp is not None else (-1, 0.0)
             if cp is not None:
                 total_f -= cp.force_N * zeta
         mbs.SetLoadParameter(self.head_force, 'loadVector', total_f.tolist())
@@ -491,6 +500,10 @@ class MonolithicModel:
         # total (elastic + beta K viscous) force: with damping, the elastic part alone is
         # not monotone in the state and the slack set can chatter (notes/dynamics.md)
         N = self.N0_drop + self.k_drop * (q[gi[:, 1]] - q[gi[:, 0]] + self.beta * (v[gi[:, 1]] - v[gi[:, 0]]))
+        kept, self._kept_prediction = self._kept_prediction, False
+        if kept and self._prediction_error(q, t, N) > PREDICTED_LOAD_TOL_N:
+            self.predictions_refused += 1
+            return [1.0, -1.0]  # repeat the step, loads re-solved in every iteration
         new = self.slack.copy()
         new[N < -SLACK_TOL_N] = True
         new[N > SLACK_TOL_N] = False
@@ -499,7 +512,34 @@ class MonolithicModel:
         self.slack = new
         return [float(changed), -1.0]
 
+    def _prediction_error(self, q, t, N) -> float:
+        """Largest difference [N] between the loads set from the first iteration's
+        prediction and those of the converged state: contact forces (and their shift
+        along the element) and slack droppers' loads. The contact evaluated here is the
+        one the record reuses."""
+        pts, r3, zeta = self.evaluate_contact(q, t)
+        self._last_contact = (t, self._contact_key(q, pts), (pts, r3, zeta))
+        off = 0.0
+        for w, cp in enumerate(pts):
+            f = cp.force_N if cp is not None and cp.on_strip else 0.0
+            off = max(off, abs(f - self.applied_force[w]))
+            if f > 0.0:
+                e, xi = self.applied_at[w]
+                if e != cp.element:
+                    return math.inf
+                off = max(off, f * abs(xi - cp.xi))
+        for d, c in self.drop_applied.items():
+            off = max(off, abs(float(N[d]) - c))
+        return off
+
     def _pre_newton(self, mbs, t, newton_it, disc_it):
+        self.residual_calls += 1
+        if newton_it == 1 and disc_it == 0 and self._predicted:
+            # the convergence check of a predicted step: the loads stay; _post_newton
+            # checks them against the converged state
+            self._kept_prediction, self._predicted = True, False
+            return
+        self._kept_prediction = False
         sd = mbs.systemData
         q = sd.GetODE2Coordinates(copy=False)
         v = sd.GetODE2Coordinates_t(copy=False)
@@ -513,7 +553,7 @@ class MonolithicModel:
         # off the strip stops the run (checked in _record)
         pts, r3, zeta = self.evaluate_contact(q, t)
         self._last_contact = (t, self._contact_key(q, pts), (pts, r3, zeta))
-        self.residual_calls += 1
+        self._predicted = self.compliance is not None and newton_it == 0
         if self.compliance is not None:
             # first iteration: the predictor has not responded to any load yet
             a = sd.GetODE2Coordinates_tt(copy=False) if newton_it == 0 else None
@@ -545,6 +585,9 @@ class MonolithicModel:
         for w, f in zip(on, forces.tolist()):
             wire, cp = self.passage.wires[w], pts[w]
             pts[w] = dataclasses.replace(cp, force_N=f, node_forces=nodal_load(wire, cp.element, cp.xi, f * zeta))
+        for w, cp in enumerate(pts):  # off the strip: no load
+            if cp is not None and cp.node_forces is None:
+                pts[w] = dataclasses.replace(cp, node_forces=np.zeros(12))
         return pts, comp
 
     def _head_step(self, q, v, a, t, zeta) -> float:

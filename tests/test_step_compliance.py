@@ -73,3 +73,25 @@ def test_step_solve_converges_in_one_newton_solve_to_the_plain_iterations_state(
     assert calls[True] < 2.3 and calls[False] > 3.0, calls
     F = runs[False].force
     assert np.abs(runs[True].force - F).max() < 1e-3 * F.max()
+
+
+def test_refused_predictions_repeat_the_step_to_the_same_state(state, monkeypatch):
+    """A step's convergence check keeps the loads predicted in its first iteration only
+    when they match the converged state's (monolithic.PREDICTED_LOAD_TOL_N). With the
+    tolerance below zero every predicted step is refused and repeated with the loads
+    re-solved in every iteration: the same forces, more residuals; with the default
+    nearly none is refused."""
+    from pantoexu import monolithic
+
+    default_tol = monolithic.PREDICTED_LOAD_TOL_N
+    runs, models = {}, {}
+    for tol in (default_tol, -1.0):
+        monkeypatch.setattr(monolithic, "PREDICTED_LOAD_TOL_N", tol)
+        m = MonolithicModel(state, start_m=95.0, end_m=110.0)
+        runs[tol], models[tol] = m.simulate(), m
+    strict, default = models[-1.0], models[default_tol]
+    steps = len(runs[-1.0].t) - 1
+    assert strict.predictions_refused >= 0.9 * steps
+    assert default.predictions_refused <= 0.05 * steps
+    assert strict.residual_calls > default.residual_calls + 0.9 * steps
+    assert np.abs(runs[-1.0].force - runs[default_tol].force).max() < 2e-3
