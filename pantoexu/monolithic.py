@@ -325,12 +325,13 @@ class MonolithicModel:
             for idx in zip(*np.nonzero(self.local[dofs] >= 0)):
                 marks[idx] = int(self._marker(int(dofs[idx])))
             self.wire_markers.append(marks)
-        # 12 coordinate loads per wire, re-targeted to the element in contact
+        # 12 coordinate loads per wire, re-targeted to the element in contact (none for a
+        # wire held entirely outside a catenary window)
         self.wire_loads = []
         for marks in self.wire_markers:
-            any_marker = int(marks[marks >= 0][0])
+            any_marker = int(marks[marks >= 0][0]) if (marks >= 0).any() else None
             self.wire_loads.append([self.mbs.AddLoad(LoadCoordinate(markerNumber=any_marker, load=0.0))
-                                    for _ in range(12)])
+                                    for _ in range(12)] if any_marker is not None else [])
         # droppers: compensating loads on the vertical coordinates of both ends
         B = st.droppers.B
         e = np.asarray(B[:, 6 * st.mesh.dropper_nodes[:, 1] + 2].diagonal()).ravel()
@@ -429,6 +430,9 @@ class MonolithicModel:
                 return np.where(g >= 0, q[g], u0[k])
             cp = contact(wire, nodal, ra, rb, zeta, self.passage.contact_stiffness,
                          self.passage.wire_radius_m, self.elements[w_i], loads=self.compliance is None)
+            if cp is not None and cp.on_strip and not self.wire_loads[w_i]:
+                raise SimulationError(f"the strip touches contact wire {w_i} at t = {t:.4f} s, but that wire "
+                                      f"is outside the catenary window (make the window larger)")
             pts.append(cp)
             if cp is not None and converged:
                 self.elements[w_i] = cp.element

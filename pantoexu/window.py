@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import sys
 import time
 
 import numpy as np
@@ -94,15 +95,20 @@ def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float |
     # the window moves at the first step on or after each pole
     moves = {int(math.ceil((p - pas.start_m) / step - 1e-9)) for p in poles if pas.start_m < p < pas.end_m}
     cuts = sorted({0, pas.n_steps} | {m for m in moves if 0 < m < pas.n_steps})
-    runs, handover, max_dofs = [], None, 0
-    for a, b in zip(cuts[:-1], cuts[1:]):
+    runs, handover, max_dofs, shown = [], None, 0, time.perf_counter()
+    for j, (a, b) in enumerate(zip(cuts[:-1], cuts[1:])):
         s_a, s_b = float(pas.s_at(a * pas.dt_s)), float(pas.s_at(b * pas.dt_s))
         k = int(np.searchsorted(poles, s_a + 0.5 * step)) - 1
         model = MonolithicModel(span_window(state, k, int(behind), int(ahead)), pas.dt_s, uplift_N, s_a, s_b,
-                                progress, start=start if handover is None else None, handover=handover)
+                                start=start if handover is None else None, handover=handover)
         runs.append(model.simulate())
         handover = model.handover_state()
         max_dofs = max(max_dofs, runs[-1].dofs)
+        now = time.perf_counter()
+        if progress and (now - shown > 2.0 or b == pas.n_steps):
+            shown = now
+            print(f"  t = {b * pas.dt_s:6.3f} / {pas.duration_s:.3f} s, s = {s_b:7.1f} m, window {j + 1}/"
+                  f"{len(cuts) - 1} ({model.n_cat} DOFs), {b / (now - t_wall):6.0f} steps/s", file=sys.stderr)
     return _joined(runs, cuts, pas.dt_s, max_dofs, time.perf_counter() - t_wall, setup_s, (int(behind), int(ahead)))
 
 

@@ -94,3 +94,19 @@ def test_cli_refuses_what_the_window_cannot_do(args, text, tmp_path, capsys):
 def test_simulate_refuses_the_window_for_the_reference(short):
     with pytest.raises(ValueError, match="exudyn' only"):
         simulate(short, "cosim", dynamic_spans=(2, 3))
+
+
+def test_a_section_wholly_outside_the_window_carries_no_load():
+    """Overlap case: with the window ending before section 1 begins, that section's
+    contact wire has no dynamic DOFs; the model builds without loads for it and the
+    run on section 0 goes through with all the force on section 0's wire."""
+    from pantoexu.passage import quasi_static_contact, solver_inputs
+
+    st = initialise(load_case(ROOT / "tests" / "data" / "short_overlap.toml"))
+    first_s1 = min(st.mesh.node_s_m[c.nodes].min() for c in st.mesh.cw_chains()[1:])
+    w = window_state(st, -np.inf, first_s1 - 5.0)
+    pant, pas = solver_inputs(st, start_m=2.0, end_m=30.0)
+    model = MonolithicModel(w, start_m=2.0, end_m=30.0, start=quasi_static_contact(st, pant, pas, 2.0))
+    assert model.wire_loads[1] == [] and len(model.wire_loads[0]) == 12
+    run = model.simulate()
+    assert np.all(run.wire_force[:, 1] == 0.0) and run.wire_force[:, 0].min() > 0.0
