@@ -107,7 +107,8 @@ def render_run(run_dir: str | Path, out: str | Path, time_s: float | None = None
     for name in ("case.toml", "snapshots.npz"):
         if not (run_dir / name).exists():
             raise RenderError(f"{run_dir / name} is missing: render needs a run directory written by "
-                              "'pantoexu run' with snapshots (--snapshots > 0)")
+                              "'pantoexu run' with snapshots (--snapshots > 0, whole line: a run with the moving "
+                              "catenary window keeps none)")
     state = initialise(load_case(run_dir / "case.toml"))
     snaps = read_snapshots(run_dir / "snapshots.npz")
     t_run, f_run = _run_force(run_dir)
