@@ -15,7 +15,12 @@
   head. Both are computed from the current Newton iterate in Exudyn's pre-Newton
   residual function, so they are implicit (not lagged by a step), and solved with the
   step's linear model (step_compliance): in the first iteration from the predictor's own
-  Newton step, so that most steps take one solve.
+  Newton step, so that most steps take one solve. Exudyn's convergence check after that
+  solve keeps those loads; the post-Newton function compares them with the converged
+  state's and repeats the step if they differ by more than PREDICTED_LOAD_TOL_N.
+- Fixed DOFs are held at the state's displacement (zero at supports): a catenary window
+  (pantoexu.window) is a state with the DOFs outside it fixed, and a model can go on
+  from the state another one ended in (Handover) when the window moves.
 - Time integration: Exudyn's implicit Newmark (beta 1/4, gamma 1/2) with modified
   Newton and a sparse LU factorisation kept for the run.
 
