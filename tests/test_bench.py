@@ -33,3 +33,15 @@ def test_bench_json(tmp_path, capsys):
 def test_bench_rejects_too_few_spans(capsys):
     assert main(["bench", "--spans", "2"]) == 2
     assert "'--spans'" in capsys.readouterr().err
+
+
+def test_bench_window_rows(tmp_path):
+    """--dynamic-spans adds a row per case for the moving window, with its own limit and
+    the ratio against the whole line's limit."""
+    out = tmp_path / "bench.json"
+    assert main(["bench", "--spans", "6", "--steps", "15", "--dynamic-spans", "1", "1", "--json", str(out)]) == 0
+    rows = json.loads(out.read_text())["rows"]
+    assert [r["case"] for r in rows] == ["straight", "straight window 1,1", "r4000", "r4000 window 1,1"]
+    whole, window = rows[0], rows[1]
+    assert window["dofs"] < whole["dofs"]
+    assert abs(window["ratio_to_whole_line_limit"] - whole["limit_steps_per_s"] / window["steps_per_s"]) < 1e-9
