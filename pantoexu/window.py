@@ -40,7 +40,7 @@ import scipy.sparse as sp
 
 from .catenary.statics import StaticState
 from .monolithic import MonolithicModel
-from .passage import Run, quasi_static_contact, solver_inputs
+from .passage import Run, SimulationError, quasi_static_contact, solver_inputs
 
 SPONGE_1PS = 30.0  # peak damping rate of the sponge layer [1/s]
 SPONGE_SPANS = 1  # sponge layer at each cut end of the window [spans]
@@ -103,7 +103,11 @@ def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float |
         k = int(np.searchsorted(poles, s_a + 0.5 * step)) - 1
         model = MonolithicModel(span_window(state, k, int(behind), int(ahead)), pas.dt_s, uplift_N, s_a, s_b,
                                 start=start if handover is None else None, handover=handover)
-        runs.append(model.simulate())
+        try:
+            runs.append(model.simulate())
+        except SimulationError as e:  # its times count from the window's start
+            raise SimulationError(f"{e} [moving catenary window {j + 1} of {len(cuts) - 1}: its t = 0 is "
+                                  f"t = {a * pas.dt_s:.4f} s of the passage]") from None
         handover = model.handover_state()
         max_dofs = max(max_dofs, runs[-1].dofs)
         now = time.perf_counter()
