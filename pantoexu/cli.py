@@ -194,6 +194,11 @@ def _non_negative(name, integer=False):
     return parse
 
 
+def _add_dynamic_spans(parser, help_text: str) -> None:
+    parser.add_argument("--dynamic-spans", type=_non_negative("--dynamic-spans", integer=True), nargs=2,
+                        metavar=("BEHIND", "AHEAD"), help=help_text)
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="pantoexu", description="3D pantograph-catenary interaction")
     sub = p.add_subparsers(dest="command", required=True)
@@ -213,9 +218,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--snapshots", type=_non_negative("--snapshots"),
                    help="keep the deformed catenary every this many seconds for 'pantoexu render' "
                         "(snapshots.npz; 0: none; default 0.1, none with the moving window)")
-    r.add_argument("--dynamic-spans", type=_non_negative("--dynamic-spans", integer=True), nargs=2,
-                   metavar=("BEHIND", "AHEAD"), help="only these spans around the pantograph dynamic "
-                   "(the moving catenary window; overrides the case's [run] dynamic_spans)")
+    _add_dynamic_spans(r, "only these spans around the pantograph dynamic (the moving catenary window; "
+                          "overrides the case's [run] dynamic_spans)")
     r.add_argument("--whole-line", action="store_true", help="the whole catenary dynamic, whatever the case says")
     r.set_defaults(func=_cmd_run)
     t = sub.add_parser("tune", help="find the static uplift that gives a mean contact force")
@@ -242,8 +246,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--spans", type=int, nargs="+", default=[5, 11, 22, 44])
     b.add_argument("--steps", type=int, default=300, help="time steps measured per row")
     b.add_argument("--json", help="also write the rows to this JSON file")
-    b.add_argument("--dynamic-spans", type=_non_negative("--dynamic-spans", integer=True), nargs=2,
-                   metavar=("BEHIND", "AHEAD"), help="also measure the moving catenary window")
+    _add_dynamic_spans(b, "also measure the moving catenary window")
     b.set_defaults(func=_cmd_bench)
     return p
 
