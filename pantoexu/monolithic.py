@@ -5,8 +5,9 @@
   state, and the constant load f0; it starts at the static displacement.
 - Pantograph: a base point whose position is prescribed along the track (coordinate
   constraints, their offsets set before every step); three point masses on prismatic
-  joints along the base normal zeta(t) (two coordinate constraints each, re-aligned with
-  zeta every step); stage spring-dampers; the uplift on m1 along zeta; gravity. No
+  joints along the base normal zeta(t) (two coordinate constraints each, their rows
+  held between Jacobian refreshes and kept on zeta(t) by offsets and turn loads set
+  every step); stage spring-dampers; the uplift on m1 along zeta; gravity. No
   rotational coordinates: the masses only translate along zeta, so the joints' reaction
   moments do not enter the contact dynamics, and the mass matrix stays constant.
 - Droppers are taut in K; a slack dropper (N <= 0) gets the compensating load
@@ -54,9 +55,10 @@ from .step_compliance import ContactLoad, DropperLoads, StepCompliance
 
 NEWMARK_BETA, NEWMARK_GAMMA = 0.25, 0.5
 DROPPER_SLOTS = 96  # droppers that may be slack at the same time
-JACOBIAN_TURN_RAD = 1e-4  # the kept LU is refreshed when zeta has turned this much since ...
+JACOBIAN_TURN_RAD = 1e-3  # the joints' rows and the kept LU are refreshed when zeta has turned this much ...
 JACOBIAN_MIN_STEPS = 25  # ... but not more often (a refresh costs about five steps)
 JACOBIAN_MAX_STEPS = 1000  # and at least this often
+FRAME_TOL = 1e-12  # a frame that moved less than this since the joints were aligned has not turned
 STAGE_GAP_M = 0.15  # geometric spacing of m1, m2 below the head along zeta (no physical effect)
 RUNAWAY_M = 1.5  # a head or steady-arm displacement beyond this is a divergence
 SLACK_TOL_N = 1e-3  # a dropper changes state only when |N| exceeds this (no chattering at N = 0)
@@ -203,7 +205,7 @@ class MonolithicModel:
     def _build_pantograph(self):
         """Base and three masses as points: the base's coordinates are prescribed along
         the track, each mass is held on the line base + z zeta(t) by two coordinate
-        constraints (the prismatic joint) re-aligned with zeta(t) every step.
+        constraints (the prismatic joint; _align_with_track keeps it on zeta(t)).
         No rotations: the mass matrix stays constant (notes/performance.md)."""
         mbs, pant, st, pas = self.mbs, self.pant, self.state, self.passage
         r0, A0 = base_pose(st, pant, pas.start_m)
@@ -227,8 +229,17 @@ class MonolithicModel:
 
         self.base = point(0, 0.0, 1.0, False)  # its mass does not matter: all coordinates prescribed
         self._aligned_frame = A0
-        self._rows = ho.rows.copy() if ho is not None else A0[:, :2].T.copy()
-        self._jacobian_step, self._jacobian_zeta, self.jacobian_refreshes = 0, zeta.copy(), 0
+        # the joints' rows, held between Jacobian refreshes (_align_with_track)
+        self._rows = A0[:, :2].T.copy()
+        if ho is not None:  # turned as little as possible from the previous model's
+            self._rows = ho.rows.copy()
+            self._rows = self._constraint_rows(zeta)
+        self._held_zeta = zeta.copy()  # the direction the held rows are normal to
+        self._offsets = np.zeros((3, 2))  # the joints' offsets and turn loads [N] on m1, m2, m3
+        self._turn_force = np.zeros((3, 3))
+        self._multipliers: list[np.ndarray] = []  # the joints' multipliers (3, 2) of the last two steps
+        self._jacobian_step, self.jacobian_refreshes = 0, 0
+        self._holding = False  # the rows are held off zeta(t): offsets and turn loads are set
         self._prescribe_base(r0)
         self.bodies = [point(k + 1, self.z0[k], float(pant.m[k]), True) for k in range(3)]
         base_coords = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=mbs.GetObject(self.base)["nodeNumber"]))
@@ -236,12 +247,15 @@ class MonolithicModel:
         # displacement; measured on Exudyn 1.13.6): S1 p_base - S0 p_mass = offset = 0 with
         # S0 = S1 = two rows normal to zeta (first [xi eta]^T) keeps the mass on the base's
         # normal line
-        self.line_constraints = []
+        self.line_constraints, self.turn_loads = [], []
         for k, b in enumerate(self.bodies):
             coords = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=mbs.GetObject(b)["nodeNumber"]))
             self.line_constraints.append(mbs.AddObject(ObjectConnectorCoordinateVector(
                 markerNumbers=[coords, base_coords], scalingMarker0=self._rows.tolist(),
                 scalingMarker1=self._rows.tolist(), offset=[0.0, 0.0])))
+            self.turn_loads.append(mbs.AddLoad(LoadForceVector(
+                markerNumber=mbs.AddMarker(MarkerBodyPosition(bodyNumber=b, localPosition=[0, 0, 0])),
+                loadVector=[0.0, 0.0, 0.0])))
         # stage springs, preloaded for static equilibrium at F0 on level track
         g_zeta = G * zeta[2]
         pre = pant.stage_preloads(self.start.force_N if self.head_load is None else 0.0, g_zeta)
@@ -283,28 +297,68 @@ class MonolithicModel:
         for j, c in enumerate(self.base_constraints):
             self.mbs.SetObjectParameter(c, "offset", float(r[j] - self.base_r0[j]))
 
-    def _align_with_track(self, t):
-        """Re-align the prismatic constraints and the uplift with zeta at t."""
+    def _align_with_track(self, t, step: int):
+        """Keep the prismatic joints on the line base + z zeta(t), and the uplift along zeta(t).
+
+        The joints' constraint rows R_J are held between Jacobian refreshes, so that the
+        kept Jacobian stays exact: rows re-set every step left it stale, which cost a third
+        residual per step in transitions (notes/performance.md, round 4). With R(t) the
+        rows normal to zeta(t), two terms make the held joint the joint along zeta(t):
+        - the offset R_J (p_b - p_m) = -z* R_J zeta(t) puts its line through p_b + z* zeta(t),
+          z* the mass's height along zeta(t) predicted as q + h v + h^2/2 a;
+        - the load (R(t) - R_J)^T lambda on the mass turns the reaction R_J^T lambda onto R(t).
+          lambda is the multiplier of two steps back: Newmark's index-3 multipliers
+          alternate from step to step (by several N on the head), so that the last step's
+          would leak the alternation along zeta.
+        What remains is the turn since the refresh (< JACOBIAN_TURN_RAD) times the step's
+        changes in z and lambda: 2e-4 N in the contact force against the joint re-aligned
+        every step, both at Newton tolerance 1e-10, on the R = 4000 m transition."""
         A = self._frame_at(t)
-        if np.array_equal(A, self._aligned_frame):
+        turning = np.abs(A - self._aligned_frame).max() > FRAME_TOL
+        if not turning and not self._holding:
             return  # straight, level track: nothing turns (and no allocations in Exudyn)
         self._aligned_frame = A
-        rows = self._constraint_rows(A[:, 2])
+        zeta, mbs = A[:, 2], self.mbs
+        since = step - self._jacobian_step
+        # where the track stops turning, the rows are aligned with it for good
+        if not turning or since >= JACOBIAN_MAX_STEPS or (since >= JACOBIAN_MIN_STEPS and
+                                                          np.linalg.norm(self._rows @ zeta) > JACOBIAN_TURN_RAD):
+            self._refresh_rows(zeta, step)
+        self._holding = turning
+        self._hold_joints(t, zeta)
+        mbs.SetLoadParameter(self.uplift, "loadVector", (self.pant.uplift_N * zeta).tolist())
+
+    def _hold_joints(self, t, zeta: np.ndarray):
+        """Set the held joints' offsets and turn loads for the step ending at t
+        (_align_with_track)."""
+        mbs = self.mbs
+        sd = mbs.systemData
+        q, v, a = sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False), \
+            sd.GetODE2Coordinates_tt(copy=False)
+        lam = sd.GetAECoordinates(copy=False)
+        self._multipliers = self._multipliers[-1:] + [np.array([lam[i:i + 2] for i in self.line_ae])]
+        turn = (self._constraint_rows(zeta) - self._rows).T  # R(t)^T - R_J^T
+        r_b, h, held = self._base_at(t)[0], self.passage.dt_s, self._rows @ zeta
+        for k, (c, ld) in enumerate(zip(self.line_constraints, self.turn_loads)):
+            g = self.chain_gidx[k + 1]
+            p = self.chain_ref[k + 1] + np.array([q[g] + h * (v[g] + 0.5 * h * a[g]),
+                                                  q[g + 1] + h * (v[g + 1] + 0.5 * h * a[g + 1]),
+                                                  q[g + 2] + h * (v[g + 2] + 0.5 * h * a[g + 2])])
+            self._offsets[k] = -((p - r_b) @ zeta) * held
+            self._turn_force[k] = turn @ self._multipliers[0][k]
+            mbs.SetObjectParameter(c, "offset", self._offsets[k].tolist())
+            mbs.SetLoadParameter(ld, "loadVector", self._turn_force[k].tolist())
+
+    def _refresh_rows(self, zeta: np.ndarray, step: int):
+        """Re-align the held rows with zeta and ask Exudyn for a new Jacobian."""
+        rows = self._rows = self._constraint_rows(zeta)
+        self._held_zeta = zeta.copy()
         for c in self.line_constraints:
             self.mbs.SetObjectParameter(c, "scalingMarker0", rows.tolist())
             self.mbs.SetObjectParameter(c, "scalingMarker1", rows.tolist())
-        self.mbs.SetLoadParameter(self.uplift, "loadVector", (self.pant.uplift_N * A[:, 2]).tolist())
-
-    def _refresh_jacobian(self, mbs, step: int, zeta: np.ndarray):
-        """Ask Exudyn for a new Jacobian when the prismatic joints' direction has turned
-        by JACOBIAN_TURN_RAD since the kept one (its constraint rows are then stale enough
-        to cost a Newton iteration per step), at most every JACOBIAN_MIN_STEPS steps."""
-        since = step - self._jacobian_step
-        turned = math.acos(min(1.0, float(zeta @ self._jacobian_zeta)))
-        if since >= JACOBIAN_MAX_STEPS or (since >= JACOBIAN_MIN_STEPS and turned > JACOBIAN_TURN_RAD):
-            mbs.solverSignalJacobianUpdate = True
-            self._jacobian_step, self._jacobian_zeta = step, zeta.copy()
-            self.jacobian_refreshes += 1
+        self.mbs.solverSignalJacobianUpdate = True
+        self._jacobian_step = step
+        self.jacobian_refreshes += 1
 
     def _constraint_rows(self, zeta: np.ndarray) -> np.ndarray:
         """Two orthonormal rows spanning the plane normal to zeta, turned as little as
@@ -316,8 +370,7 @@ class MonolithicModel:
         for r in self._rows:
             r = r - (r @ zeta) * zeta - sum((r @ p) * p for p in rows)
             rows.append(r / math.sqrt(r @ r))
-        self._rows = np.array(rows)
-        return self._rows
+        return np.array(rows)
 
     # ---------------------------------------------------------- contact, droppers
     def _build_contact_loads(self):
@@ -380,6 +433,7 @@ class MonolithicModel:
                                                      configuration=exu.ConfigurationType.Reference))
                           for nd in chain_nodes]
         self.head_gidx, self.head_ref = self.chain_gidx[3], self.chain_ref[3]
+        self.line_ae = [mbs.systemData.GetObjectLTGAE(c)[0] for c in self.line_constraints]
         self.head_step_inverse = np.linalg.inv(self.pant.step_matrix(self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA))
         self.k_drop = st.droppers.k(st.l0_m)
         self.N0_drop = st.droppers.N0(st.l0_m)
@@ -601,9 +655,11 @@ class MonolithicModel:
 
     def _head_step(self, q, v, a, t, zeta) -> float:
         """The head's displacement along zeta [m] that Exudyn's Newton step from this
-        iterate makes without a contact force: the three masses' residuals along zeta
-        (stage spring-dampers as Exudyn's SpringDamper, gravity, uplift, inertia) and the
-        base's offset from its prescribed position, through the pantograph's step matrix."""
+        iterate makes without a contact force: the three masses' residuals along their
+        joints' free direction (stage spring-dampers as Exudyn's SpringDamper, gravity,
+        uplift, inertia, turn loads) and the base's offset from its prescribed position,
+        through the pantograph's step matrix, plus the head's move across the held rows
+        onto its joint's line (_align_with_track)."""
         P = [self.chain_ref[k] + np.array([q[g], q[g + 1], q[g + 2]]) for k, g in enumerate(self.chain_gidx)]
         V = [np.array([v[g], v[g + 1], v[g + 2]]) for g in self.chain_gidx]
         pant, h = self.pant, self.passage.dt_s
@@ -614,13 +670,16 @@ class MonolithicModel:
             tension[s] = pant.k[s] * (length - self.stage_len[s]) + pant.c[s] * ((V[s + 1] - V[s]) @ d) / length \
                 - self.stage_pre[s]
         R = np.empty(3)
+        zj = self._held_zeta  # the joints' free direction (_align_with_track)
         for k in range(3):
             g = self.chain_gidx[k + 1]
-            acc = a[g] * zeta[0] + a[g + 1] * zeta[1] + a[g + 2] * zeta[2]
-            R[k] = tension[k + 1] - tension[k] - pant.m[k] * (G * zeta[2] + acc)
-        base_dz = (self._base_at(t)[0] - P[0]) @ zeta
-        R[0] += pant.uplift_N + (pant.k[0] + NEWMARK_GAMMA / (NEWMARK_BETA * h) * pant.c[0]) * base_dz
-        return float(self.head_step_inverse[2] @ R)
+            acc = a[g] * zj[0] + a[g + 1] * zj[1] + a[g + 2] * zj[2]
+            R[k] = tension[k + 1] - tension[k] - pant.m[k] * (G * zj[2] + acc) + self._turn_force[k] @ zj
+        r_b = self._base_at(t)[0]
+        R[0] += pant.uplift_N + (pant.k[0] + NEWMARK_GAMMA / (NEWMARK_BETA * h) * pant.c[0]) * ((r_b - P[0]) @ zeta)
+        # the head's move onto its joint's line, across the held rows
+        across = self._rows.T @ (self._rows @ (r_b - P[3]) - self._offsets[2])
+        return float(self.head_step_inverse[2] @ R + across @ zeta)
 
     # ------------------------------------------------------------------ stepping
     def _settings(self) -> exu.SimulationSettings:
@@ -729,8 +788,7 @@ class MonolithicModel:
                     self._failure = str(e)
                     return False
             self._move_base(t)
-            self._align_with_track(t)
-            self._refresh_jacobian(mbs, int(round(t / dt)), self._frame_at(t)[:, 2])
+            self._align_with_track(t, int(round(t / dt)))
             now = time.perf_counter()
             if self.progress and now - last_report[0] > 2.0:
                 last_report[0] = now

@@ -13,6 +13,7 @@ from conftest import ROOT
 
 SHORT = ROOT / "tests" / "data" / "short_straight.toml"
 CURVE = ROOT / "tests" / "data" / "short_curve.toml"
+TRANSITION = ROOT / "tests" / "data" / "short_transition.toml"
 
 
 def _state(path, speed_kmh=None, **pant):
@@ -52,6 +53,48 @@ def test_base_follows_the_track_and_the_masses_stay_on_its_normal():
     # the frame is really canted: zeta leans 150 mm / 1.5 m towards the centre
     assert math.isclose(A[:, 1] @ np.cross([0, 0, 1.0], A[:, 0]) / np.linalg.norm(np.cross([0, 0, 1.0], A[:, 0])),
                         math.cos(math.asin(0.1)), rel_tol=1e-9)
+
+
+def test_held_joint_rows_give_the_joint_along_the_turning_zeta(monkeypatch):
+    """On a transition zeta turns by 3.8e-5 rad per step. The joints' rows are held
+    between Jacobian refreshes (every ~1e-3 rad), with offsets and turn loads that keep
+    the joint along zeta(t): the contact force matches a run whose rows (and Jacobian)
+    are re-aligned every step to 1e-3 N, and the held run keeps one solve per step.
+    Without the turn loads the difference is 0.065 N, with the last step's multipliers
+    instead of those of two steps back 0.0033 N, without the offsets 14.5 N."""
+    from pantoexu import monolithic
+
+    st = _state(TRANSITION)
+    held = MonolithicModel(st, start_m=80.0, end_m=110.0)
+    run = held.simulate()
+    monkeypatch.setattr(monolithic, "JACOBIAN_MIN_STEPS", 1)
+    monkeypatch.setattr(monolithic, "JACOBIAN_TURN_RAD", 0.0)
+    every = MonolithicModel(st, start_m=80.0, end_m=110.0)
+    ref = every.simulate()
+    steps = len(run.t) - 1
+    assert every.jacobian_refreshes == steps and held.jacobian_refreshes < steps / 20
+    assert np.abs(run.force - ref.force).max() < 1e-3
+    assert held.residual_calls / steps < 2.2
+
+
+def test_held_rows_are_released_where_the_track_stops_turning():
+    """A transition back to straight track: where zeta stops turning the rows are
+    aligned with it again (no offsets or turn loads left set), and the masses stay on
+    the base's normal line to round-off on the straight."""
+    import exudyn as exu
+    from pantoexu.case import Segment
+
+    case = load_case(TRANSITION)
+    segments = (Segment("clothoid", 110.0, 1500.0, 150.0), Segment("clothoid", 55.0, math.inf, 0.0),
+                Segment("straight", 55.0))
+    st = initialise(dataclasses.replace(case, track=dataclasses.replace(case.track, segments=segments)))
+    m = MonolithicModel(st, start_m=150.0, end_m=180.0)
+    m.simulate()
+    r, A = m.base_pose()
+    assert not m._holding and np.abs(m._rows @ A[:, 2]).max() < 1e-15
+    for b in m.bodies:
+        p = np.array(m.mbs.GetNodeOutput(m.mbs.GetObject(b)["nodeNumber"], exu.OutputVariableType.Position))
+        assert np.abs(A[:, :2].T @ (p - r)).max() < 1e-12
 
 
 def test_pantograph_on_rigid_wire_settles_to_the_static_force():
