@@ -13,7 +13,6 @@ from conftest import ROOT
 
 SHORT = ROOT / "tests" / "data" / "short_straight.toml"
 CURVE = ROOT / "tests" / "data" / "short_curve.toml"
-TRANSITION = ROOT / "tests" / "data" / "short_transition.toml"
 
 
 def _state(path, speed_kmh=None, **pant):
@@ -55,6 +54,12 @@ def test_base_follows_the_track_and_the_masses_stay_on_its_normal():
                         math.cos(math.asin(0.1)), rel_tol=1e-9)
 
 
+def _curve_state(*segments):
+    """The short curve case's catenary on other track segments (pantoexu.case.Segment)."""
+    case = load_case(CURVE)
+    return initialise(dataclasses.replace(case, track=dataclasses.replace(case.track, segments=segments)))
+
+
 def test_held_joint_rows_give_the_joint_along_the_turning_zeta(monkeypatch):
     """On a transition zeta turns by 3.8e-5 rad per step. The joints' rows are held
     between Jacobian refreshes (every ~1e-3 rad), with offsets and turn loads that keep
@@ -63,8 +68,9 @@ def test_held_joint_rows_give_the_joint_along_the_turning_zeta(monkeypatch):
     Without the turn loads the difference is 0.065 N, with the last step's multipliers
     instead of those of two steps back 0.0033 N, without the offsets 14.5 N."""
     from pantoexu import monolithic
+    from pantoexu.case import Segment
 
-    st = _state(TRANSITION)
+    st = _curve_state(Segment("clothoid", 220.0, 1500.0, 150.0))  # into R = 1500 m, 150 mm cant
     held = MonolithicModel(st, start_m=80.0, end_m=110.0)
     run = held.simulate()
     monkeypatch.setattr(monolithic, "JACOBIAN_MIN_STEPS", 1)
@@ -84,10 +90,8 @@ def test_held_rows_are_released_where_the_track_stops_turning():
     import exudyn as exu
     from pantoexu.case import Segment
 
-    case = load_case(TRANSITION)
-    segments = (Segment("clothoid", 110.0, 1500.0, 150.0), Segment("clothoid", 55.0, math.inf, 0.0),
-                Segment("straight", 55.0))
-    st = initialise(dataclasses.replace(case, track=dataclasses.replace(case.track, segments=segments)))
+    st = _curve_state(Segment("clothoid", 110.0, 1500.0, 150.0), Segment("clothoid", 55.0, math.inf, 0.0),
+                      Segment("straight", 55.0))
     m = MonolithicModel(st, start_m=150.0, end_m=180.0)
     m.simulate()
     r, A = m.base_pose()
