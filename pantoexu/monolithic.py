@@ -237,7 +237,7 @@ class MonolithicModel:
         self._held_zeta = zeta.copy()  # the direction the held rows are normal to
         self._offsets = np.zeros((3, 2))  # the joints' offsets and turn loads [N] on m1, m2, m3
         self._turn_force = np.zeros((3, 3))
-        self._multipliers: list[np.ndarray] = []  # the joints' multipliers (3, 2) of the last two steps
+        self._last_joint_acc: list[np.ndarray | None] = [None] * 3  # m1..m3 accelerations as last used
         self._jacobian_step, self.jacobian_refreshes = 0, 0
         self._holding = False  # the rows are held off zeta(t): offsets and turn loads are set
         self._prescribe_base(r0)
@@ -306,19 +306,19 @@ class MonolithicModel:
         rows normal to zeta(t), two terms make the held joint the joint along zeta(t):
         - the offset R_J (p_b - p_m) = -z* R_J zeta(t) puts its line through p_b + z* zeta(t),
           z* the mass's height along zeta(t) predicted as q + h v + h^2/2 a;
-        - the load (R(t) - R_J)^T lambda on the mass turns the reaction R_J^T lambda onto R(t).
-          lambda is the multiplier of two steps back: Newmark's index-3 multipliers
-          alternate from step to step (by several N on the head), so that the last step's
-          would leak the alternation along zeta.
+        - the load (R(t) - R_J)^T lambda on the mass turns the reaction R_J^T lambda onto R(t),
+          lambda the last step's multipliers (smooth: _smooth_joint_accelerations).
         What remains is the turn since the refresh (< JACOBIAN_TURN_RAD) times the step's
-        changes in z and lambda: 2e-4 N in the contact force against the joint re-aligned
-        every step, both at Newton tolerance 1e-10, on the R = 4000 m transition."""
+        changes in z and lambda: 3e-5 N in the contact force against the joint re-aligned
+        every step, both at Newton tolerance 1e-10, on a transition into R = 1500 m; 7e-3 N
+        where a transition meets the circular curve (the roll rate's kink), on R = 6000 m."""
         A = self._frame_at(t)
         turning = np.abs(A - self._aligned_frame).max() > FRAME_TOL
         if not turning and not self._holding:
             return  # straight, level track: nothing turns (and no allocations in Exudyn)
         self._aligned_frame = A
         zeta, mbs = A[:, 2], self.mbs
+        self._smooth_joint_accelerations()
         since = step - self._jacobian_step
         # where the track stops turning, the rows are aligned with it for good
         if not turning or since >= JACOBIAN_MAX_STEPS or (since >= JACOBIAN_MIN_STEPS and
@@ -328,6 +328,28 @@ class MonolithicModel:
         self._hold_joints(t, zeta)
         mbs.SetLoadParameter(self.uplift, "loadVector", (self.pant.uplift_N * zeta).tolist())
 
+    def _smooth_joint_accelerations(self):
+        """Take the period-2 alternation out of the masses' accelerations across their joints.
+
+        With the trapezoidal rule and index-3 constraints, the constrained components of
+        the accelerations (and the joints' multipliers with them) carry an undamped
+        alternation from step to step, excited wherever the joint's motion is not smooth
+        to the scheme (window starts, refreshes, the rows held off zeta): hundreds of N in
+        the multipliers along curves. For rows held fixed it is a null mode: positions and
+        velocities do not see it (a_n + a_n+1 enters both), so replacing a_n across the held
+        rows by its mean with the last step's changes neither, only the multipliers that
+        follow (rows that turn would leak it along zeta, and so did the turn loads). Left in,
+        it made the kept Jacobian's one solve leave mN of residual across the joints, and
+        Newton take extra solves on curves (notes/performance.md, round 5)."""
+        a = self.mbs.systemData.GetODE2Coordinates_tt(copy=False)  # a view: written in place
+        rows, last = self._rows, self._last_joint_acc
+        for k, g in enumerate(self.chain_gidx[1:]):
+            cur = np.array([a[g], a[g + 1], a[g + 2]])
+            if last[k] is not None:
+                cur += 0.5 * (rows.T @ (rows @ (last[k] - cur)))
+                a[g], a[g + 1], a[g + 2] = cur
+            last[k] = cur
+
     def _hold_joints(self, t, zeta: np.ndarray):
         """Set the held joints' offsets and turn loads for the step ending at t
         (_align_with_track)."""
@@ -335,8 +357,8 @@ class MonolithicModel:
         sd = mbs.systemData
         q, v, a = sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False), \
             sd.GetODE2Coordinates_tt(copy=False)
-        lam = sd.GetAECoordinates(copy=False)
-        self._multipliers = self._multipliers[-1:] + [np.array([lam[i:i + 2] for i in self.line_ae])]
+        ae = sd.GetAECoordinates(copy=False)
+        lam = [(ae[i], ae[i + 1]) for i in self.line_ae]  # the joints' multipliers of the last step
         turn = (self._constraint_rows(zeta) - self._rows).T  # R(t)^T - R_J^T
         r_b, h, held = self._base_at(t)[0], self.passage.dt_s, self._rows @ zeta
         for k, (c, ld) in enumerate(zip(self.line_constraints, self.turn_loads)):
@@ -345,7 +367,7 @@ class MonolithicModel:
                                                   q[g + 1] + h * (v[g + 1] + 0.5 * h * a[g + 1]),
                                                   q[g + 2] + h * (v[g + 2] + 0.5 * h * a[g + 2])])
             self._offsets[k] = -((p - r_b) @ zeta) * held
-            self._turn_force[k] = turn @ self._multipliers[0][k]
+            self._turn_force[k] = turn @ lam[k]
             mbs.SetObjectParameter(c, "offset", self._offsets[k].tolist())
             mbs.SetLoadParameter(ld, "loadVector", self._turn_force[k].tolist())
 

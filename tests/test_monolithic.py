@@ -64,9 +64,10 @@ def test_held_joint_rows_give_the_joint_along_the_turning_zeta(monkeypatch):
     """On a transition zeta turns by 3.8e-5 rad per step. The joints' rows are held
     between Jacobian refreshes (every ~1e-3 rad), with offsets and turn loads that keep
     the joint along zeta(t): the contact force matches a run whose rows (and Jacobian)
-    are re-aligned every step to 1e-3 N, and the held run keeps one solve per step.
-    Without the turn loads the difference is 0.065 N, with the last step's multipliers
-    instead of those of two steps back 0.0033 N, without the offsets 14.5 N."""
+    are re-aligned every step to 3e-4 N (measured: 3.0e-5 N), and the held run keeps one
+    solve per step. Without the turn loads the difference is 0.065 N, without the
+    smoothed joint accelerations (the multipliers then alternate) 0.0033 N, without the
+    offsets 17.7 N."""
     from pantoexu import monolithic
     from pantoexu.case import Segment
 
@@ -79,8 +80,38 @@ def test_held_joint_rows_give_the_joint_along_the_turning_zeta(monkeypatch):
     ref = every.simulate()
     steps = len(run.t) - 1
     assert every.jacobian_refreshes == steps and held.jacobian_refreshes < steps / 20
-    assert np.abs(run.force - ref.force).max() < 1e-3
+    assert np.abs(run.force - ref.force).max() < 3e-4
     assert held.residual_calls / steps < 2.2
+
+
+def test_joint_multipliers_do_not_alternate_along_a_curve():
+    """Trapezoidal rule, index-3 joints: the multipliers carry an undamped step-to-step
+    alternation. Into and along a circular curve it was pumped up (to 585 N on the head
+    within 100 m here) and made the kept Jacobian's single solve leave a residual:
+    2.48 residuals per step and 61 refused predictions. With the joints' accelerations
+    smoothed it dies out after the spike at the transition's end (roll-rate kink):
+    under 5 N, one solve per step, no refused prediction."""
+    from pantoexu.case import Segment
+
+    st = _curve_state(Segment("clothoid", 60.0, 1500.0, 150.0), Segment("circular", 160.0, 1500.0, 150.0))
+    m = MonolithicModel(st, start_m=50.0, end_m=150.0)
+    lam = []
+    hold = m._hold_joints
+
+    def record(t, zeta):
+        hold(t, zeta)
+        ae = m.mbs.systemData.GetAECoordinates()
+        lam.append(np.concatenate([ae[i:i + 2] for i in m.line_ae]))
+
+    m._hold_joints = record
+    run = m.simulate()
+    steps = len(run.t) - 1
+    lam = np.array(lam)
+    alternation = np.abs(lam[2:] - 2 * lam[1:-1] + lam[:-2]).max(axis=1) / 4
+    circle = int(20.0 / (st.case.run.speed_kmh / 3.6 * run.dt_s))  # 10 m past the curve's start
+    assert alternation[:circle].max() > 100.0  # the kink really excites it
+    assert alternation[circle:].max() < 5.0
+    assert m.residual_calls / steps < 2.2 and m.predictions_refused == 0
 
 
 def test_held_rows_are_released_where_the_track_stops_turning():
