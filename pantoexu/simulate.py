@@ -39,7 +39,8 @@ def simulate(state: StaticState, solver: str = "exudyn", dt_s: float | None = No
             raise ValueError(f"dynamic_spans {tuple(dynamic_spans)}: the moving window is for the solver "
                              f"'exudyn' only (the co-simulation reference always runs the whole line), not {solver!r}")
         if snapshot_every_s > 0:
-            raise ValueError("snapshots need the whole catenary: run without dynamic_spans to keep them")
+            raise ValueError(f"snapshot_every_s = {snapshot_every_s:g} with dynamic_spans {tuple(dynamic_spans)}: "
+                             f"snapshots need the whole catenary; allowed: 0, or dynamic_spans=None to keep them")
         from .window import simulate_windowed
 
         return simulate_windowed(state, *dynamic_spans, dt_s=dt_s, uplift_N=uplift_N, start_m=start_m,

@@ -96,6 +96,25 @@ def test_simulate_refuses_the_window_for_the_reference(short):
         simulate(short, "cosim", dynamic_spans=(2, 3))
 
 
+@pytest.mark.parametrize("kwargs, text", [
+    (dict(dynamic_spans=(1.5, 3)), "dynamic_spans behind = 1.5; allowed: a whole number of spans >= 0"),
+    (dict(dynamic_spans=(2, -1)), "dynamic_spans ahead = -1; allowed"),
+    (dict(dynamic_spans="whole"), "dynamic_spans 'whole'; allowed: (behind, ahead), None or 'case'"),
+    (dict(dynamic_spans=(2, 3), snapshot_every_s=0.1), "snapshot_every_s = 0.1 with dynamic_spans (2, 3)"),
+])
+def test_simulate_names_bad_window_input(short, kwargs, text):
+    with pytest.raises(ValueError) as e:
+        simulate(short, **kwargs)
+    assert text in str(e.value) and "\n" not in str(e.value)
+
+
+def test_cli_refuses_fractional_dynamic_spans(tmp_path, capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["run", str(SHORT), "--out", str(tmp_path), "--dynamic-spans", "1.5", "3"])
+    assert e.value.code == 2
+    assert "--dynamic-spans must be a whole number, got '1.5'" in capsys.readouterr().err
+
+
 def test_a_section_wholly_outside_the_window_carries_no_load():
     """Overlap case: with the window ending before section 1 begins, that section's
     contact wire has no dynamic DOFs; the model builds without loads for it and the
