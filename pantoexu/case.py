@@ -580,14 +580,17 @@ def parse_case(data: dict, file: str = "<case>") -> Case:
     return case
 
 
-def load_case(path: str | Path) -> Case:
-    """Read and validate a TOML case file."""
-    path = Path(path)
+def read_case_data(path: str | Path) -> dict:
+    """The parsed TOML document of a case file, not yet validated (see parse_case)."""
     file = str(path)
     try:
-        data = tomllib.loads(path.read_text())
+        return tomllib.loads(Path(path).read_text())
     except FileNotFoundError:
         raise CaseError(file, "<file>", file, "file not found") from None
     except tomllib.TOMLDecodeError as e:
         raise CaseError(file, "<syntax>", str(e), "valid TOML") from None
-    return parse_case(data, file)
+
+
+def load_case(path: str | Path) -> Case:
+    """Read and validate a TOML case file."""
+    return parse_case(read_case_data(path), str(path))

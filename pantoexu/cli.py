@@ -6,6 +6,7 @@ what is allowed), 3 a simulation that failed (diverged, dewired), 1 anything els
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -72,34 +73,25 @@ def _print_window(label: str, summary: dict) -> None:
 def _cmd_run(args) -> int:
     import time
 
-    from .model import initialise, statics_summary
-    from .output import atomic_write_json, atomic_write_text
-    from .results import clear_run, statistics, write_run
-    from .simulate import simulate
+    from .results import statistics
+    from .runner import run_case
 
     case = load_case(args.case)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    clear_run(out)
     t0 = time.perf_counter()
-    print(f"initialising {case.name} ...", file=sys.stderr)
-    state = initialise(case)
-    print(f"simulating with {args.solver} ...", file=sys.stderr)
-    atomic_write_json(out / "statics.json", statics_summary(state))
-    atomic_write_text(out / "case.toml", Path(args.case).read_text())  # for pantoexu render
     spans = _dynamic_spans(args, case)
     snapshots = args.snapshots if args.snapshots is not None else (0.0 if spans else 0.1)
     if spans:
         print(f"  moving catenary window: {spans[0]} spans behind, {spans[1]} ahead (no snapshots)",
               file=sys.stderr)
-    run = simulate(state, args.solver, args.dt, args.uplift, progress=True, snapshot_every_s=snapshots,
-                   dynamic_spans=spans)  # spans already resolved from the options and the case
-    summary = write_run(run, out, case.run.windows)
+    run, summary = run_case(case, args.out, solver=args.solver, dt_s=args.dt, uplift_N=args.uplift,
+                            snapshot_every_s=snapshots, dynamic_spans=spans,  # resolved from the options and the case
+                            progress=True)
     _print_window(f"{case.name} [{args.solver}]", summary)
     for name, w in case.run.windows:
         _print_window(f"  {name}", statistics(run, w))
     print(f"  {summary['simulated_time_s']:.2f} s simulated in {summary['wall_time_s']:.1f} s "
-          f"({time.perf_counter() - t0:.1f} s in all); wrote {out}/summary.json, contact_force.csv, contact_force.png")
+          f"({time.perf_counter() - t0:.1f} s in all); wrote {args.out}/summary.json, contact_force.csv, "
+          f"contact_force.png")
     return 0
 
 
@@ -123,6 +115,32 @@ def _dynamic_spans(args, case):
         raise UsageError(f"--snapshots {args.snapshots:g}: snapshots need the whole catenary dynamic; "
                          f"add --whole-line (or --snapshots 0)")
     return spans
+
+
+def _cmd_sweep(args) -> int:
+    from .sweep import RunOptions, Variation, parse_value, plan_sweep, run_sweep
+
+    variations = []
+    for field, *values in args.vary or []:
+        if not values:
+            raise UsageError(f"--vary {field}: give the field and at least one value, e.g. --vary run.speed_kmh 250 300")
+        variations.append(Variation(field, tuple(parse_value(v) for v in values)))
+    if args.dynamic_spans is not None and args.solver != "exudyn":
+        raise UsageError(f"--dynamic-spans {' '.join(map(str, args.dynamic_spans))}: the moving window is "
+                         f"for --solver exudyn only; the co-simulation reference runs the whole line")
+    spans = None if args.whole_line else (tuple(args.dynamic_spans) if args.dynamic_spans else "case")
+    jobs = plan_sweep(args.cases, variations)
+    print(f"sweep: {len(jobs)} run(s) in {min(args.jobs or os.cpu_count() or 1, len(jobs))} process(es) "
+          f"into {args.out}", file=sys.stderr)
+    res = run_sweep(jobs, args.out, args.jobs, RunOptions(args.solver, args.dt, spans), progress=True)
+    rows = res["rows"]
+    ok = [r for r in rows if r["status"] == "ok"]
+    print(f"{len(ok)} of {len(rows)} run(s) finished: {res['simulated_time_s']:.1f} s simulated in "
+          f"{res['wall_time_s']:.1f} s ({res['throughput']:.2f} s simulated per second); wrote "
+          f"{args.out}/sweep_results.json, sweep_results.csv" + (", report.md" if ok else ""))
+    if any(r["status"] == "failed" for r in rows):
+        return 3
+    return 0 if len(ok) == len(rows) else 1
 
 
 def _cmd_tune(args) -> int:
@@ -194,6 +212,15 @@ def _non_negative(name, integer=False):
     return parse
 
 
+def _positive_int(name):
+    def parse(text):
+        v = _non_negative(name, integer=True)(text)
+        if v < 1:
+            raise argparse.ArgumentTypeError(f"{name} must be >= 1, got {text!r}")
+        return v
+    return parse
+
+
 def _add_dynamic_spans(parser, help_text: str) -> None:
     parser.add_argument("--dynamic-spans", type=_non_negative("--dynamic-spans", integer=True), nargs=2,
                         metavar=("BEHIND", "AHEAD"), help=help_text)
@@ -222,6 +249,18 @@ def build_parser() -> argparse.ArgumentParser:
                           "overrides the case's [run] dynamic_spans)")
     r.add_argument("--whole-line", action="store_true", help="the whole catenary dynamic, whatever the case says")
     r.set_defaults(func=_cmd_run)
+    sw = sub.add_parser("sweep", help="many runs on all cores: case files times parameter variations")
+    sw.add_argument("cases", nargs="+", metavar="CASE")
+    sw.add_argument("--out", required=True, help="output folder: one run directory per job, sweep_results.json/.csv")
+    sw.add_argument("--vary", nargs="+", action="append", metavar=("FIELD", "VALUE"),
+                    help="a case field by its dotted path and its values, e.g. --vary run.speed_kmh 250 300 "
+                         "(repeat for more fields: every combination runs)")
+    sw.add_argument("--jobs", type=_positive_int("--jobs"), help="processes at a time (default: one per core)")
+    sw.add_argument("--solver", choices=("exudyn", "cosim"), default="exudyn")
+    sw.add_argument("--dt", type=_positive("--dt"), help="time step [s] (overrides the cases)")
+    _add_dynamic_spans(sw, "only these spans around the pantograph dynamic (overrides the cases)")
+    sw.add_argument("--whole-line", action="store_true", help="the whole catenary dynamic, whatever the cases say")
+    sw.set_defaults(func=_cmd_sweep)
     t = sub.add_parser("tune", help="find the static uplift that gives a mean contact force")
     t.add_argument("case")
     t.add_argument("--mean-force", type=_positive("--mean-force"), required=True, help="target mean force [N]")

@@ -47,3 +47,47 @@ def atomic_save_figure(fig, path: str | Path, **kw) -> Path:
     buf = io.BytesIO()
     fig.savefig(buf, format=Path(path).suffix.lstrip(".") or "png", **kw)
     return atomic_write_bytes(path, buf.getvalue())
+
+
+def toml_text(data: dict) -> str:
+    """A TOML document for `data` (tables, arrays of tables, numbers, booleans, strings and
+    arrays of them), such that tomllib.loads(toml_text(data)) == data. Used to write a
+    case that was changed in code (pantoexu sweep) as a case file."""
+    lines: list[str] = []
+    _toml_table(data, [], lines)
+    return "\n".join(lines).lstrip("\n") + "\n"
+
+
+def _toml_key(key: str) -> str:
+    bare = key and all(c.isascii() and (c.isalnum() or c in "-_") for c in key)
+    return key if bare else json.dumps(key)
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return repr(v)  # Python's repr of int and float (inf, nan included) is valid TOML
+    if isinstance(v, str):
+        return json.dumps(v)  # a TOML basic string: JSON's escapes are TOML's
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    raise TypeError(f"no TOML value for {type(v).__name__} {v!r}")
+
+
+def _is_table_array(v) -> bool:
+    return isinstance(v, list) and len(v) > 0 and all(isinstance(x, dict) for x in v)
+
+
+def _toml_table(table: dict, path: list[str], lines: list[str]) -> None:
+    for k, v in table.items():
+        if not isinstance(v, dict) and not _is_table_array(v):
+            lines.append(f"{_toml_key(k)} = {_toml_value(v)}")
+    for k, v in table.items():
+        if isinstance(v, dict):
+            lines += ["", "[" + ".".join(_toml_key(p) for p in path + [k]) + "]"]
+            _toml_table(v, path + [k], lines)
+        elif _is_table_array(v):
+            for item in v:
+                lines += ["", "[[" + ".".join(_toml_key(p) for p in path + [k]) + "]]"]
+                _toml_table(item, path + [k], lines)

@@ -95,7 +95,7 @@ def plot_report_forces(runs, path) -> None:
         ax.axhline(350.0, color="C3", ls="--", lw=0.8)
         ax.axhline(s["contact_force_N"]["mean"], color="C0", ls=":", lw=0.8)
         ax.set_ylabel("force [N]")
-        ax.set_title(f"{s['case']} ({s['solver']}): F_m {s['contact_force_N']['mean']:.1f} N, "
+        ax.set_title(f"{r['label']} ({s['solver']}): F_m {s['contact_force_N']['mean']:.1f} N, "
                      f"σ {s['contact_force_N']['std']:.1f} N in the window (green); red: 350 N limit",
                      fontsize=9)
     axes[-1, 0].set_xlabel("pantograph position s [m]")
@@ -108,7 +108,7 @@ def plot_report_sweep(runs, path) -> None:
     """Contact point on the strip against track position: stagger and sweep."""
     fig, ax = plt.subplots(figsize=(11, 4))
     for i, r in enumerate(runs):
-        ax.plot(r["s"], 1000 * r["lateral"], lw=0.8, color=f"C{i}", label=r["summary"]["case"])
+        ax.plot(r["s"], 1000 * r["lateral"], lw=0.8, color=f"C{i}", label=r["label"])
         st = r["statics"]
         if st:
             ax.plot([p["s_m"] for p in st["poles"]], [1000 * p["stagger_m"] for p in st["poles"]], "o",
@@ -130,7 +130,7 @@ def plot_report_supports(runs, path) -> None:
     for i, r in enumerate(runs):
         poles = sorted(r["statics"]["poles"], key=lambda p: p["s_m"])  # sections in an overlap share poles
         s = [p["s_m"] for p in poles]
-        ax[0].plot(s, [p["f_lat_N"] for p in poles], "o-", ms=3, color=f"C{i}", label=r["summary"]["case"])
+        ax[0].plot(s, [p["f_lat_N"] for p in poles], "o-", ms=3, color=f"C{i}", label=r["label"])
         ax[1].plot(s, [p["angle_deg"] for p in poles], "o-", ms=3, color=f"C{i}")
     ax[0].axhline(80, color="k", ls="--", lw=0.7, label="80 N minimum")
     ax[1].axhline(20, color="k", ls="--", lw=0.7, label="20° maximum")
@@ -169,7 +169,7 @@ def plot_report_wire_forces(runs, path) -> None:
         ax.set_xlabel("pantograph position s [m]")
         ax.set_ylabel("contact force [N]")
         ax.set_title(f"{r['summary']['case']}: both wires on the strip over "
-                     f"{s[both].min():.0f}-{s[both].max():.0f} m" if both.any() else r["summary"]["case"], fontsize=9)
+                     f"{s[both].min():.0f}-{s[both].max():.0f} m" if both.any() else r["label"], fontsize=9)
         ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
     atomic_save_figure(fig, path, dpi=110)

@@ -41,20 +41,28 @@ def load_run_dir(d: Path) -> dict:
     return data
 
 
+def label_runs(runs: list[dict]) -> None:
+    """Each run's label in the table and figures: its case name, or, where several runs
+    share a case name (a sweep of one case, say), the case name and its directory's."""
+    names = [r["summary"]["case"] for r in runs]
+    for r, name in zip(runs, names):
+        r["label"] = name if names.count(name) == 1 else f"{name} ({Path(r['dir']).name})"
+
+
 def table(runs: list[dict]) -> str:
     """One row per run and analysis window (the case's window, then any named windows)."""
     head = ("| case | solver | window [m] | F_m [N] | σ [N] | max [N] | min [N] | amplitude [N] | F_m+3σ [N] "
             "| F_m−3σ [N] | loss [%] | steady-arm uplift [mm] | limits |")
     rows = [head, "|" + "---|" * 13]
-    entries = [e for r in runs for e in [(r["summary"], "")] + [(w, name) for name, w in r["windows"].items()]]
-    for s, name in entries:
+    entries = [e for r in runs for e in [(r, r["summary"], "")] + [(r, w, name) for name, w in r["windows"].items()]]
+    for r, s, name in entries:
         c = s["contact_force_N"]
         up = ", ".join(f"{a['pole_s_m']:.0f} m: {a['uplift_m'] * 1000:.1f}" for a in s["steady_arm_uplift_m"])
         lim = s["limits"]
         ok = ("F_max ok" if lim["fmax_ok"] else "**F_max > 350 N**") + ", " + \
              ("σ ok" if lim["std_ok"] else "**σ > 0.3 F_m**")
         w = f"{s['window_m'][0]:g}–{s['window_m'][1]:g}" + (f" ({name})" if name else "")
-        rows.append(f"| {s['case']} | {s['solver']} | {w} | {c['mean']:.1f} | {c['std']:.1f} | {c['max']:.1f} | "
+        rows.append(f"| {r['label']} | {s['solver']} | {w} | {c['mean']:.1f} | {c['std']:.1f} | {c['max']:.1f} | "
                     f"{c['min']:.1f} | {c['amplitude']:.1f} | {c['stat_max']:.1f} | {c['stat_min']:.1f} | "
                     f"{s['contact_loss_percent']:.2f} | {up} | {ok} |")
     return "\n".join(rows) + "\n"
@@ -64,6 +72,7 @@ def write_report(dirs: list[str | Path], out: str | Path) -> Path:
     from .plots import plot_report_forces, plot_report_supports, plot_report_sweep, plot_report_wire_forces
 
     runs = [load_run_dir(Path(d)) for d in dirs]
+    label_runs(runs)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     plot_report_forces(runs, out / "contact_force.png")

@@ -20,8 +20,9 @@ def test_report_table_and_figures(tmp_path, capsys):
     out = tmp_path / "report"
     assert main(["report", *dirs, "--out", str(out)]) == 0
     md = (out / "report.md").read_text()
-    assert md.count("| synthetic | exudyn | 100–200 |") == 2
-    assert md.count("| synthetic | exudyn | 120–180 (second) |") == 2
+    for d in ("run0", "run1"):  # two runs of one case: told apart by their directories
+        assert md.count(f"| synthetic ({d}) | exudyn | 100–200 |") == 1
+        assert md.count(f"| synthetic ({d}) | exudyn | 120–180 (second) |") == 1
     for f in ("contact_force.png", "sweep.png", "supports.png"):
         assert (out / f).stat().st_size > 5000 and f in md
 

@@ -1,0 +1,254 @@
+"""Many runs on all cores: case files, each with parameter variations (a sweep).
+
+    pantoexu sweep CASE... --out DIR [--vary FIELD VALUE...]... [--jobs N]
+                   [--solver exudyn|cosim] [--dt S] [--dynamic-spans B A | --whole-line]
+
+The jobs are every case file combined with every value of every --vary (their product).
+FIELD is a field's dotted path in the case file: ``run.speed_kmh``,
+``pantograph.static_force_N``, ``catenary.contact_wire.tension_N``, or, in an array of
+tables, ``track.segments.2.radius_m`` (0-based). Values are written as in TOML (a word
+that is not TOML is taken as a string). Every variant is validated before any job runs,
+so a bad value stops the sweep at once with the case error naming the field.
+
+Each job is one `pantoexu run` (pantoexu.runner) in its own process, into
+DIR/<case>_<field><value>.../, and writes there what `pantoexu run` writes, case.toml
+being the varied case (no snapshots: render a job again with `pantoexu run`
+if it needs images). A run uses one core (Exudyn's solver is single-threaded here),
+so N processes on N cores give about N times the throughput of one run at a time
+(notes/performance.md). DIR/sweep_results.json is rewritten after every finished job,
+with "complete": false until the last one; at the end DIR/sweep_results.csv (one row
+per job) and, over the finished runs, DIR/report.md and its figures (pantoexu report).
+A job that fails (a run that went unstable, or any error) is recorded with its message
+and the others go on.
+
+>>> from pantoexu.sweep import Variation, plan_sweep, run_sweep          # doctest: +SKIP
+>>> jobs = plan_sweep(["cases/curve_insertion/straight.toml"],          # doctest: +SKIP
+...                   [Variation("run.speed_kmh", (250.0, 300.0))])
+>>> results = run_sweep(jobs, "out/speeds", workers=2)                   # doctest: +SKIP
+"""
+from __future__ import annotations
+
+import copy
+import itertools
+import multiprocessing
+import os
+import sys
+import time
+import tomllib
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .case import CaseError, parse_case, read_case_data
+
+RESULTS_JSON = "sweep_results.json"
+RESULTS_CSV = "sweep_results.csv"
+
+
+@dataclass(frozen=True)
+class Variation:
+    """A case field (dotted path in the case file) and the values the sweep gives it."""
+
+    field: str
+    values: tuple
+
+
+@dataclass(frozen=True)
+class SweepJob:
+    """One run of a sweep: its name (the run directory's), the case file it varies, the
+    varied case's TOML document and the (field, value) pairs set in it."""
+
+    name: str
+    case_file: str
+    data: dict = field(repr=False)
+    overrides: tuple[tuple[str, Any], ...]
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """What every job of a sweep runs with (pantoexu.simulate's options)."""
+
+    solver: str = "exudyn"
+    dt_s: float | None = None
+    dynamic_spans: tuple[int, int] | None | str = "case"
+
+
+def parse_value(text: str) -> Any:
+    """A --vary value as TOML reads it (250 -> int, 2.5e4 -> float, true, "x", [1, 2]);
+    a word that is not TOML is the string itself."""
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+def set_field(data: dict, path: str, value: Any, file: str) -> None:
+    """Set the field at dotted `path` of a case's TOML document (tables are made where
+    missing; an index into an array of tables must exist). The value itself is checked
+    by parse_case afterwards."""
+    keys = path.split(".")
+    if not all(keys):
+        raise CaseError(file, path, value, "a field's dotted path, e.g. run.speed_kmh")
+    node: Any = data
+    for depth, key in enumerate(keys[:-1]):
+        where = ".".join(keys[:depth + 1])
+        if isinstance(node, list):
+            if not key.isdigit() or int(key) >= len(node):
+                n = len(node)
+                raise CaseError(file, path, value, f"'{where}': {'.'.join(keys[:depth])} has {n} table"
+                                                   f"{'' if n == 1 else 's'}; an index 0..{n - 1}")
+            node = node[int(key)]
+        else:
+            node = node.setdefault(key, {})
+        if not isinstance(node, (dict, list)):
+            raise CaseError(file, path, value, f"'{where}' is a value, not a table")
+    if not isinstance(node, dict):
+        raise CaseError(file, path, value, f"'{'.'.join(keys[:-1])}' is an array of tables: give an index")
+    node[keys[-1]] = value
+
+
+def _label(overrides) -> str:
+    return "".join(f"_{f.split('.')[-1]}{v:g}" if isinstance(v, (int, float)) and not isinstance(v, bool)
+                   else f"_{f.split('.')[-1]}-{v}" for f, v in overrides)
+
+
+def plan_sweep(case_files: list[str | Path], variations: list[Variation]) -> list[SweepJob]:
+    """Every case file with every combination of the variations' values, each varied case
+    validated (CaseError names the file, the field and the value)."""
+    jobs, names = [], set()
+    for case_file in case_files:
+        file = str(case_file)
+        base = read_case_data(case_file)
+        for values in itertools.product(*(v.values for v in variations)):
+            data = copy.deepcopy(base)
+            overrides = tuple((v.field, value) for v, value in zip(variations, values))
+            for f, value in overrides:
+                set_field(data, f, value, file)
+            parse_case(data, file)
+            name = Path(file).stem + _label(overrides)
+            while name in names:  # the same case file twice, or labels that coincide
+                name += "+"
+            names.add(name)
+            jobs.append(SweepJob(name, file, data, overrides))
+    return jobs
+
+
+def run_job(job: SweepJob, out: str, options: RunOptions) -> dict:
+    """Run one job into out/job.name (in a worker process) and return its row: status
+    "ok", "failed" (the simulation went unstable or off the wire) or "error"."""
+    from .output import toml_text
+    from .passage import SimulationError
+    from .runner import run_case
+
+    row = {"name": job.name, "case_file": job.case_file, "overrides": dict(job.overrides),
+           "dir": str(Path(out) / job.name)}
+    t0 = time.perf_counter()
+    try:
+        case = parse_case(job.data, job.case_file)
+        _, summary = run_case(case, row["dir"], case_toml=toml_text(job.data), solver=options.solver,
+                              dt_s=options.dt_s, dynamic_spans=options.dynamic_spans)
+        row.update(status="ok", message="", summary=summary)
+    except SimulationError as e:
+        row.update(status="failed", message=str(e))
+    except Exception as e:  # a job's error must not stop the other jobs; it is reported with the rest
+        row.update(status="error", message=f"{type(e).__name__}: {e}")
+    row["job_wall_s"] = time.perf_counter() - t0
+    return row
+
+
+def run_sweep(jobs: list[SweepJob], out: str | Path, workers: int | None = None,
+              options: RunOptions = RunOptions(), progress: bool = False) -> dict:
+    """Run the jobs in `workers` processes (default: one per core, at most one per job),
+    writing out/sweep_results.json after every finished job and, at the end,
+    out/sweep_results.csv and the report of the finished runs. Returns what
+    sweep_results.json holds: "rows" (one per job, in the order of `jobs`: name, status,
+    message, overrides, dir, summary, job_wall_s), "wall_time_s", "simulated_time_s" and
+    "throughput" (simulated seconds of the finished runs per wall second)."""
+    from .output import atomic_write_json
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    workers = max(1, min(workers or os.cpu_count() or 1, len(jobs)))
+    rows: dict[str, dict] = {}
+    t0 = time.perf_counter()
+
+    def record(row: dict) -> None:
+        rows[row["name"]] = row
+        atomic_write_json(out / RESULTS_JSON, _results(jobs, rows, workers, time.perf_counter() - t0))
+        if progress:
+            print(f"[{len(rows)}/{len(jobs)}] {_line(row)}", file=sys.stderr)
+
+    for stale in (RESULTS_JSON, RESULTS_CSV, "report.md"):  # an earlier sweep's must not pass for this one's
+        (out / stale).unlink(missing_ok=True)
+    # spawn: each worker starts a fresh interpreter (no state of this process's Exudyn shared)
+    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        pending = {pool.submit(run_job, job, str(out), options): job for job in jobs}
+        try:
+            while pending:
+                done, _ = wait(pending, return_when=FIRST_COMPLETED)
+                for fut in done:
+                    job = pending.pop(fut)
+                    try:
+                        record(fut.result())
+                    except Exception as e:  # the worker process itself died
+                        record({"name": job.name, "case_file": job.case_file, "overrides": dict(job.overrides),
+                                "dir": str(out / job.name), "status": "error", "job_wall_s": 0.0,
+                                "message": f"worker process lost: {type(e).__name__}: {e}"})
+        except BaseException:
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
+    results = _results(jobs, rows, workers, time.perf_counter() - t0)
+    _finish(out, results["rows"])
+    return results
+
+
+def _results(jobs, rows, workers, wall_s) -> dict:
+    done = [r for r in rows.values() if r["status"] == "ok"]
+    simulated = sum(r["summary"]["simulated_time_s"] for r in done)
+    return {"complete": len(rows) == len(jobs), "jobs": len(jobs), "finished": len(rows), "workers": workers,
+            "wall_time_s": wall_s, "simulated_time_s": simulated,
+            "throughput": simulated / wall_s if wall_s > 0 else 0.0,  # simulated s per wall s, all runs together
+            "rows": [rows[j.name] for j in jobs if j.name in rows]}
+
+
+CSV_COLUMNS = ("name", "status", "overrides", "mean_N", "std_N", "max_N", "min_N", "stat_max_N", "stat_min_N",
+               "loss_percent", "max_arm_uplift_mm", "fmax_ok", "std_ok", "simulated_s", "run_wall_s", "message")
+
+
+def _csv_row(r: dict) -> list:
+    over = ";".join(f"{f}={v}" for f, v in r["overrides"].items())
+    if r["status"] != "ok":
+        return [r["name"], r["status"], over] + [""] * (len(CSV_COLUMNS) - 4) + [r["message"]]
+    s, cf = r["summary"], r["summary"]["contact_force_N"]
+    arms = [a["uplift_m"] for a in s["steady_arm_uplift_m"]]
+    return [r["name"], "ok", over, cf["mean"], cf["std"], cf["max"], cf["min"], cf["stat_max"], cf["stat_min"],
+            s["contact_loss_percent"], 1000 * max(arms) if arms else "", s["limits"]["fmax_ok"],
+            s["limits"]["std_ok"], s["simulated_time_s"], s["wall_time_s"], ""]
+
+
+def _finish(out: Path, rows: list[dict]) -> None:
+    import csv
+    import io
+
+    from .output import atomic_write_text
+    from .report import write_report
+
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(CSV_COLUMNS)
+    w.writerows(_csv_row(r) for r in rows)
+    atomic_write_text(out / RESULTS_CSV, buf.getvalue())
+    ok = [r["dir"] for r in rows if r["status"] == "ok"]
+    if ok:
+        write_report(ok, out)
+
+
+def _line(r: dict) -> str:
+    if r["status"] != "ok":
+        return f"{r['name']}: {r['status']}: {r['message']}"
+    s = r["summary"]
+    cf = s["contact_force_N"]
+    return (f"{r['name']}: F_m {cf['mean']:.1f} N, std {cf['std']:.1f} N, max {cf['max']:.1f} N, "
+            f"min {cf['min']:.1f} N, loss {s['contact_loss_percent']:.2f} %; "
+            f"{s['simulated_time_s']:.2f} s simulated in {s['wall_time_s']:.1f} s")

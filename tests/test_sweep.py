@@ -1,0 +1,113 @@
+"""`pantoexu sweep`: case files times parameter variations, run in parallel processes."""
+import csv
+import json
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from conftest import CASES
+from pantoexu.case import CaseError, load_case, parse_case
+from pantoexu.cli import main
+from pantoexu.output import toml_text
+from pantoexu.sweep import Variation, parse_value, plan_sweep
+
+DATA = Path(__file__).parent / "data"
+SHORT = DATA / "short_straight.toml"
+
+
+@pytest.mark.parametrize("path", sorted(CASES.glob("*/*.toml")) + sorted(DATA.glob("*.toml")), ids=lambda p: p.stem)
+def test_toml_text_writes_every_case_back_as_it_was_read(path):
+    data = tomllib.loads(path.read_text())
+    text = toml_text(data)
+    assert tomllib.loads(text) == data
+    assert parse_case(tomllib.loads(text), str(path)) == load_case(path)
+
+
+def test_values_are_read_as_toml():
+    assert parse_value("250") == 250 and isinstance(parse_value("250"), int)
+    assert parse_value("2.2e4") == 22000.0
+    assert parse_value("[1, 2]") == [1, 2]
+    assert parse_value("inside") == "inside"
+
+
+def test_the_plan_is_every_case_with_every_combination():
+    jobs = plan_sweep([SHORT, DATA / "short_curve.toml"],
+                      [Variation("run.speed_kmh", (250, 300.5)), Variation("catenary.contact_wire.tension_N", (20000,))])
+    assert [j.name for j in jobs] == ["short_straight_speed_kmh250_tension_N20000",
+                                      "short_straight_speed_kmh300.5_tension_N20000",
+                                      "short_curve_speed_kmh250_tension_N20000",
+                                      "short_curve_speed_kmh300.5_tension_N20000"]
+    case = parse_case(jobs[1].data, jobs[1].case_file)
+    assert case.run.speed_kmh == 300.5 and case.catenary.contact_wire.tension_N == 20000.0
+    assert load_case(SHORT).run.speed_kmh == 300.0  # the case file itself is not changed
+    nested = plan_sweep([SHORT], [Variation("track.segments.0.length_m", (230.0,))])
+    assert parse_case(nested[0].data).track.segments[0].length_m == 230.0
+
+
+@pytest.mark.parametrize("field,values,text", [
+    ("run.speed_kmh", (250, 900), "field 'run.speed_kmh' = 900: must be <= 600"),
+    ("run.speed_kmh", (250, "fast"), "field 'run.speed_kmh' = 'fast': expected a number"),
+    ("run.sped_kmh", (200,), "field 'run.sped_kmh' = 200: unknown field"),
+    ("track.segments.3.length_m", (200,), "track.segments has 1 table; an index 0..0"),
+    ("track.segments.length_m", (200,), "'track.segments' is an array of tables: give an index"),
+    ("track.segments.first.length_m", (200,), "an index 0..0"),
+    ("run.speed_kmh.x", (200,), "'run.speed_kmh' is a value, not a table"),
+    ("run..speed_kmh", (200,), "a field's dotted path"),
+])
+def test_a_bad_variation_names_the_field_before_anything_runs(field, values, text):
+    with pytest.raises(CaseError, match="short_straight.toml") as e:
+        plan_sweep([SHORT], [Variation(field, values)])
+    assert text in str(e.value)
+
+
+def test_cli_refuses_bad_sweeps_with_status_2(tmp_path, capsys):
+    out = tmp_path / "sw"
+    assert main(["sweep", str(SHORT), "--out", str(out), "--vary", "run.speed_kmh", "900"]) == 2
+    assert "run.speed_kmh' = 900" in capsys.readouterr().err
+    assert main(["sweep", str(SHORT), "--out", str(out), "--vary", "run.speed_kmh"]) == 2
+    assert "at least one value" in capsys.readouterr().err
+    assert main(["sweep", str(SHORT), "--out", str(out), "--solver", "cosim", "--dynamic-spans", "2", "3"]) == 2
+    assert not out.exists()
+
+
+def test_a_sweep_runs_each_job_as_pantoexu_run_would(tmp_path, capsys):
+    """Two speeds in two processes, and a third job that runs away: the two agree bit for
+    bit with runs of the varied case in this process; the failure is recorded, the sweep
+    goes on and its status is 3."""
+    from pantoexu import initialise, simulate, statistics
+
+    out = tmp_path / "sw"
+    out.mkdir()
+    (out / "sweep_results.csv").write_text("stale")
+    rc = main(["sweep", str(SHORT), "--out", str(out), "--jobs", "2", "--vary", "run.speed_kmh", "250", "280",
+               "--vary", "pantograph.static_force_N", "169", "20000"])
+    assert rc == 3
+    res = json.loads((out / "sweep_results.json").read_text())
+    assert res["complete"] and res["jobs"] == res["finished"] == 4 and res["workers"] == 2
+    rows = {r["name"]: r for r in res["rows"]}
+    for v in (250, 280):
+        assert rows[f"short_straight_speed_kmh{v}_static_force_N20000"]["status"] == "failed"
+        assert "runaway" in rows[f"short_straight_speed_kmh{v}_static_force_N20000"]["message"]
+    row = rows["short_straight_speed_kmh280_static_force_N169"]
+    assert row["status"] == "ok"
+    run_dir = Path(row["dir"])
+    case = load_case(run_dir / "case.toml")  # the varied case, as run
+    assert case.run.speed_kmh == 280.0
+    mine = statistics(simulate(initialise(case)))
+    theirs = json.loads((run_dir / "summary.json").read_text())
+    assert mine["contact_force_N"] == theirs["contact_force_N"]
+    assert mine["steady_arm_uplift_m"] == theirs["steady_arm_uplift_m"]
+    assert res["simulated_time_s"] == pytest.approx(sum(r["summary"]["simulated_time_s"]
+                                                       for r in res["rows"] if r["status"] == "ok"))
+    with open(out / "sweep_results.csv", newline="") as fh:
+        table = list(csv.DictReader(fh))
+    assert sorted(r["status"] for r in table) == ["failed", "failed", "ok", "ok"]
+    for r in table:
+        if r["status"] == "ok":
+            assert float(r["mean_N"]) == rows[r["name"]]["summary"]["contact_force_N"]["mean"]
+        else:
+            assert r["message"] == rows[r["name"]]["message"] and r["mean_N"] == ""
+    md = (out / "report.md").read_text()
+    assert "short_straight (short_straight_speed_kmh250_static_force_N169)" in md
+    assert "2 of 4 run(s) finished" in capsys.readouterr().out
