@@ -15,11 +15,12 @@ DIR/<case>_<field><value>.../, and writes there what `pantoexu run` writes, case
 being the varied case (no snapshots: render a job again with `pantoexu run`
 if it needs images). A run uses one core (Exudyn's solver is single-threaded here),
 so N processes on N cores give about N times the throughput of one run at a time
-(notes/performance.md). DIR/sweep_results.json is rewritten after every finished job,
-with "complete": false until the last one; at the end DIR/sweep_results.csv (one row
-per job) and, over the finished runs, DIR/report.md and its figures (pantoexu report).
-A job that fails (a run that went unstable, or any error) is recorded with its message
-and the others go on.
+(notes/performance.md). DIR/sweep_results.json is written when the sweep starts
+(the planned jobs) and again after every finished job, with "complete": false until the
+last one; at the end come DIR/sweep_results.csv (one row per job) and, over the finished
+runs, DIR/report.md and its figures (pantoexu report). A job that fails (a run that went
+unstable, or any error) is recorded with its message and the others go on. Ctrl-C stops
+every job at once (a stopped job's directory has no summary.json).
 
 >>> from pantoexu.sweep import Variation, plan_sweep, run_sweep          # doctest: +SKIP
 >>> jobs = plan_sweep(["cases/curve_insertion/straight.toml"],          # doctest: +SKIP
@@ -32,6 +33,7 @@ import copy
 import itertools
 import multiprocessing
 import os
+import signal
 import sys
 import time
 import tomllib
@@ -179,10 +181,12 @@ def run_sweep(jobs: list[SweepJob], out: str | Path, workers: int | None = None,
         if progress:
             print(f"[{len(rows)}/{len(jobs)}] {_line(row)}", file=sys.stderr)
 
-    for stale in (RESULTS_JSON, RESULTS_CSV, "report.md"):  # an earlier sweep's must not pass for this one's
+    for stale in (RESULTS_CSV, "report.md"):  # an earlier sweep's must not pass for this one's
         (out / stale).unlink(missing_ok=True)
+    atomic_write_json(out / RESULTS_JSON, _results(jobs, rows, workers, 0.0))
     # spawn: each worker starts a fresh interpreter (no state of this process's Exudyn shared)
-    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
+                             initializer=_leave_interrupts_to_the_parent) as pool:
         pending = {pool.submit(run_job, job, str(out), options): job for job in jobs}
         try:
             while pending:
@@ -195,18 +199,30 @@ def run_sweep(jobs: list[SweepJob], out: str | Path, workers: int | None = None,
                         record({"name": job.name, "case_file": job.case_file, "overrides": dict(job.overrides),
                                 "dir": str(out / job.name), "status": "error", "job_wall_s": 0.0,
                                 "message": f"worker process lost: {type(e).__name__}: {e}"})
-        except BaseException:
+        except BaseException:  # Ctrl-C: stop the jobs that run (their directories stay unfinished)
+            running = list((getattr(pool, "_processes", None) or {}).values())  # shutdown forgets them
             pool.shutdown(wait=False, cancel_futures=True)
+            for proc in running:
+                proc.terminate()
+            for proc in running:
+                proc.join(10.0)
             raise
     results = _results(jobs, rows, workers, time.perf_counter() - t0)
     _finish(out, results["rows"])
     return results
 
 
+def _leave_interrupts_to_the_parent() -> None:
+    """Workers ignore Ctrl-C: the parent stops them all, instead of each abandoning its
+    job and starting the next queued one."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _results(jobs, rows, workers, wall_s) -> dict:
     done = [r for r in rows.values() if r["status"] == "ok"]
     simulated = sum(r["summary"]["simulated_time_s"] for r in done)
     return {"complete": len(rows) == len(jobs), "jobs": len(jobs), "finished": len(rows), "workers": workers,
+            "planned": [j.name for j in jobs],
             "wall_time_s": wall_s, "simulated_time_s": simulated,
             "throughput": simulated / wall_s if wall_s > 0 else 0.0,  # simulated s per wall s, all runs together
             "rows": [rows[j.name] for j in jobs if j.name in rows]}

@@ -111,3 +111,29 @@ def test_a_sweep_runs_each_job_as_pantoexu_run_would(tmp_path, capsys):
     md = (out / "report.md").read_text()
     assert "short_straight (short_straight_speed_kmh250_static_force_N169)" in md
     assert "2 of 4 run(s) finished" in capsys.readouterr().out
+
+
+def test_an_interrupted_sweep_stops_its_jobs_and_says_it_is_incomplete(tmp_path, monkeypatch):
+    """Ctrl-C in the parent (raised here when the first job is reported): the other job
+    is stopped at once, its directory has no summary.json, and sweep_results.json lists
+    the planned jobs with "complete": false."""
+    import multiprocessing
+
+    from pantoexu import sweep
+
+    def interrupt(row):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(sweep, "_line", interrupt)
+    jobs = plan_sweep([SHORT], [Variation("run.speed_kmh", (300, 100))])  # the 100 km/h job runs 3x longer
+    out = tmp_path / "sw"
+    with pytest.raises(KeyboardInterrupt):
+        sweep.run_sweep(jobs, out, workers=2, progress=True)
+    res = json.loads((out / "sweep_results.json").read_text())
+    assert not res["complete"] and res["finished"] == 1 and res["planned"] == [j.name for j in jobs]
+    assert [r["name"] for r in res["rows"]] == ["short_straight_speed_kmh300"]
+    assert (out / "short_straight_speed_kmh300" / "summary.json").exists()
+    assert not (out / "short_straight_speed_kmh100" / "summary.json").exists()
+    assert not (out / "sweep_results.csv").exists()
+    for child in multiprocessing.active_children():
+        child.join(5.0)
+    assert not multiprocessing.active_children()
