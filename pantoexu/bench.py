@@ -18,7 +18,7 @@ window's rebuilds at the poles included (the run's one-time start excluded); dof
 the limit on the window's DOFs (the same reduced model), and also
 ratio_to_whole_line_limit, against the whole line's limit loop.
 
-    pantoexu bench [--spans 5 11 22 44] [--steps 300] [--json FILE] [--dynamic-spans B A]
+    pantoexu bench [--spans 5 11 22 44] [--steps 300] [--json FILE] [--dynamic-spans B A] [--dt S]
 """
 from __future__ import annotations
 
@@ -125,13 +125,17 @@ def limit_steps_per_s(state, steps: int) -> float:
     return steps / (time.perf_counter() - t0)
 
 
-def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None, dynamic_spans: tuple[int, int] | None = None) -> list[dict]:
+def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None, dynamic_spans: tuple[int, int] | None = None,
+          dt_s: float | None = None) -> list[dict]:
+    """The rows of the benchmark (module docstring); dt_s [s] overrides the cases' time step."""
     out = out or sys.stdout
     rows = []
     print(f"{'case':10s} {'spans':>5s} {'dofs':>7s} {'dt_s':>8s} {'steps/s':>9s} {'RTF':>7s} "
           f"{'limit/s':>9s} {'ratio':>6s}", file=out, flush=True)
     for name, curved in (("straight", False), ("r4000", True)):
         base = load_case(CASES / f"{name}.toml")
+        if dt_s is not None:
+            base = dataclasses.replace(base, run=dataclasses.replace(base.run, dt_s=float(dt_s)))
         for n in spans:
             state = initialise(case_with_spans(base, n, curved))
             mono, dofs = monolithic_steps_per_s(state, steps)

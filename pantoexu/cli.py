@@ -175,7 +175,8 @@ def _cmd_bench(args) -> int:
     for n in args.spans:
         if n < 3:
             raise CaseError("<bench>", "--spans", n, "at least 3 spans")
-    rows = bench(tuple(args.spans), args.steps, dynamic_spans=tuple(args.dynamic_spans) if args.dynamic_spans else None)
+    rows = bench(tuple(args.spans), args.steps, dynamic_spans=tuple(args.dynamic_spans) if args.dynamic_spans else None,
+                 dt_s=args.dt)
     if args.json:
         atomic_write_json(args.json, {"rows": rows})
     return 0
@@ -286,6 +287,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--steps", type=int, default=300, help="time steps measured per row")
     b.add_argument("--json", help="also write the rows to this JSON file")
     _add_dynamic_spans(b, "also measure the moving catenary window")
+    b.add_argument("--dt", type=_positive("--dt"), help="time step [s] (default: the cases' 1 ms)")
     b.set_defaults(func=_cmd_bench)
     return p
 

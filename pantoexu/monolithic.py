@@ -55,6 +55,7 @@ from .step_compliance import ContactLoad, DropperLoads, StepCompliance
 
 NEWMARK_BETA, NEWMARK_GAMMA = 0.25, 0.5
 DROPPER_SLOTS = 96  # droppers that may be slack at the same time
+BASE_VELOCITY_DS_M = 1e-3  # central-difference spacing of the base's velocity along the track
 JACOBIAN_TURN_RAD = 1e-3  # the joints' rows and the kept LU are refreshed when zeta has turned this much ...
 JACOBIAN_MIN_STEPS = 25  # ... but not more often (a refresh costs about five steps)
 JACOBIAN_MAX_STEPS = 1000  # and at least this often
@@ -137,6 +138,7 @@ class MonolithicModel:
         # base pose at every step time, evaluated along the track at once
         steps = np.arange(self.passage.n_steps + 1) * self.passage.dt_s
         self._pose_r, self._pose_A = base_pose(state, self.pant, self.passage.s_at(steps))
+        self._pose_v = self._base_velocity(self.passage.s_at(steps))
         # start in static equilibrium of pantograph and elastic (or rigid) catenary
         self.handover = handover
         if handover is not None:
@@ -224,10 +226,13 @@ class MonolithicModel:
             else:
                 r = r0 + offset * zeta
                 vel = v * dr + np.cross(omega, r - r0)
+            if k == 0:  # the base: its velocity is prescribed (_prescribe_base)
+                vel = self._pose_v[0]
             return mbs.CreateMassPoint(referencePosition=r.tolist(), initialVelocity=vel.tolist(),
                                        mass=mass, gravity=[0, 0, -G] if gravity else [0, 0, 0])
 
         self.base = point(0, 0.0, 1.0, False)  # its mass does not matter: all coordinates prescribed
+        self._base_end = (ho.chain_r[0] if ho is not None else r0).copy()  # where the step being taken ends
         self._aligned_frame = A0
         # the joints' rows, held between Jacobian refreshes (_align_with_track)
         self._rows = A0[:, :2].T.copy()
@@ -240,7 +245,7 @@ class MonolithicModel:
         self._last_joint_acc: list[np.ndarray | None] = [None] * 3  # m1..m3 accelerations as last used
         self._jacobian_step, self.jacobian_refreshes = 0, 0
         self._holding = False  # the rows are held off zeta(t): offsets and turn loads are set
-        self._prescribe_base(r0)
+        self._prescribe_base()
         self.bodies = [point(k + 1, self.z0[k], float(pant.m[k]), True) for k in range(3)]
         base_coords = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=mbs.GetObject(self.base)["nodeNumber"]))
         # ConnectorCoordinateVector acts on the markers' current positions (reference plus
@@ -276,26 +281,52 @@ class MonolithicModel:
         self.head_marker = mbs.AddMarker(MarkerBodyPosition(bodyNumber=self.bodies[2], localPosition=[0, 0, 0]))
         self.head_force = mbs.AddLoad(LoadForceVector(markerNumber=self.head_marker, loadVector=[0, 0, 0]))
 
-    def _prescribe_base(self, r0):
-        """The base point follows the track: its three coordinates are constrained to the
-        track pose; the constraints' offsets are set before every step (they depend on t
-        only, and Exudyn evaluates them at the step's end time)."""
+    def _base_velocity(self, s) -> np.ndarray:
+        """The base's velocity [m/s] (global) at track positions s (n,): central differences
+        of the base pose BASE_VELOCITY_DS_M apart (the track's splines are C2), times the speed."""
+        s = np.asarray(s, float)
+        lo = np.maximum(s - BASE_VELOCITY_DS_M, 0.0)
+        hi = np.minimum(s + BASE_VELOCITY_DS_M, self.state.track.length_m)
+        dr = base_pose(self.state, self.pant, hi)[0] - base_pose(self.state, self.pant, lo)[0]
+        return self.passage.speed_mps * dr / (hi - lo)[..., None]
+
+    def _prescribe_base(self):
+        """The base point follows the track: its three velocities are constrained to the
+        track's (velocity-level constraints; offsets set before every step, which Exudyn
+        evaluates at the step's end time), its position is their trapezoidal integral.
+
+        Why not its positions: with positions prescribed, the trapezoidal rule leaves the
+        base's velocity an undamped period-2 mode (v_n + v_n+1 = 2 (r_n+1 - r_n) / h, so an
+        alternation of v is never seen by the positions); excited on curves, it kept the
+        joints' multipliers alternating by hundreds of N at dt = 1.25 ms and Newton taking
+        a second solve (notes/performance.md, round 6). The position this leaves to the
+        integration drifts from the track's by ~2e-8 m per second of passage (5.4e-8 m
+        after the 210 m of tests/data/short_curve.toml)."""
         mbs = self.mbs
         node = mbs.GetObject(self.base)["nodeNumber"]
         ground = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
         g_marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
-        self.base_r0 = r0
         self.base_constraints = []
         for j in range(3):
             n_marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=j))
             self.base_constraints.append(mbs.AddObject(ObjectConnectorCoordinate(
-                markerNumbers=[g_marker, n_marker], offset=0.0)))
+                markerNumbers=[g_marker, n_marker], offset=float(self._pose_v[0][j]), velocityLevel=True)))
 
     def _move_base(self, t):
-        """Set the base constraints' offsets to the track pose at t."""
-        r = self._base_at(t)[0]
+        """Set the base constraints' offsets to the track's velocity at t, and keep where
+        the step ending at t takes the base (for the loads predicted in the step)."""
+        k = int(round(t / self.passage.dt_s))
+        if 0 <= k < len(self._pose_v) and abs(t - k * self.passage.dt_s) <= 1e-9:
+            vel = self._pose_v[k]
+        else:
+            vel = self._base_velocity(float(self.passage.s_at(t)))
+        sd, g = self.mbs.systemData, self.chain_gidx[0]
+        q, v = sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False)  # at t - h
+        h = self.passage.dt_s
+        self._base_end = self.chain_ref[0] + np.array([q[g] + 0.5 * h * (v[g] + vel[0]), q[g + 1] + 0.5 * h * (v[g + 1] + vel[1]),
+                                                  q[g + 2] + 0.5 * h * (v[g + 2] + vel[2])])
         for j, c in enumerate(self.base_constraints):
-            self.mbs.SetObjectParameter(c, "offset", float(r[j] - self.base_r0[j]))
+            self.mbs.SetObjectParameter(c, "offset", float(vel[j]))
 
     def _align_with_track(self, t, step: int):
         """Keep the prismatic joints on the line base + z zeta(t), and the uplift along zeta(t).
@@ -360,7 +391,7 @@ class MonolithicModel:
         ae = sd.GetAECoordinates(copy=False)
         lam = [(ae[i], ae[i + 1]) for i in self.line_ae]  # the joints' multipliers of the last step
         turn = (self._constraint_rows(zeta) - self._rows).T  # R(t)^T - R_J^T
-        r_b, h, held = self._base_at(t)[0], self.passage.dt_s, self._rows @ zeta
+        r_b, h, held = self._base_end, self.passage.dt_s, self._rows @ zeta
         for k, (c, ld) in enumerate(zip(self.line_constraints, self.turn_loads)):
             g = self.chain_gidx[k + 1]
             p = self.chain_ref[k + 1] + np.array([q[g] + h * (v[g] + 0.5 * h * a[g]),
@@ -697,7 +728,7 @@ class MonolithicModel:
             g = self.chain_gidx[k + 1]
             acc = a[g] * zj[0] + a[g + 1] * zj[1] + a[g + 2] * zj[2]
             R[k] = tension[k + 1] - tension[k] - pant.m[k] * (G * zj[2] + acc) + self._turn_force[k] @ zj
-        r_b = self._base_at(t)[0]
+        r_b = self._base_end
         R[0] += pant.uplift_N + (pant.k[0] + NEWMARK_GAMMA / (NEWMARK_BETA * h) * pant.c[0]) * ((r_b - P[0]) @ zeta)
         # the head's move onto its joint's line, across the held rows
         across = self._rows.T @ (self._rows @ (r_b - P[3]) - self._offsets[2])

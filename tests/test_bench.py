@@ -30,6 +30,15 @@ def test_bench_json(tmp_path, capsys):
     assert "ratio" in capsys.readouterr().out
 
 
+def test_bench_runs_at_another_time_step(tmp_path):
+    out = tmp_path / "bench.json"
+    assert main(["bench", "--spans", "3", "--steps", "15", "--dt", "0.00125", "--json", str(out)]) == 0
+    rows = json.loads(out.read_text())["rows"]
+    assert [r["dt_s"] for r in rows] == [0.00125, 0.00125]
+    for r in rows:
+        assert abs(r["realtime_factor"] - r["steps_per_s"] * 0.00125) < 1e-12
+
+
 def test_bench_rejects_too_few_spans(capsys):
     assert main(["bench", "--spans", "2"]) == 2
     assert "'--spans'" in capsys.readouterr().err

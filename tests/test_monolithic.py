@@ -36,7 +36,10 @@ def short_run(short_state):
 
 def test_base_follows_the_track_and_the_masses_stay_on_its_normal():
     """On the canted curve the base point follows the track and each mass stays on the
-    line base + z zeta(t) (the prismatic joint), while the frame yaws by 0.01 rad."""
+    line base + z zeta(t) (the prismatic joint), while the frame yaws by 0.01 rad. The
+    base's velocity is prescribed, its position integrated (monolithic._prescribe_base):
+    it is off the track's by 3.8e-9 m after these 15 m (5.4e-8 m after the case's
+    whole 210 m)."""
     import exudyn as exu
 
     st = _state(CURVE)
@@ -44,7 +47,7 @@ def test_base_follows_the_track_and_the_masses_stay_on_its_normal():
     run = m.simulate()
     r, A = m.base_pose()
     r_exp, A_exp = st.track.pose(run.s[-1], [0.0, 0.0, st.case.pantograph.roof_height_m])
-    assert np.linalg.norm(r - r_exp) < 1e-9
+    assert np.linalg.norm(r - r_exp) < 1e-8
     assert np.abs(A - A_exp).max() < 1e-9
     for b in m.bodies:
         p = np.array(m.mbs.GetNodeOutput(m.mbs.GetObject(b)["nodeNumber"], exu.OutputVariableType.Position))
