@@ -128,6 +128,10 @@ def _cmd_sweep(args) -> int:
     if args.dynamic_spans is not None and args.solver != "exudyn":
         raise UsageError(f"--dynamic-spans {' '.join(map(str, args.dynamic_spans))}: the moving window is "
                          f"for --solver exudyn only; the co-simulation reference runs the whole line")
+    for option, value, field, what in (("--dt", args.dt, "run.dt_s", "the time step"),
+                                       ("--dynamic-spans", args.dynamic_spans, "run.dynamic_spans", "the window")):
+        if value is not None and any(v.field == field for v in variations):
+            raise UsageError(f"{option} and --vary {field}: give {what} either for all jobs or as a variation")
     spans = None if args.whole_line else (tuple(args.dynamic_spans) if args.dynamic_spans else "case")
     jobs = plan_sweep(args.cases, variations)
     print(f"sweep: {len(jobs)} run(s) in {min(args.jobs or os.cpu_count() or 1, len(jobs))} process(es) "

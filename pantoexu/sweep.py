@@ -111,8 +111,10 @@ def set_field(data: dict, path: str, value: Any, file: str) -> None:
 
 
 def _label(overrides) -> str:
-    return "".join(f"_{f.split('.')[-1]}{v:g}" if isinstance(v, (int, float)) and not isinstance(v, bool)
+    """The job name's part for the overrides: _<leaf field><value>..., safe as a file name."""
+    text = "".join(f"_{f.split('.')[-1]}{v:g}" if isinstance(v, (int, float)) and not isinstance(v, bool)
                    else f"_{f.split('.')[-1]}-{v}" for f, v in overrides)
+    return "".join(c if c.isascii() and (c.isalnum() or c in "._+-") else "_" for c in text)
 
 
 def plan_sweep(case_files: list[str | Path], variations: list[Variation]) -> list[SweepJob]:

@@ -41,6 +41,8 @@ def test_the_plan_is_every_case_with_every_combination():
     case = parse_case(jobs[1].data, jobs[1].case_file)
     assert case.run.speed_kmh == 300.5 and case.catenary.contact_wire.tension_N == 20000.0
     assert load_case(SHORT).run.speed_kmh == 300.0  # the case file itself is not changed
+    odd = plan_sweep([SHORT], [Variation("description", ("a/b c",))])
+    assert odd[0].name == "short_straight_description-a_b_c"  # a file name, not a path
     nested = plan_sweep([SHORT], [Variation("track.segments.0.length_m", (230.0,))])
     assert parse_case(nested[0].data).track.segments[0].length_m == 230.0
 
@@ -68,6 +70,8 @@ def test_cli_refuses_bad_sweeps_with_status_2(tmp_path, capsys):
     assert main(["sweep", str(SHORT), "--out", str(out), "--vary", "run.speed_kmh"]) == 2
     assert "at least one value" in capsys.readouterr().err
     assert main(["sweep", str(SHORT), "--out", str(out), "--solver", "cosim", "--dynamic-spans", "2", "3"]) == 2
+    assert main(["sweep", str(SHORT), "--out", str(out), "--dt", "0.001", "--vary", "run.dt_s", "0.002"]) == 2
+    assert "--dt and --vary run.dt_s" in capsys.readouterr().err
     assert not out.exists()
 
 
