@@ -3,8 +3,8 @@
 - Catenary: one ObjectGenericODE2 over one NodeGenericODE2 per FE node (its free DOFs),
   with the sparse M, K (droppers taut, stress stiffening included) and C of the static
   state, and the constant load f0; it starts at the static displacement.
-- Pantograph: a base point whose position is prescribed along the track (coordinate
-  constraints, their offsets set before every step); three point masses on prismatic
+- Pantograph: a base point whose motion is prescribed along the track (velocity-level
+  coordinate constraints, their offsets set before every step); three point masses on prismatic
   joints along the base normal zeta(t) (two coordinate constraints each, their rows
   held between Jacobian refreshes and kept on zeta(t) by offsets and turn loads set
   every step); stage spring-dampers; the uplift on m1 along zeta; gravity. No
@@ -205,8 +205,8 @@ class MonolithicModel:
 
     # ---------------------------------------------------------------- pantograph
     def _build_pantograph(self):
-        """Base and three masses as points: the base's coordinates are prescribed along
-        the track, each mass is held on the line base + z zeta(t) by two coordinate
+        """Base and three masses as points: the base's motion is prescribed along the
+        track (_prescribe_base), each mass is held on the line base + z zeta(t) by two coordinate
         constraints (the prismatic joint; _align_with_track keeps it on zeta(t)).
         No rotations: the mass matrix stays constant (notes/performance.md)."""
         mbs, pant, st, pas = self.mbs, self.pant, self.state, self.passage
@@ -710,7 +710,7 @@ class MonolithicModel:
         """The head's displacement along zeta [m] that Exudyn's Newton step from this
         iterate makes without a contact force: the three masses' residuals along their
         joints' free direction (stage spring-dampers as Exudyn's SpringDamper, gravity,
-        uplift, inertia, turn loads) and the base's offset from its prescribed position,
+        uplift, inertia, turn loads) and the base's offset from where the step takes it,
         through the pantograph's step matrix, plus the head's move across the held rows
         onto its joint's line (_align_with_track)."""
         P = [self.chain_ref[k] + np.array([q[g], q[g + 1], q[g + 2]]) for k, g in enumerate(self.chain_gidx)]
