@@ -106,7 +106,8 @@ def set_field(data: dict, path: str, value: Any, file: str) -> None:
         if not isinstance(node, (dict, list)):
             raise CaseError(file, path, value, f"'{where}' is a value, not a table")
     if not isinstance(node, dict):
-        raise CaseError(file, path, value, f"'{'.'.join(keys[:-1])}' is an array of tables: give an index")
+        raise CaseError(file, path, value, f"'{path}' is a table of an array: give one of its fields"
+                        if keys[-1].isdigit() else f"'{'.'.join(keys[:-1])}' is an array of tables: give an index")
     node[keys[-1]] = value
 
 

@@ -54,6 +54,8 @@ def test_the_plan_is_every_case_with_every_combination():
     ("track.segments.3.length_m", (200,), "track.segments has 1 table; an index 0..0"),
     ("track.segments.length_m", (200,), "'track.segments' is an array of tables: give an index"),
     ("track.segments.first.length_m", (200,), "an index 0..0"),
+    ("track.segments.0", (200,), "'track.segments.0' is a table of an array: give one of its fields"),
+    ("run", (5,), "field 'run' = 5: expected a table"),
     ("run.speed_kmh.x", (200,), "'run.speed_kmh' is a value, not a table"),
     ("run..speed_kmh", (200,), "a field's dotted path"),
 ])
