@@ -6,7 +6,6 @@ what is allowed), 3 a simulation that failed (diverged, dewired), 1 anything els
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 
@@ -104,10 +103,8 @@ def _dynamic_spans(args, case):
     [run] dynamic_spans (which the co-simulation reference ignores: it runs the whole line)."""
     if args.whole_line:
         return None
+    _check_window_solver(args)
     if args.dynamic_spans is not None:
-        if args.solver != "exudyn":
-            raise UsageError(f"--dynamic-spans {' '.join(map(str, args.dynamic_spans))}: the moving window is "
-                             f"for --solver exudyn only; the co-simulation reference runs the whole line")
         spans = tuple(args.dynamic_spans)
     else:
         spans = case.run.dynamic_spans if args.solver == "exudyn" else None
@@ -117,24 +114,29 @@ def _dynamic_spans(args, case):
     return spans
 
 
+def _check_window_solver(args) -> None:
+    """--dynamic-spans asks for the moving window, which only the Exudyn solver has."""
+    if args.dynamic_spans is not None and args.solver != "exudyn":
+        raise UsageError(f"--dynamic-spans {' '.join(map(str, args.dynamic_spans))}: the moving window is "
+                         f"for --solver exudyn only; the co-simulation reference runs the whole line")
+
+
 def _cmd_sweep(args) -> int:
-    from .sweep import RunOptions, Variation, parse_value, plan_sweep, run_sweep
+    from .sweep import RunOptions, Variation, parse_value, plan_sweep, run_sweep, worker_count
 
     variations = []
     for field, *values in args.vary or []:
         if not values:
             raise UsageError(f"--vary {field}: give the field and at least one value, e.g. --vary run.speed_kmh 250 300")
         variations.append(Variation(field, tuple(parse_value(v) for v in values)))
-    if args.dynamic_spans is not None and args.solver != "exudyn":
-        raise UsageError(f"--dynamic-spans {' '.join(map(str, args.dynamic_spans))}: the moving window is "
-                         f"for --solver exudyn only; the co-simulation reference runs the whole line")
+    _check_window_solver(args)
     for option, value, field, what in (("--dt", args.dt, "run.dt_s", "the time step"),
                                        ("--dynamic-spans", args.dynamic_spans, "run.dynamic_spans", "the window")):
         if value is not None and any(v.field == field for v in variations):
             raise UsageError(f"{option} and --vary {field}: give {what} either for all jobs or as a variation")
     spans = None if args.whole_line else (tuple(args.dynamic_spans) if args.dynamic_spans else "case")
     jobs = plan_sweep(args.cases, variations)
-    print(f"sweep: {len(jobs)} run(s) in {min(args.jobs or os.cpu_count() or 1, len(jobs))} process(es) "
+    print(f"sweep: {len(jobs)} run(s) in {worker_count(args.jobs, len(jobs))} process(es) "
           f"into {args.out}", file=sys.stderr)
     res = run_sweep(jobs, args.out, args.jobs, RunOptions(args.solver, args.dt, spans), progress=True)
     rows = res["rows"]

@@ -315,11 +315,8 @@ class MonolithicModel:
     def _move_base(self, t):
         """Set the base constraints' offsets to the track's velocity at t, and keep where
         the step ending at t takes the base (for the loads predicted in the step)."""
-        k = int(round(t / self.passage.dt_s))
-        if 0 <= k < len(self._pose_v) and abs(t - k * self.passage.dt_s) <= 1e-9:
-            vel = self._pose_v[k]
-        else:
-            vel = self._base_velocity(float(self.passage.s_at(t)))
+        k = self._step_at(t)
+        vel = self._pose_v[k] if k is not None else self._base_velocity(float(self.passage.s_at(t)))
         sd, g = self.mbs.systemData, self.chain_gidx[0]
         q, v = sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False)  # at t - h
         h = self.passage.dt_s
@@ -510,11 +507,16 @@ class MonolithicModel:
         self.predictions_refused = 0
 
     # ------------------------------------------------------------- per residual
+    def _step_at(self, t) -> int | None:
+        """The step whose time t is (the tables _pose_r, _pose_A, _pose_v), or None."""
+        k = int(round(t / self.passage.dt_s))
+        return k if 0 <= k < len(self._pose_r) and abs(t - k * self.passage.dt_s) <= 1e-9 else None
+
     def _base_at(self, t):
         """Prescribed base position and frame at t: from the table of step times, or
         evaluated (cached per time value: many calls share one t)."""
-        k = int(round(t / self.passage.dt_s))
-        if 0 <= k < len(self._pose_r) and abs(t - k * self.passage.dt_s) <= 1e-9:
+        k = self._step_at(t)
+        if k is not None:
             return self._pose_r[k], self._pose_A[k]
         if t != getattr(self, "_base_t", None):
             self._base_t = t

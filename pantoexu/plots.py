@@ -168,7 +168,7 @@ def plot_report_wire_forces(runs, path) -> None:
         ax.set_ylim(min(0.0, float(wf[view].min())) - 20.0, max(400.0, 1.1 * float(wf[view].max())))
         ax.set_xlabel("pantograph position s [m]")
         ax.set_ylabel("contact force [N]")
-        ax.set_title(f"{r['summary']['case']}: both wires on the strip over "
+        ax.set_title(f"{r['label']}: both wires on the strip over "
                      f"{s[both].min():.0f}-{s[both].max():.0f} m" if both.any() else r["label"], fontsize=9)
         ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()

@@ -42,7 +42,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .case import CaseError, parse_case, read_case_data
+from .case import Case, CaseError, parse_case, read_case_data
 
 RESULTS_JSON = "sweep_results.json"
 RESULTS_CSV = "sweep_results.csv"
@@ -59,11 +59,12 @@ class Variation:
 @dataclass(frozen=True)
 class SweepJob:
     """One run of a sweep: its name (the run directory's), the case file it varies, the
-    varied case's TOML document and the (field, value) pairs set in it."""
+    varied case's TOML document, that case validated, and the (field, value) pairs set in it."""
 
     name: str
     case_file: str
     data: dict = field(repr=False)
+    case: Case = field(repr=False)
     overrides: tuple[tuple[str, Any], ...]
 
 
@@ -130,12 +131,12 @@ def plan_sweep(case_files: list[str | Path], variations: list[Variation]) -> lis
             overrides = tuple((v.field, value) for v, value in zip(variations, values))
             for f, value in overrides:
                 set_field(data, f, value, file)
-            parse_case(data, file)
+            case = parse_case(data, file)
             name = Path(file).stem + _label(overrides)
             while name in names:  # the same case file twice, or labels that coincide
                 name += "+"
             names.add(name)
-            jobs.append(SweepJob(name, file, data, overrides))
+            jobs.append(SweepJob(name, file, data, case, overrides))
     return jobs
 
 
@@ -146,12 +147,10 @@ def run_job(job: SweepJob, out: str, options: RunOptions) -> dict:
     from .passage import SimulationError
     from .runner import run_case
 
-    row = {"name": job.name, "case_file": job.case_file, "overrides": dict(job.overrides),
-           "dir": str(Path(out) / job.name)}
+    row = _row(job, out)
     t0 = time.perf_counter()
     try:
-        case = parse_case(job.data, job.case_file)
-        _, summary = run_case(case, row["dir"], case_toml=toml_text(job.data), solver=options.solver,
+        _, summary = run_case(job.case, row["dir"], case_toml=toml_text(job.data), solver=options.solver,
                               dt_s=options.dt_s, dynamic_spans=options.dynamic_spans)
         row.update(status="ok", message="", summary=summary)
     except SimulationError as e:
@@ -160,6 +159,17 @@ def run_job(job: SweepJob, out: str, options: RunOptions) -> dict:
         row.update(status="error", message=f"{type(e).__name__}: {e}")
     row["job_wall_s"] = time.perf_counter() - t0
     return row
+
+
+def _row(job: SweepJob, out: str | Path) -> dict:
+    """The part of a job's row known before it runs."""
+    return {"name": job.name, "case_file": job.case_file, "overrides": dict(job.overrides),
+            "dir": str(Path(out) / job.name)}
+
+
+def worker_count(workers: int | None, n_jobs: int) -> int:
+    """Processes a sweep of n_jobs runs in: `workers`, default one per core, at most one per job."""
+    return max(1, min(workers or os.cpu_count() or 1, n_jobs))
 
 
 def run_sweep(jobs: list[SweepJob], out: str | Path, workers: int | None = None,
@@ -174,7 +184,7 @@ def run_sweep(jobs: list[SweepJob], out: str | Path, workers: int | None = None,
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    workers = max(1, min(workers or os.cpu_count() or 1, len(jobs)))
+    workers = worker_count(workers, len(jobs))
     rows: dict[str, dict] = {}
     t0 = time.perf_counter()
 
@@ -199,9 +209,8 @@ def run_sweep(jobs: list[SweepJob], out: str | Path, workers: int | None = None,
                     try:
                         record(fut.result())
                     except Exception as e:  # the worker process itself died
-                        record({"name": job.name, "case_file": job.case_file, "overrides": dict(job.overrides),
-                                "dir": str(out / job.name), "status": "error", "job_wall_s": 0.0,
-                                "message": f"worker process lost: {type(e).__name__}: {e}"})
+                        record(_row(job, out) | {"status": "error", "job_wall_s": 0.0,
+                                                 "message": f"worker process lost: {type(e).__name__}: {e}"})
         except BaseException:  # Ctrl-C: stop the jobs that run (their directories stay unfinished)
             running = list((getattr(pool, "_processes", None) or {}).values())  # shutdown forgets them
             pool.shutdown(wait=False, cancel_futures=True)

@@ -39,6 +39,7 @@ def test_the_plan_is_every_case_with_every_combination():
                                       "short_curve_speed_kmh250_tension_N20000",
                                       "short_curve_speed_kmh300.5_tension_N20000"]
     case = parse_case(jobs[1].data, jobs[1].case_file)
+    assert case == jobs[1].case
     assert case.run.speed_kmh == 300.5 and case.catenary.contact_wire.tension_N == 20000.0
     assert load_case(SHORT).run.speed_kmh == 300.0  # the case file itself is not changed
     odd = plan_sweep([SHORT], [Variation("description", ("a/b c",))])
