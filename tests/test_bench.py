@@ -1,6 +1,8 @@
 """The speed benchmark command runs and reports what issue 6 asks (timings are not asserted)."""
 import json
 
+import pytest
+
 from pantoexu.bench import case_with_spans
 from pantoexu.case import load_case
 from pantoexu.cli import main
@@ -37,6 +39,13 @@ def test_bench_runs_at_another_time_step(tmp_path):
     assert [r["dt_s"] for r in rows] == [0.00125, 0.00125]
     for r in rows:
         assert abs(r["realtime_factor"] - r["steps_per_s"] * 0.00125) < 1e-12
+
+
+def test_bench_rejects_a_bad_time_step(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["bench", "--spans", "3", "--dt", "0"])
+    assert e.value.code == 2
+    assert "--dt must be > 0, got '0'" in capsys.readouterr().err
 
 
 def test_bench_rejects_too_few_spans(capsys):
