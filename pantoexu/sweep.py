@@ -32,12 +32,12 @@ from __future__ import annotations
 import copy
 import itertools
 import multiprocessing
+import multiprocessing.connection
 import os
 import signal
 import sys
 import time
 import tomllib
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -197,37 +197,74 @@ def run_sweep(jobs: list[SweepJob], out: str | Path, workers: int | None = None,
     for stale in (RESULTS_CSV, "report.md"):  # an earlier sweep's must not pass for this one's
         (out / stale).unlink(missing_ok=True)
     atomic_write_json(out / RESULTS_JSON, _results(jobs, rows, workers, 0.0))
-    # spawn: each worker starts a fresh interpreter (no state of this process's Exudyn shared)
-    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
-                             initializer=_leave_interrupts_to_the_parent) as pool:
-        pending = {pool.submit(run_job, job, str(out), options): job for job in jobs}
-        try:
-            while pending:
-                done, _ = wait(pending, return_when=FIRST_COMPLETED)
-                for fut in done:
-                    job = pending.pop(fut)
-                    try:
-                        record(fut.result())
-                    except Exception as e:  # the worker process itself died
-                        record(_row(job, out) | {"status": "error", "job_wall_s": 0.0,
-                                                 "message": f"worker process lost: {type(e).__name__}: {e}"})
-        except BaseException:  # Ctrl-C: stop the jobs that run (their directories stay unfinished)
-            running = list((getattr(pool, "_processes", None) or {}).values())  # shutdown forgets them
-            pool.shutdown(wait=False, cancel_futures=True)
-            for proc in running:
-                proc.terminate()
-            for proc in running:
-                proc.join(10.0)
-            raise
+    pending = list(jobs)
+    live: dict = {}  # the result pipe of each running job -> (job, its process)
+    try:
+        while pending or live:
+            while pending and len(live) < workers:
+                job = pending.pop(0)
+                proc, conn = _start(job, out, options)
+                live[conn] = (job, proc)
+            for conn in multiprocessing.connection.wait(list(live)):
+                job, proc = live.pop(conn)
+                record(_receive(conn, proc, job, out))
+    except BaseException:  # Ctrl-C: stop the jobs that run (their directories stay unfinished)
+        _stop([proc for _, proc in live.values()])
+        raise
     results = _results(jobs, rows, workers, time.perf_counter() - t0)
     _finish(out, results["rows"])
     return results
 
 
-def _leave_interrupts_to_the_parent() -> None:
-    """Workers ignore Ctrl-C: the parent stops them all, instead of each abandoning its
-    job and starting the next queued one."""
+# Each job runs in a process of its own, started fresh (spawn: nothing of this process's
+# Exudyn is shared) and reaped by this thread alone, so that Ctrl-C stops them all for
+# certain. A process pool was used before; its manager thread also waits for the workers,
+# and once (CI, stop 13) a terminated worker still looked alive after the pool shut down.
+_SPAWN = multiprocessing.get_context("spawn")
+
+
+def _start(job: SweepJob, out: Path, options: RunOptions):
+    """Start job's process; return it and the pipe its row will come back on."""
+    receive, send = _SPAWN.Pipe(duplex=False)
+    proc = _SPAWN.Process(target=_job_process, args=(job, str(out), options, send),
+                          name=f"pantoexu sweep {job.name}", daemon=True)
+    proc.start()
+    send.close()  # the child holds the sending end now: its exit closes the pipe
+    return proc, receive
+
+
+def _job_process(job: SweepJob, out: str, options: RunOptions, send) -> None:
+    """A job's process: run it and send back its row. Ctrl-C is ignored here: the parent
+    stops every job at once, instead of each abandoning its own."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    send.send(run_job(job, out, options))
+    send.close()
+
+
+def _receive(conn, proc, job: SweepJob, out: Path) -> dict:
+    """The row a finished job's process sent, or an error row if it died without one."""
+    try:
+        row = conn.recv()
+    except EOFError:
+        proc.join()
+        row = _row(job, out) | {"status": "error", "job_wall_s": 0.0,
+                                "message": f"worker process lost (exit code {proc.exitcode})"}
+    conn.close()
+    proc.join()
+    return row
+
+
+def _stop(procs, grace_s: float = 5.0) -> None:
+    """Terminate the processes, kill any still there after grace_s, and reap them all."""
+    for proc in procs:
+        proc.terminate()
+    deadline = time.monotonic() + grace_s
+    for proc in procs:
+        proc.join(max(0.0, deadline - time.monotonic()))
+    for proc in procs:
+        if proc.exitcode is None:
+            proc.kill()
+            proc.join()
 
 
 def _results(jobs, rows, workers, wall_s) -> dict:

@@ -144,3 +144,38 @@ def test_an_interrupted_sweep_stops_its_jobs_and_says_it_is_incomplete(tmp_path,
     for child in multiprocessing.active_children():
         child.join(5.0)
     assert not multiprocessing.active_children()
+
+
+def test_a_job_process_that_dies_without_its_row_is_recorded_as_lost(tmp_path):
+    """A job's process that exits without sending its row (here os._exit(7)) gives an
+    error row naming the exit code, and the process is reaped."""
+    import os
+
+    from pantoexu import sweep
+
+    job = plan_sweep([SHORT], [])[0]
+    receive, send = sweep._SPAWN.Pipe(duplex=False)
+    proc = sweep._SPAWN.Process(target=os._exit, args=(7,))
+    proc.start()
+    send.close()
+    row = sweep._receive(receive, proc, job, tmp_path)
+    assert row["status"] == "error" and row["message"] == "worker process lost (exit code 7)"
+    assert row["name"] == job.name and proc.exitcode == 7
+
+
+def test_stopping_jobs_terminates_and_reaps_them():
+    """_stop ends running job processes (SIGTERM) and reaps them, so none is left."""
+    import multiprocessing
+    import signal
+    import time
+
+    from pantoexu import sweep
+
+    procs = [sweep._SPAWN.Process(target=time.sleep, args=(60,)) for _ in range(2)]
+    for p in procs:
+        p.start()
+    t0 = time.monotonic()
+    sweep._stop(procs)
+    assert time.monotonic() - t0 < 5.0
+    assert [p.exitcode for p in procs] == [-signal.SIGTERM] * 2
+    assert not [p for p in multiprocessing.active_children() if p in procs]
