@@ -198,7 +198,7 @@ class RunSpec:
     dt_s: float
     window_m: tuple[float, float]
     filter_hz: float
-    start_m: float | None  # pantograph start position; None: chosen from the window
+    start_m: float | None  # pantograph start position [m]; None: 2 m past the first pole
     uplift_allowance_m: float
     windows: tuple[tuple[str, tuple[float, float]], ...] = ()  # further named analysis windows
     # (behind, ahead) [spans]: the monolithic model with the moving catenary window
