@@ -210,6 +210,8 @@ def run_sweep(jobs: list[SweepJob], out: str | Path, workers: int | None = None,
                 record(_receive(conn, proc, job, out))
     except BaseException:  # Ctrl-C: stop the jobs that run (their directories stay unfinished)
         _stop([proc for _, proc in live.values()])
+        for conn in live:
+            conn.close()
         raise
     results = _results(jobs, rows, workers, time.perf_counter() - t0)
     _finish(out, results["rows"])
@@ -246,11 +248,12 @@ def _receive(conn, proc, job: SweepJob, out: Path) -> dict:
     try:
         row = conn.recv()
     except EOFError:
-        proc.join()
-        row = _row(job, out) | {"status": "error", "job_wall_s": 0.0,
-                                "message": f"worker process lost (exit code {proc.exitcode})"}
+        row = None
     conn.close()
     proc.join()
+    if row is None:
+        row = _row(job, out) | {"status": "error", "job_wall_s": 0.0,
+                                "message": f"worker process lost (exit code {proc.exitcode})"}
     return row
 
 
