@@ -51,6 +51,11 @@ class ContactPoint:
     node_forces: np.ndarray | None  # (12,) generalized forces on the element's two nodes (global); None: not asked for
     on_strip: bool = True  # False: the wire crosses the strip's line beyond the strip ends
 
+    def loaded(self, force_N: float, node_forces: np.ndarray) -> "ContactPoint":
+        """The same point carrying another force (a solved one instead of the gap's penalty)."""
+        return ContactPoint(self.element, self.xi, self.lateral_m, self.gap_m, force_N, self.r_d, node_forces,
+                            self.on_strip)
+
 
 def hermite(xi: float):
     x2, x3 = xi * xi, xi * xi * xi
@@ -62,24 +67,28 @@ def crossing(wire: WireGeometry, nodal, ra: np.ndarray, rb: np.ndarray, start: i
 
     nodal(k) -> (6,): displacement and rotation of wire node k (global). mu is the
     distance from a along the strip's xy projection. Searches outwards from `start`.
+    Returns (e, xi, mu, lw, u_e, u_e1), lw the strip's length in xy and u_e, u_e1 the
+    nodal values of the element's nodes, or None off the wire's ends.
     """
-    wx, wy = rb[0] - ra[0], rb[1] - ra[1]
+    ax, ay = float(ra[0]), float(ra[1])
+    wx, wy = float(rb[0]) - ax, float(rb[1]) - ay
     lw = sqrt(wx * wx + wy * wy)
     wx, wy = wx / lw, wy / lw
+    x0 = wire.x0
     n_el = len(wire.L)
     e = min(max(start, 0), n_el - 1)
     for _ in range(n_el):
-        pi = wire.x0[e] + nodal(e)[:3]
-        pj = wire.x0[e + 1] + nodal(e + 1)[:3]
-        ux, uy = pj[0] - pi[0], pj[1] - pi[1]
+        ui, uj = nodal(e), nodal(e + 1)
+        pix, piy = x0[e, 0] + ui[0], x0[e, 1] + ui[1]
+        ux, uy = x0[e + 1, 0] + uj[0] - pix, x0[e + 1, 1] + uj[1] - piy
         lu = sqrt(ux * ux + uy * uy)
         ux, uy = ux / lu, uy / lu
         # pi + u lam = ra + w mu  (xy)
         det = -ux * wy + uy * wx
-        bx, by = ra[0] - pi[0], ra[1] - pi[1]
+        bx, by = ax - pix, ay - piy
         lam = (-bx * wy + by * wx) / det
         mu = (ux * by - uy * bx) / det
-        xi = lam / lu
+        xi = float(lam / lu)
         if xi < 0.0:
             if e == 0:
                 return None
@@ -89,7 +98,7 @@ def crossing(wire: WireGeometry, nodal, ra: np.ndarray, rb: np.ndarray, start: i
                 return None
             e += 1
         else:
-            return e, xi, mu, lw
+            return e, xi, float(mu), lw, ui, uj
     return None
 
 
@@ -106,25 +115,32 @@ def contact(wire: WireGeometry, nodal, ra: np.ndarray, rb: np.ndarray,
     hit = crossing(wire, nodal, ra, rb, start)
     if hit is None:
         return None
-    e, xi, mu, lw = hit
+    e, xi, mu, lw, q1, q2 = hit
     on_strip = 0.0 <= mu <= lw
-    R, L = wire.R[e], wire.L[e]
-    # local displacements and rotations of both nodes
-    q1, q2 = nodal(e), nodal(e + 1)
-    d1, t1 = R @ q1[:3], R @ q1[3:]
-    d2, t2 = R @ q2[:3], R @ q2[3:]
+    R, L = wire.R[e], float(wire.L[e])
+    # local displacements d and rotations t of both nodes: rows d1, t1, d2, t2
+    (d1x, d1y, d1z), (_, t1y, t1z), (d2x, d2y, d2z), (_, t2y, t2z) = \
+        (R @ np.concatenate([q1, q2]).reshape(4, 3).T).T.tolist()
     h1, h2, h3, h4 = hermite(xi)
-    loc = np.array([(1 - xi) * d1[0] + xi * d2[0],
-                    h1 * d1[1] + h2 * L * t1[2] + h3 * d2[1] + h4 * L * t2[2],
-                    h1 * d1[2] - h2 * L * t1[1] + h3 * d2[2] - h4 * L * t2[1]])
-    r_c = wire.x0[e] + xi * (wire.x0[e + 1] - wire.x0[e]) + R.T @ loc
-    ab = rb - ra
-    u_ab = ab / sqrt(ab @ ab)
-    r_d = ra + (u_ab @ (r_c - ra)) * u_ab
-    gap = (r_c - r_d) @ zeta - r_wire
+    loc = ((1 - xi) * d1x + xi * d2x,
+           h1 * d1y + h2 * L * t1z + h3 * d2y + h4 * L * t2z,
+           h1 * d1z - h2 * L * t1y + h3 * d2z - h4 * L * t2y)
+    # plain floats from here: the wire point c, the strip's line a-b, its point d below c
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
+    (pix, piy, piz), (pjx, pjy, pjz) = wire.x0[e:e + 2].tolist()
+    cx = pix + xi * (pjx - pix) + loc[0] * r00 + loc[1] * r10 + loc[2] * r20
+    cy = piy + xi * (pjy - piy) + loc[0] * r01 + loc[1] * r11 + loc[2] * r21
+    cz = piz + xi * (pjz - piz) + loc[0] * r02 + loc[1] * r12 + loc[2] * r22
+    (ax, ay, az), (bx, by, bz), (zx, zy, zz) = ra.tolist(), rb.tolist(), zeta.tolist()
+    ux, uy, uz = bx - ax, by - ay, bz - az
+    norm = sqrt(ux * ux + uy * uy + uz * uz)
+    ux, uy, uz = ux / norm, uy / norm, uz / norm
+    along = ux * (cx - ax) + uy * (cy - ay) + uz * (cz - az)
+    dx, dy, dz = ax + along * ux, ay + along * uy, az + along * uz
+    gap = (cx - dx) * zx + (cy - dy) * zy + (cz - dz) * zz - r_wire
     f = K * -gap if gap < 0.0 and on_strip else 0.0
-    lateral = float(u_ab @ (r_d - 0.5 * (ra + rb)))
-    return ContactPoint(e, xi, lateral, float(gap), float(f), r_d,
+    lateral = along - 0.5 * norm  # from the strip's centre
+    return ContactPoint(e, xi, lateral, gap, f, np.array([dx, dy, dz]),
                         nodal_load(wire, e, xi, f * zeta) if loads else None, on_strip)
 
 
@@ -152,15 +168,14 @@ def check_strip(points: list, half_length_m: float) -> list:
 def nodal_load(wire: WireGeometry, e: int, xi: float, force: np.ndarray) -> np.ndarray:
     """Generalized forces N(xi)^T f (12,) on the two nodes of element e (global axes) of a
     point force `force` at xi: forces and moments of the beam shape functions."""
-    R, L = wire.R[e], wire.L[e]
+    R, L = wire.R[e], float(wire.L[e])
     h1, h2, h3, h4 = hermite(xi)
-    fl = R @ force
-    node_f = np.empty(12)
-    node_f[0:3] = R.T @ np.array([(1 - xi) * fl[0], h1 * fl[1], h1 * fl[2]])
-    node_f[3:6] = R.T @ np.array([0.0, -h2 * L * fl[2], h2 * L * fl[1]])
-    node_f[6:9] = R.T @ np.array([xi * fl[0], h3 * fl[1], h3 * fl[2]])
-    node_f[9:12] = R.T @ np.array([0.0, -h4 * L * fl[2], h4 * L * fl[1]])
-    return node_f
+    fx, fy, fz = (R @ force).tolist()
+    local = np.array([[(1 - xi) * fx, h1 * fy, h1 * fz],  # node 1 force, moment; node 2 force, moment
+                      [0.0, -h2 * L * fz, h2 * L * fy],
+                      [xi * fx, h3 * fy, h3 * fz],
+                      [0.0, -h4 * L * fz, h4 * L * fy]])
+    return (local @ R).ravel()
 
 
 def nodal_load_basis(wire: WireGeometry, e: int, force: np.ndarray):

@@ -469,6 +469,7 @@ class MonolithicModel:
         self.wire_static = [st.u[6 * w.nodes[:, None] + np.arange(6)] for w in self.passage.wires]
         self.wire_gidx = [self.gidx[6 * w.nodes[:, None] + np.arange(6)] for w in self.passage.wires]
         self.drop_gidx = self.gidx[self.drop_dofs]
+        self.drop_cw, self.drop_mw = self.drop_gidx.T.copy()  # each dropper's CW z and MW z coordinate
         arm_nodes = np.array([a.cw_node for a in st.mesh.arms], int)
         self.arm_gidx = self.gidx[6 * arm_nodes + 2]
         self.arm_static = st.u[6 * arm_nodes + 2]
@@ -483,6 +484,8 @@ class MonolithicModel:
                                                      configuration=exu.ConfigurationType.Reference))
                           for nd in chain_nodes]
         self.head_gidx, self.head_ref = self.chain_gidx[3], self.chain_ref[3]
+        self.chain_xyz = np.array(self.chain_gidx)[:, None] + np.arange(3)  # (4, 3) ODE2 indices
+        self.chain_ref_xyz = np.array(self.chain_ref)
         self.line_ae = [mbs.systemData.GetObjectLTGAE(c)[0] for c in self.line_constraints]
         self.head_step_inverse = np.linalg.inv(self.pant.step_matrix(self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA))
         self.k_drop = st.droppers.k(st.l0_m)
@@ -614,10 +617,10 @@ class MonolithicModel:
         (Exudyn's discontinuous iteration), as the published scheme iterates f^d."""
         sd = mbs.systemData
         q, v = sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False)
-        gi = self.drop_gidx
+        cw, mw = self.drop_cw, self.drop_mw
         # total (elastic + beta K viscous) force: with damping, the elastic part alone is
         # not monotone in the state and the slack set can chatter (notes/dynamics.md)
-        N = self.N0_drop + self.k_drop * (q[gi[:, 1]] - q[gi[:, 0]] + self.beta * (v[gi[:, 1]] - v[gi[:, 0]]))
+        N = self.N0_drop + self.k_drop * (q[mw] - q[cw] + self.beta * (v[mw] - v[cw]))
         kept, self._kept_prediction = self._kept_prediction, False
         if kept and self._prediction_error(q, t, N) > PREDICTED_LOAD_TOL_N:
             self.predictions_refused += 1
@@ -699,13 +702,13 @@ class MonolithicModel:
                 c.gap_m -= head
                 c.applied_N = 0.0
         forces, comp = self.compliance.solve(contacts, drops, self.passage.contact_stiffness, predictor)
-        pts = list(pts)
+        pts = list(pts)  # the evaluated points stay as they were
         for w, f in zip(on, forces.tolist()):
-            wire, cp = self.passage.wires[w], pts[w]
-            pts[w] = dataclasses.replace(cp, force_N=f, node_forces=nodal_load(wire, cp.element, cp.xi, f * zeta))
+            cp = pts[w]
+            pts[w] = cp.loaded(f, nodal_load(self.passage.wires[w], cp.element, cp.xi, f * zeta))
         for w, cp in enumerate(pts):  # off the strip: no load
             if cp is not None and cp.node_forces is None:
-                pts[w] = dataclasses.replace(cp, node_forces=np.zeros(12))
+                pts[w] = cp.loaded(cp.force_N, np.zeros(12))
         return pts, comp
 
     def _head_step(self, q, v, a, t, zeta) -> float:
@@ -715,21 +718,16 @@ class MonolithicModel:
         uplift, inertia, turn loads) and the base's offset from where the step takes it,
         through the pantograph's step matrix, plus the head's move across the held rows
         onto its joint's line (_align_with_track)."""
-        P = [self.chain_ref[k] + np.array([q[g], q[g + 1], q[g + 2]]) for k, g in enumerate(self.chain_gidx)]
-        V = [np.array([v[g], v[g + 1], v[g + 2]]) for g in self.chain_gidx]
+        g = self.chain_xyz
+        P, V = self.chain_ref_xyz + q[g], v[g]  # (4, 3): base, m1, m2, m3
         pant, h = self.pant, self.passage.dt_s
-        tension = [0.0] * 4  # stage s between chain[s] and chain[s + 1]; none above the head
-        for s in range(3):
-            d = P[s + 1] - P[s]
-            length = math.sqrt(d @ d)
-            tension[s] = pant.k[s] * (length - self.stage_len[s]) + pant.c[s] * ((V[s + 1] - V[s]) @ d) / length \
-                - self.stage_pre[s]
-        R = np.empty(3)
+        d = P[1:] - P[:-1]  # stage s between chain[s] and chain[s + 1]
+        length = np.sqrt((d * d).sum(axis=1))
+        tension = np.zeros(4)  # none above the head
+        tension[:3] = pant.k * (length - self.stage_len) + pant.c * ((V[1:] - V[:-1]) * d).sum(axis=1) / length \
+            - self.stage_pre
         zj = self._held_zeta  # the joints' free direction (_align_with_track)
-        for k in range(3):
-            g = self.chain_gidx[k + 1]
-            acc = a[g] * zj[0] + a[g + 1] * zj[1] + a[g + 2] * zj[2]
-            R[k] = tension[k + 1] - tension[k] - pant.m[k] * (G * zj[2] + acc) + self._turn_force[k] @ zj
+        R = tension[1:] - tension[:3] - pant.m * (G * zj[2] + a[g[1:]] @ zj) + self._turn_force @ zj
         r_b = self._base_end
         R[0] += pant.uplift_N + (pant.k[0] + NEWMARK_GAMMA / (NEWMARK_BETA * h) * pant.c[0]) * ((r_b - P[0]) @ zeta)
         # the head's move onto its joint's line, across the held rows

@@ -54,6 +54,7 @@ PATCH_TOL = 1e-11  # largest response at the patch edge relative to its peak
 PATCHES_KEPT = 8
 ELEMENTS_KEPT = 16  # influences of the last contact elements
 DROPPERS_KEPT = 256  # influences of the last slack droppers
+_ONE = np.ones(1)  # the unit load of a dropper's influence
 
 
 class Recent(OrderedDict):
@@ -93,13 +94,18 @@ class Influence:
 
     rows (r,): sorted free-DOF positions; X (r, k): the responses there; own (k, k):
     their values at the loads' own DOFs (the loads' compliances); KCM (r, 3n): those
-    rows of [K C M], f0 (r,): of the constant load, for residuals."""
+    rows of [K C M], f0 (r,): of the constant load, for residuals. A condensed influence
+    holds G (k, c) = X^T KCM in its non-zero columns `cols` (c,) of [q, v, a] and
+    g0 = X^T f0 instead (see condensed)."""
 
     rows: np.ndarray
     X: np.ndarray
     own: np.ndarray
     KCM: object
-    f0: np.ndarray
+    f0: np.ndarray | None
+    cols: np.ndarray | None = None
+    G: np.ndarray | None = None
+    g0: np.ndarray | None = None
 
     def values(self, x: np.ndarray, at: np.ndarray) -> np.ndarray:
         """Response combination X @ x at free-DOF positions `at` (-1 or not kept: 0)."""
@@ -111,7 +117,18 @@ class Influence:
     def project(self, x: np.ndarray, qva: np.ndarray) -> float:
         """(X x)^T (f0 - [K C M] qva): the residual [N] of the catenary's state qva =
         [q, v, a] seen by the response X x."""
+        if self.G is not None:
+            return float(x @ (self.g0 - self.G @ qva[self.cols]))
         return float((self.X @ x) @ (self.f0 - self.KCM @ qva))
+
+    def condensed(self) -> "Influence":
+        """The same influence with X^T [K C M] formed once: for a single load that stays
+        in the solve for many steps (a slack dropper; a contact element is crossed in
+        ~10 steps, fewer than forming it costs), project() then touches k rows, not r."""
+        KCM = self.KCM
+        cols = np.flatnonzero(np.bincount(KCM.indices, minlength=KCM.shape[1]))
+        return Influence(self.rows, self.X, self.own, None, None, cols,
+                         np.ascontiguousarray((KCM.T @ self.X)[cols].T), self.X.T @ self.f0)
 
 
 @dataclass
@@ -208,7 +225,7 @@ class StepCompliance:
             rows = self.pos[dofs]
             keep = rows >= 0
             signs = np.array([[-1.0], [1.0]])[keep]
-            return self._influence(rows[keep], signs, self.dof_xyz[rows[keep]].mean(axis=0))
+            return self._influence(rows[keep], signs, self.dof_xyz[rows[keep]].mean(axis=0)).condensed()
         return self._droppers.get_or_make(d, make)
 
     # ------------------------------------------------------------------ solve
@@ -223,10 +240,14 @@ class StepCompliance:
         the head's share of the step; None for an iterate that has responded."""
         m, p = len(contacts), len(droppers.index)
         phi = [shape_basis(c.xi) for c in contacts]
-        x = [self.dropper(int(d), dofs) for d, dofs in zip(droppers.index, droppers.dofs)]
+        x = [self.dropper(d, dofs) for d, dofs in zip(droppers.index.tolist(), droppers.dofs)]
         ends = self.pos[droppers.dofs].ravel()  # free positions of each dropper's CW z, MW z
-        sign = np.tile([-1.0, 1.0], p)
-        one = np.ones(1)
+
+        def at_droppers(infl: Influence, comb: np.ndarray) -> np.ndarray:
+            """The response X comb along each slack dropper, MW z - CW z (p,)."""
+            u = infl.values(comb, ends)
+            return u[1::2] - u[0::2]
+
         C = np.empty((m + p, m + p))
         for k, ck in enumerate(contacts):
             infl = ck.element.influence
@@ -236,9 +257,9 @@ class StepCompliance:
                 else:
                     C[j, k] = (cj.element.W @ phi[j]) @ infl.values(phi[k], cj.element.dofs) + self.head
             if p:
-                C[m:, k] = C[k, m:] = (sign * infl.values(phi[k], ends)).reshape(p, 2).sum(axis=1)
+                C[m:, k] = C[k, m:] = at_droppers(infl, phi[k])
         for i in range(p):
-            C[m:, m + i] = (sign * x[i].values(one, ends)).reshape(p, 2).sum(axis=1)
+            C[m:, m + i] = at_droppers(x[i], _ONE)
         z_a = np.concatenate([[c.applied_N for c in contacts], droppers.applied])
         gap_q = np.array([c.gap_m for c in contacts])
         f_q = droppers.f_q
@@ -246,7 +267,7 @@ class StepCompliance:
             # the catenary's own Newton step y^T r, r with the droppers' applied loads
             qva = np.concatenate(predictor)
             seen = np.array([c.element.influence.project(ph, qva) for c, ph in zip(contacts, phi)]
-                            + [xi.project(one, qva) for xi in x])
+                            + [xi.project(_ONE, qva) for xi in x])
             seen += C[:, m:] @ droppers.applied
             gap_q = gap_q + seen[:m]
             f_q = f_q + droppers.k_e * seen[m:]
@@ -254,7 +275,8 @@ class StepCompliance:
         A = np.zeros((m + p, m + p))
         rhs = np.zeros(m + p)
         A[m:] = -droppers.k_e[:, None] * C[m:]
-        A[m:, m:] += np.eye(p)
+        diag = np.arange(m, m + p)
+        A[diag, diag] += 1.0
         rhs[m:] = f_q - droppers.applied
         # contacts: active dF/K + C_c. dz = -gap(q) - F_a/K; inactive dF = -F_a
         active = gap_q - C[:m, :m] @ z_a[:m] < 0.0
@@ -266,7 +288,7 @@ class StepCompliance:
             z = z_a + np.linalg.solve(A, rhs)
             gap = gap_q + C[:m] @ (z - z_a)
             now = np.where(active, z[:m] > 0.0, gap < 0.0)
-            if np.array_equal(now, active):
+            if (now == active).all():
                 break
             active = now
         return np.maximum(z[:m], 0.0), z[m:]
