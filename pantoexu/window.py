@@ -18,9 +18,10 @@ line's length.
 What it changes: waves that leave the window are gone, so their reflections at the
 line's anchors and far droppers never come back. The window (2 behind, 3 ahead, 1 sponge)
 gives the whole line's statistics within 1 % on the curve-insertion cases and the
-two-section line at 300 km/h (and at 250 km/h); smaller ones do not, and at 200 or
-350 km/h single extremes move by up to 1.5 % (notes/performance.md, "Round 3"). Check a
-new design or speed once against the whole line.
+two-section line at 300 km/h (and at 250 km/h); smaller ones do not ((2, 2, 1): the
+overlap's minimum -1.06 %, notes/performance.md "Round 8"), and at 200 or 350 km/h
+single extremes move by up to 1.5 % (notes/performance.md, "Round 3"). Check a new
+design or speed once against the whole line.
 
 Example
 -------
