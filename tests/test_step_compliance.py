@@ -57,6 +57,25 @@ def test_local_influences_equal_the_whole_catenarys(state, monkeypatch, reach_m)
     assert np.abs(infl.values(np.ones(1), probe) - x_d[probe]).max() < 1e-9 * np.abs(x_d).max()
 
 
+def test_projections_are_the_whole_residual_seen_by_the_response(state):
+    """y^T r of the first iteration's prediction: the projection of an element's and of a
+    (condensed) dropper's influence equals the response on the whole catenary times the
+    whole residual f0 - K q - C v - M a, for any state."""
+    sc = _compliance(state)
+    wire = plan_passage(state).wires[0]
+    el = sc.element(0, wire, len(wire.L) // 2, np.array([0.0, 0.0, 1.0]))
+    d = len(state.mesh.dropper_nodes) // 2
+    drop = sc.dropper(d, 6 * state.mesh.dropper_nodes[d] + 2)
+    assert drop.G is not None and el.influence.G is None  # droppers condensed, elements not
+    rng = np.random.default_rng(1)
+    qva = rng.normal(size=3 * sc.n) * np.repeat([1e-2, 1e-1, 1.0], sc.n)
+    r = sc.f0 - sc.KCM @ qva
+    for infl, x in ((el.influence, rng.normal(size=6)), (drop, np.ones(1))):
+        y = np.zeros(sc.n)
+        y[infl.rows] = infl.X @ x
+        assert infl.project(x, qva) == pytest.approx(y @ r, rel=1e-10, abs=1e-12 * np.abs(y).sum() * np.abs(r).max())
+
+
 def test_step_solve_converges_in_one_newton_solve_to_the_plain_iterations_state(state):
     """With the loads predicted from the predictor's own Newton step and solved together,
     almost every step needs one solve (two residuals) where the plain fixed-point iteration
