@@ -242,7 +242,7 @@ class MonolithicModel:
         self._held_zeta = zeta.copy()  # the direction the held rows are normal to
         self._offsets = np.zeros((3, 2))  # the joints' offsets and turn loads [N] on m1, m2, m3
         self._turn_force = np.zeros((3, 3))
-        self._last_joint_acc: list[np.ndarray | None] = [None] * 3  # m1..m3 accelerations as last used
+        self._last_joint_acc: np.ndarray | None = None  # m1..m3 accelerations as last used (3, 3)
         self._jacobian_step, self.jacobian_refreshes = 0, 0
         self._holding = False  # the rows are held off zeta(t): offsets and turn loads are set
         self._prescribe_base()
@@ -370,13 +370,12 @@ class MonolithicModel:
         it made the kept Jacobian's one solve leave mN of residual across the joints, and
         Newton take extra solves on curves (notes/performance.md, round 5)."""
         a = self.mbs.systemData.GetODE2Coordinates_tt(copy=False)  # a view: written in place
-        rows, last = self._rows, self._last_joint_acc
-        for k, g in enumerate(self.chain_gidx[1:]):
-            cur = np.array([a[g], a[g + 1], a[g + 2]])
-            if last[k] is not None:
-                cur += 0.5 * (rows.T @ (rows @ (last[k] - cur)))
-                a[g], a[g + 1], a[g + 2] = cur
-            last[k] = cur
+        g, rows, last = self.chain_xyz[1:], self._rows, self._last_joint_acc
+        cur = a[g]  # (3, 3): m1, m2, m3
+        if last is not None:
+            cur += 0.5 * (((last - cur) @ rows.T) @ rows)
+            a[g] = cur
+        self._last_joint_acc = cur
 
     def _hold_joints(self, t, zeta: np.ndarray):
         """Set the held joints' offsets and turn loads for the step ending at t
@@ -385,19 +384,17 @@ class MonolithicModel:
         sd = mbs.systemData
         q, v, a = sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False), \
             sd.GetODE2Coordinates_tt(copy=False)
-        ae = sd.GetAECoordinates(copy=False)
-        lam = [(ae[i], ae[i + 1]) for i in self.line_ae]  # the joints' multipliers of the last step
-        turn = (self._constraint_rows(zeta) - self._rows).T  # R(t)^T - R_J^T
+        lam = sd.GetAECoordinates(copy=False)[self.line_ae_xy]  # (3, 2): the joints' multipliers of the last step
+        turn = self._constraint_rows(zeta) - self._rows  # R(t) - R_J
         r_b, h, held = self._base_end, self.passage.dt_s, self._rows @ zeta
-        for k, (c, ld) in enumerate(zip(self.line_constraints, self.turn_loads)):
-            g = self.chain_gidx[k + 1]
-            p = self.chain_ref[k + 1] + np.array([q[g] + h * (v[g] + 0.5 * h * a[g]),
-                                                  q[g + 1] + h * (v[g + 1] + 0.5 * h * a[g + 1]),
-                                                  q[g + 2] + h * (v[g + 2] + 0.5 * h * a[g + 2])])
-            self._offsets[k] = -((p - r_b) @ zeta) * held
-            self._turn_force[k] = turn @ lam[k]
-            mbs.SetObjectParameter(c, "offset", self._offsets[k].tolist())
-            mbs.SetLoadParameter(ld, "loadVector", self._turn_force[k].tolist())
+        g = self.chain_xyz[1:]
+        p = self.chain_ref_xyz[1:] + q[g] + h * (v[g] + 0.5 * h * a[g])  # (3, 3): m1, m2, m3 predicted
+        self._offsets = -((p - r_b) @ zeta)[:, None] * held
+        self._turn_force = lam @ turn
+        for c, ld, offset, force in zip(self.line_constraints, self.turn_loads, self._offsets.tolist(),
+                                        self._turn_force.tolist()):
+            mbs.SetObjectParameter(c, "offset", offset)
+            mbs.SetLoadParameter(ld, "loadVector", force)
 
     def _refresh_rows(self, zeta: np.ndarray, step: int):
         """Re-align the held rows with zeta and ask Exudyn for a new Jacobian."""
@@ -487,6 +484,7 @@ class MonolithicModel:
         self.chain_xyz = np.array(self.chain_gidx)[:, None] + np.arange(3)  # (4, 3) ODE2 indices
         self.chain_ref_xyz = np.array(self.chain_ref)
         self.line_ae = [mbs.systemData.GetObjectLTGAE(c)[0] for c in self.line_constraints]
+        self.line_ae_xy = np.array(self.line_ae)[:, None] + np.arange(2)  # (3, 2) AE indices of the joints' rows
         self.head_step_inverse = np.linalg.inv(self.pant.step_matrix(self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA))
         self.k_drop = st.droppers.k(st.l0_m)
         self.N0_drop = st.droppers.N0(st.l0_m)
