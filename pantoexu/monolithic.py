@@ -317,11 +317,9 @@ class MonolithicModel:
         the step ending at t takes the base (for the loads predicted in the step)."""
         k = self._step_at(t)
         vel = self._pose_v[k] if k is not None else self._base_velocity(float(self.passage.s_at(t)))
-        sd, g = self.mbs.systemData, self.chain_gidx[0]
+        sd, g = self.mbs.systemData, self.chain_xyz[0]
         q, v = sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False)  # at t - h
-        h = self.passage.dt_s
-        self._base_end = self.chain_ref[0] + np.array([q[g] + 0.5 * h * (v[g] + vel[0]), q[g + 1] + 0.5 * h * (v[g + 1] + vel[1]),
-                                                  q[g + 2] + 0.5 * h * (v[g + 2] + vel[2])])
+        self._base_end = self.chain_ref[0] + q[g] + 0.5 * self.passage.dt_s * (v[g] + vel)
         for j, c in enumerate(self.base_constraints):
             self.mbs.SetObjectParameter(c, "offset", float(vel[j]))
 
@@ -388,7 +386,7 @@ class MonolithicModel:
         turn = self._constraint_rows(zeta) - self._rows  # R(t) - R_J
         r_b, h, held = self._base_end, self.passage.dt_s, self._rows @ zeta
         g = self.chain_xyz[1:]
-        p = self.chain_ref_xyz[1:] + q[g] + h * (v[g] + 0.5 * h * a[g])  # (3, 3): m1, m2, m3 predicted
+        p = self.chain_ref[1:] + q[g] + h * (v[g] + 0.5 * h * a[g])  # (3, 3): m1, m2, m3 predicted
         self._offsets = -((p - r_b) @ zeta)[:, None] * held
         self._turn_force = lam @ turn
         for c, ld, offset, force in zip(self.line_constraints, self.turn_loads, self._offsets.tolist(),
@@ -465,8 +463,7 @@ class MonolithicModel:
         # what a DOF the model does not have stays at (zero at supports, static outside a window)
         self.wire_static = [st.u[6 * w.nodes[:, None] + np.arange(6)] for w in self.passage.wires]
         self.wire_gidx = [self.gidx[6 * w.nodes[:, None] + np.arange(6)] for w in self.passage.wires]
-        self.drop_gidx = self.gidx[self.drop_dofs]
-        self.drop_cw, self.drop_mw = self.drop_gidx.T.copy()  # each dropper's CW z and MW z coordinate
+        self.drop_cw, self.drop_mw = self.gidx[self.drop_dofs].T.copy()  # each dropper's CW z and MW z coordinate
         arm_nodes = np.array([a.cw_node for a in st.mesh.arms], int)
         self.arm_gidx = self.gidx[6 * arm_nodes + 2]
         self.arm_static = st.u[6 * arm_nodes + 2]
@@ -476,15 +473,14 @@ class MonolithicModel:
         self.n_cat = n
         # base, m1, m2, m3 (the head): ODE2 indices and reference positions
         chain_nodes = [mbs.GetObject(b)['nodeNumber'] for b in [self.base] + self.bodies]
-        self.chain_gidx = [mbs.GetNodeODE2Index(nd) for nd in chain_nodes]
-        self.chain_ref = [np.array(mbs.GetNodeOutput(nd, exu.OutputVariableType.Position,
-                                                     configuration=exu.ConfigurationType.Reference))
-                          for nd in chain_nodes]
-        self.head_gidx, self.head_ref = self.chain_gidx[3], self.chain_ref[3]
-        self.chain_xyz = np.array(self.chain_gidx)[:, None] + np.arange(3)  # (4, 3) ODE2 indices
-        self.chain_ref_xyz = np.array(self.chain_ref)
-        self.line_ae = [mbs.systemData.GetObjectLTGAE(c)[0] for c in self.line_constraints]
-        self.line_ae_xy = np.array(self.line_ae)[:, None] + np.arange(2)  # (3, 2) AE indices of the joints' rows
+        self.chain_xyz = np.array([mbs.GetNodeODE2Index(nd) for nd in chain_nodes])[:, None] + np.arange(3)  # (4, 3)
+        self.chain_ref = np.array([mbs.GetNodeOutput(nd, exu.OutputVariableType.Position,
+                                                     configuration=exu.ConfigurationType.Reference)
+                                   for nd in chain_nodes])  # (4, 3)
+        self.head_xyz, self.head_ref = self.chain_xyz[3], self.chain_ref[3]
+        # the AE indices of the joints' two rows (3, 2)
+        self.line_ae_xy = np.array([mbs.systemData.GetObjectLTGAE(c)[0] for c in self.line_constraints])[:, None] \
+            + np.arange(2)
         self.head_step_inverse = np.linalg.inv(self.pant.step_matrix(self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA))
         self.k_drop = st.droppers.k(st.l0_m)
         self.N0_drop = st.droppers.N0(st.l0_m)
@@ -534,8 +530,7 @@ class MonolithicModel:
         state moves that start (a Newton iterate far from convergence must not drag the
         search along the wire)."""
         A = self._frame_at(t)
-        h = self.head_gidx
-        r3 = self.head_ref + np.array([q[h], q[h + 1], q[h + 2]])
+        r3 = self.head_ref + q[self.head_xyz]
         ra, rb = strip_ends(r3, A, self.pant.strip_length_m)
         zeta = A[:, 2]
         pts = []
@@ -581,10 +576,13 @@ class MonolithicModel:
         """The droppers in the slack set (fixed during a Newton solve) and their
         compensating loads f = N0 + k (d + beta_R d') [N] from the iterate."""
         idx = np.flatnonzero(self.slack)
-        gi = self.drop_gidx[idx]
-        dz = q[gi[:, 1]] - q[gi[:, 0]]
-        dv = v[gi[:, 1]] - v[gi[:, 0]]
-        return idx, self.N0_drop[idx] + self.k_drop[idx] * (dz + self.beta * dv)
+        return idx, self._dropper_forces(q, v, idx)
+
+    def _dropper_forces(self, q, v, idx=slice(None)) -> np.ndarray:
+        """Droppers' total (elastic + beta K viscous) forces N0 + k (d + beta_R d') [N] from
+        coordinates q, v (droppers idx; default all)."""
+        cw, mw = self.drop_cw[idx], self.drop_mw[idx]
+        return self.N0_drop[idx] + self.k_drop[idx] * (q[mw] - q[cw] + self.beta * (v[mw] - v[cw]))
 
     def _apply_droppers(self, idx: np.ndarray, comp: np.ndarray):
         """Set the slack droppers' loads `comp` on their pool slots; free the slots of
@@ -615,10 +613,9 @@ class MonolithicModel:
         (Exudyn's discontinuous iteration), as the published scheme iterates f^d."""
         sd = mbs.systemData
         q, v = sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False)
-        cw, mw = self.drop_cw, self.drop_mw
         # total (elastic + beta K viscous) force: with damping, the elastic part alone is
         # not monotone in the state and the slack set can chatter (notes/dynamics.md)
-        N = self.N0_drop + self.k_drop * (q[mw] - q[cw] + self.beta * (v[mw] - v[cw]))
+        N = self._dropper_forces(q, v)
         kept, self._kept_prediction = self._kept_prediction, False
         if kept and self._prediction_error(q, t, N) > PREDICTED_LOAD_TOL_N:
             self.predictions_refused += 1
@@ -717,7 +714,7 @@ class MonolithicModel:
         through the pantograph's step matrix, plus the head's move across the held rows
         onto its joint's line (_align_with_track)."""
         g = self.chain_xyz
-        P, V = self.chain_ref_xyz + q[g], v[g]  # (4, 3): base, m1, m2, m3
+        P, V = self.chain_ref + q[g], v[g]  # (4, 3): base, m1, m2, m3
         pant, h = self.pant, self.passage.dt_s
         d = P[1:] - P[:-1]  # stage s between chain[s] and chain[s + 1]
         length = np.sqrt((d * d).sum(axis=1))
@@ -765,8 +762,7 @@ class MonolithicModel:
 
     def _contact_key(self, q, pts) -> tuple:
         """The coordinates a contact evaluation depends on (head and crossing elements)."""
-        h = self.head_gidx
-        key = [q[h], q[h + 1], q[h + 2]]
+        key = q[self.head_xyz].tolist()
         for gi, cp in zip(self.wire_gidx, pts):
             if cp is not None:
                 g = gi[cp.element:cp.element + 2].ravel()
@@ -882,17 +878,14 @@ class MonolithicModel:
         free, n = self.state.free, self.n_cat
         u_all, v_all = self.state.u.copy(), np.zeros(self.state.mesh.n_dofs)
         u_all[free], v_all[free] = q[:n], v[:n]
-        chain_r = np.array([ref + q[g:g + 3] for ref, g in zip(self.chain_ref, self.chain_gidx)])
-        chain_v = np.array([v[g:g + 3] for g in self.chain_gidx])
+        chain_r, chain_v = self.chain_ref + q[self.chain_xyz], v[self.chain_xyz]
         return Handover(u_all, v_all, chain_r, chain_v, self.z0.copy(), np.array(self.stage_len, float),
                         np.array(self.stage_pre, float), self._rows.copy(), self.slack.copy(), dict(self.drop_applied),
                         list(self.applied_force), list(self.elements), self.start.force_N)
 
     def head_position(self) -> np.ndarray:
         """Current head displacement from its start [m] (global)."""
-        q = self.mbs.systemData.GetODE2Coordinates(copy=False)
-        h = self.head_gidx
-        return np.array([q[h], q[h + 1], q[h + 2]])
+        return self.mbs.systemData.GetODE2Coordinates(copy=False)[self.head_xyz]
 
     def base_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Current position and rotation matrix of the base body."""

@@ -104,7 +104,7 @@ def test_joint_multipliers_do_not_alternate_along_a_curve():
     def record(t, zeta):
         hold(t, zeta)
         ae = m.mbs.systemData.GetAECoordinates()
-        lam.append(np.concatenate([ae[i:i + 2] for i in m.line_ae]))
+        lam.append(ae[m.line_ae_xy].ravel())
 
     m._hold_joints = record
     run = m.simulate()
