@@ -8,7 +8,9 @@ other, on the same mesh and time step:
 - the limit: a minimal scipy loop that factorises the Newmark effective matrix once and
   per step forms the right-hand side (M and C products), does one back-substitution and
   evaluates the contact force of a strip at a prescribed height — what any implicit
-  solver of this linear catenary must at least do per step.
+  solver of this linear catenary must at least do per step. It works in the same
+  coordinates as the monolithic model (catenary.frames), which make its sparse products
+  and back-substitution cheaper as well.
 
 ratio = limit steps/s / monolithic steps/s; realtime_factor = simulated / wall time.
 
@@ -31,6 +33,7 @@ import numpy as np
 from scipy.sparse.linalg import splu
 
 from .case import Case, Segment, load_case
+from .catenary.frames import model_catenary, nodal_frames
 from .contact import contact
 from .model import initialise
 from .monolithic import MonolithicModel
@@ -86,10 +89,13 @@ def windowed_steps_per_s(state, spans: tuple[int, int], steps: int) -> tuple[flo
 
 
 def limit_steps_per_s(state, steps: int) -> float:
-    """Minimal Newmark loop on the same mesh: one factorisation, one solve and a contact per step."""
+    """Minimal Newmark loop on the same mesh: one factorisation, one solve and a contact per
+    step, in the monolithic model's coordinates (catenary.frames: the nodal frames make
+    its products and back-substitution cheaper too)."""
     h = state.case.run.dt_s
-    free = state.free
-    M, C, K = (A[free][:, free].tocsr() for A in (state.M, state.C, state.K))
+    cat = model_catenary(state, nodal_frames(state.mesh))
+    free = cat.free
+    M, C, K = cat.M, cat.C, cat.K
     lu = splu((K + GAMMA / (BETA * h) * C + 1 / (BETA * h * h) * M).tocsc())
     from .pantograph import PantographModel
 
@@ -100,22 +106,24 @@ def limit_steps_per_s(state, steps: int) -> float:
     pos = np.full(state.mesh.n_dofs, -1)
     pos[free] = np.arange(len(free))
     idx = pos[6 * wire.nodes[:, None] + np.arange(6)]
-    u, v, acc = state.u[free].copy(), np.zeros(len(free)), np.zeros(len(free))
-    f0 = state.f0[free]
+    to_nodal = cat.frames.blocks(wire.nodes)
+    to_global = to_nodal.transpose(0, 2, 1)
+    u, v, acc = cat.u[free].copy(), np.zeros(len(free)), np.zeros(len(free))
+    f0 = cat.f0
     z3 = state.case.catenary.contact_wire_height_m - pant.roof_height_m + 0.01
     element = 0
     t0 = time.perf_counter()
     for k in range(steps):
         r0, A = base_pose(state, pant, float(pas.s_at((k + 1) * h)))
         ra, rb = strip_ends(r0 + z3 * A[:, 2], A, pant.strip_length_m)
-        cp = contact(wire, lambda j: np.where(idx[j] >= 0, u[np.maximum(idx[j], 0)], 0.0), ra, rb,
+        cp = contact(wire, lambda j: to_global[j] @ np.where(idx[j] >= 0, u[np.maximum(idx[j], 0)], 0.0), ra, rb,
                      A[:, 2], pas.contact_stiffness, pas.wire_radius_m, element)
         fc = np.zeros(len(free))
         if cp is not None:
-            element = cp.element
-            d = idx[cp.element:cp.element + 2].ravel()
+            element = e = cp.element
+            d = idx[e:e + 2].ravel()
             ok = d >= 0
-            fc[d[ok]] = cp.node_forces[ok]
+            fc[d[ok]] = np.concatenate((to_nodal[e] @ cp.node_forces[:6], to_nodal[e + 1] @ cp.node_forces[6:]))[ok]
         rhs = f0 + fc + M @ (u / (BETA * h * h) + v / (BETA * h) + (0.5 / BETA - 1) * acc) \
             + C @ (GAMMA / (BETA * h) * u + (GAMMA / BETA - 1) * v + h * (0.5 * GAMMA / BETA - 1) * acc)
         u_new = lu.solve(rhs)

@@ -46,6 +46,7 @@ from exudyn.utilities import (LoadCoordinate, LoadForceVector, MarkerBodyPositio
                               MarkerNodeCoordinates, NodeGenericODE2, NodePointGround, ObjectConnectorCoordinate,
                               ObjectConnectorCoordinateVector, ObjectGenericODE2)
 
+from .catenary.frames import model_catenary, nodal_frames
 from .catenary.statics import StaticState
 from .contact import Dewirement, check_strip, contact, nodal_load
 from .pantograph import G
@@ -154,6 +155,10 @@ class MonolithicModel:
         if preload_force_N is None:  # equilibrium: with the contact force, or none under head_load
             preload_force_N = 0.0 if head_load is not None else self.start.force_N
         self.preload_force_N = preload_force_N
+        # the catenary's coordinates in Exudyn: each node's DOFs in its nodal frame
+        # (catenary.frames: the same equations, 2.5x fewer non-zeros)
+        self.frames = nodal_frames(state.mesh)
+        self.cat = model_catenary(state, self.frames)
         self.SC = exu.SystemContainer()
         self.mbs = self.SC.AddSystem()
         self._build_catenary()
@@ -163,19 +168,19 @@ class MonolithicModel:
         self._index_coordinates()
         self.settings = self._settings()
         # the loads' step solve in the Newton iteration (not with a rigid wire or a head load)
-        self.compliance = (StepCompliance(state, self.pant, self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA)
+        self.compliance = (StepCompliance(self.cat, self.pant, self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA)
                            if contact_solve and not rigid_wire and head_load is None else None)
 
     # ------------------------------------------------------------------ catenary
     def _build_catenary(self):
-        st, mbs = self.state, self.mbs
-        free = st.free
+        cat, mbs = self.cat, self.mbs
+        free = cat.free
         node_of_dof = free // 6
-        counts = np.bincount(node_of_dof, minlength=st.mesh.n_nodes)
-        u0 = self.start.u[free]
-        v0 = self.handover.v[free] if self.handover is not None else np.zeros(len(free))
+        counts = np.bincount(node_of_dof, minlength=self.state.mesh.n_nodes)
+        u0 = self.frames.to_nodal(self.start.u)[free]
+        v0 = self.frames.to_nodal(self.handover.v)[free] if self.handover is not None else np.zeros(len(free))
         self.cat_nodes = []  # Exudyn node of every FE node with free DOFs
-        self.cat_node_of = np.full(st.mesh.n_nodes, -1)  # position in cat_nodes (-1: none)
+        self.cat_node_of = np.full(self.state.mesh.n_nodes, -1)  # position in cat_nodes (-1: none)
         start = 0
         for k in np.flatnonzero(counts):
             c = int(counts[k])
@@ -185,7 +190,7 @@ class MonolithicModel:
                 initialCoordinates=u0[start:start + c].tolist(), initialCoordinates_t=v0[start:start + c].tolist())))
             start += c
         # position of every FE DOF inside its node (-1: fixed)
-        self.local = np.full(st.mesh.n_dofs, -1)
+        self.local = np.full(cat.n_dofs, -1)
         self.local[free] = np.arange(len(free)) - np.repeat(np.cumsum(counts) - counts, counts)
         n = len(free)
 
@@ -195,9 +200,8 @@ class MonolithicModel:
             return jac
 
         self.cat_object = mbs.AddObject(ObjectGenericODE2(
-            nodeNumbers=self.cat_nodes, massMatrix=_sparse(st.M[free][:, free]),
-            stiffnessMatrix=_sparse(st.K[free][:, free]), dampingMatrix=_sparse(st.C[free][:, free]),
-            forceVector=st.f0[free].tolist(), jacobianUserFunction=jacobian))
+            nodeNumbers=self.cat_nodes, massMatrix=_sparse(cat.M), stiffnessMatrix=_sparse(cat.K),
+            dampingMatrix=_sparse(cat.C), forceVector=cat.f0.tolist(), jacobianUserFunction=jacobian))
 
     def _marker(self, dof: int):
         node = self.cat_nodes[self.cat_node_of[dof // 6]]
@@ -461,8 +465,12 @@ class MonolithicModel:
         node = self.cat_node_of[np.arange(st.mesh.n_dofs) // 6]
         self.gidx = np.where(self.local >= 0, start[np.maximum(node, 0)] + self.local, -1)
         # what a DOF the model does not have stays at (zero at supports, static outside a window)
-        self.wire_static = [st.u[6 * w.nodes[:, None] + np.arange(6)] for w in self.passage.wires]
+        u_model = self.cat.u
+        self.wire_static = [u_model[6 * w.nodes[:, None] + np.arange(6)] for w in self.passage.wires]
         self.wire_gidx = [self.gidx[6 * w.nodes[:, None] + np.arange(6)] for w in self.passage.wires]
+        # per wire node: global -> nodal axes of its displacements and rotations (6, 6)
+        self.wire_to_nodal = [self.frames.blocks(w.nodes) for w in self.passage.wires]
+        self.wire_to_global = [np.ascontiguousarray(b.transpose(0, 2, 1)) for b in self.wire_to_nodal]
         self.drop_cw, self.drop_mw = self.gidx[self.drop_dofs].T.copy()  # each dropper's CW z and MW z coordinate
         arm_nodes = np.array([a.cw_node for a in st.mesh.arms], int)
         self.arm_gidx = self.gidx[6 * arm_nodes + 2]
@@ -534,10 +542,11 @@ class MonolithicModel:
         ra, rb = strip_ends(r3, A, self.pant.strip_length_m)
         zeta = A[:, 2]
         pts = []
-        for w_i, (wire, gi, u0) in enumerate(zip(self.passage.wires, self.wire_gidx, self.wire_static)):
-            def nodal(k, gi=gi, u0=u0):
+        for w_i, (wire, gi, u0, to_global) in enumerate(zip(self.passage.wires, self.wire_gidx, self.wire_static,
+                                                            self.wire_to_global)):
+            def nodal(k, gi=gi, u0=u0, to_global=to_global):
                 g = gi[k]
-                return np.where(g >= 0, q[g], u0[k])
+                return to_global[k] @ np.where(g >= 0, q[g], u0[k])
             cp = contact(wire, nodal, ra, rb, zeta, self.passage.contact_stiffness,
                          self.passage.wire_radius_m, self.elements[w_i], loads=self.compliance is None)
             if cp is not None and cp.on_strip and not self.wire_loads[w_i]:
@@ -563,8 +572,10 @@ class MonolithicModel:
                     if mk >= 0:
                         mbs.SetLoadParameter(ld, 'markerNumber', int(mk))
                 self.load_element[w_i] = cp.element
-            for ld, mk, f in zip(loads, marks, cp.node_forces):
-                mbs.SetLoadParameter(ld, 'load', float(f) if mk >= 0 else 0.0)
+            e, to_nodal = cp.element, self.wire_to_nodal[w_i]
+            forces = np.concatenate((to_nodal[e] @ cp.node_forces[:6], to_nodal[e + 1] @ cp.node_forces[6:]))
+            for ld, mk, f in zip(loads, marks, forces.tolist()):
+                mbs.SetLoadParameter(ld, 'load', f if mk >= 0 else 0.0)
         for w_i, cp in enumerate(pts):
             self.applied_force[w_i] = cp.force_N if cp is not None and not self.rigid_wire else 0.0
             self.applied_at[w_i] = (cp.element, cp.xi) if cp is not None else (-1, 0.0)
@@ -805,9 +816,8 @@ class MonolithicModel:
                 f"{head_dz:+.2f} m, steady arm at {self.state.layout.pole_s_m[self.state.mesh.arms[worst].pole]:.0f} m "
                 f"moved {arm[worst]:+.2f} m (limit {RUNAWAY_M} m)")
         if self.snapshots.due(self.recorder.k):
-            g = self.gidx.reshape(-1, 6)[:, :3]
-            u0 = self.state.u.reshape(-1, 6)[:, :3]
-            self.snapshots.add(t, float(self.passage.s_at(t)), np.where(g >= 0, q[np.maximum(g, 0)], u0), r3)
+            u = self._catenary_global(q)[0].reshape(-1, 6)[:, :3]
+            self.snapshots.add(t, float(self.passage.s_at(t)), u, r3)
         self.recorder.add(t, wire_force, lateral, arm)
         self.max_slack = max(self.max_slack, int(self.slack.sum()))
 
@@ -875,13 +885,24 @@ class MonolithicModel:
         """The current state, for a next model to go on from (after simulate())."""
         sd = self.mbs.systemData
         q, v = sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t()
-        free, n = self.state.free, self.n_cat
-        u_all, v_all = self.state.u.copy(), np.zeros(self.state.mesh.n_dofs)
-        u_all[free], v_all[free] = q[:n], v[:n]
+        u_all, v_all = self._catenary_global(q, v)
         chain_r, chain_v = self.chain_ref + q[self.chain_xyz], v[self.chain_xyz]
         return Handover(u_all, v_all, chain_r, chain_v, self.z0.copy(), np.array(self.stage_len, float),
                         np.array(self.stage_pre, float), self._rows.copy(), self.slack.copy(), dict(self.drop_applied),
                         list(self.applied_force), list(self.elements), self.start.force_N)
+
+    def _catenary_global(self, q, v=None):
+        """The catenary's displacement (and velocity) in mesh numbering and global axes
+        (n_dofs,) from Exudyn's coordinates; fixed DOFs at their held values (velocity 0)."""
+        free, n = self.state.free, self.n_cat
+        out = []
+        for x, held in ((q, self.cat.u), (v, None)):
+            if x is None:
+                continue
+            full = held.copy() if held is not None else np.zeros(self.state.mesh.n_dofs)
+            full[free] = x[:n]
+            out.append(self.frames.to_global(full))
+        return out
 
     def head_position(self) -> np.ndarray:
         """Current head displacement from its start [m] (global)."""

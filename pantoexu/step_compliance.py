@@ -33,7 +33,8 @@ the patch. The loads' values are then right to about PATCH_TOL; Exudyn's residua
 decides convergence on the whole system, so this changes iteration counts, never the
 converged state.
 
-Units: N, m; vectors in the catenary's free-DOF numbering.
+Units: N, m; vectors in the catenary's free-DOF numbering and nodal frames (catenary.frames:
+the monolithic model's coordinates).
 """
 from __future__ import annotations
 
@@ -44,7 +45,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
-from .catenary.statics import StaticState
+from .catenary.frames import ModelCatenary
 from .contact import WireGeometry, nodal_load_basis, shape_basis
 from .pantograph import PantographModel
 
@@ -167,16 +168,18 @@ class DropperLoads:
 class StepCompliance:
     """The catenary's step matrix, local influences of the loads, and their coupled solve."""
 
-    def __init__(self, state: StaticState, pant: PantographModel, h: float, beta: float, gamma: float):
-        free = state.free
-        K, C, M = (A[free][:, free].tocsr() for A in (state.K, state.C, state.M))
+    def __init__(self, cat: ModelCatenary, pant: PantographModel, h: float, beta: float, gamma: float):
+        """cat: the catenary in the monolithic model's coordinates (nodal frames)."""
+        free = cat.free
+        self.frames = cat.frames
+        K, C, M = cat.K, cat.C, cat.M
         self.S = (K + gamma / (beta * h) * C + M / (beta * h * h)).tocsr()
         self.KCM = sp.hstack([K, C, M]).tocsr()
-        self.f0 = state.f0[free]
+        self.f0 = cat.f0
         self.n = len(free)
-        self.pos = np.full(state.mesh.n_dofs, -1)
+        self.pos = np.full(cat.n_dofs, -1)
         self.pos[free] = np.arange(len(free))
-        self.dof_xyz = state.mesh.xyz[free // 6]
+        self.dof_xyz = cat.xyz[free // 6]
         self.head = float(np.linalg.inv(pant.step_matrix(h, beta, gamma))[2, 2])
         self._elements = Recent(ELEMENTS_KEPT)
         self._droppers = Recent(DROPPERS_KEPT)
@@ -214,7 +217,8 @@ class StepCompliance:
         def make() -> ElementLoad:
             dofs = self.pos[(6 * wire.nodes[e:e + 2, None] + np.arange(6)).ravel()]
             keep = dofs >= 0
-            W = nodal_load_basis(wire, e, zeta)
+            W = nodal_load_basis(wire, e, zeta)  # global axes, into the two nodes' axes:
+            W = np.einsum("nij,njk->nik", self.frames.blocks(wire.nodes[e:e + 2]), W.reshape(2, 6, -1)).reshape(12, -1)
             return ElementLoad(dofs, W, self._influence(dofs[keep], W[keep], 0.5 * (wire.x0[e] + wire.x0[e + 1])))
         return self._elements.get_or_make((w_i, e), make)
 

@@ -6,6 +6,7 @@ import pytest
 from scipy.sparse.linalg import splu
 
 from pantoexu import initialise, load_case, step_compliance
+from pantoexu.catenary.frames import model_catenary, nodal_frames
 from pantoexu.monolithic import NEWMARK_BETA, NEWMARK_GAMMA, MonolithicModel
 from pantoexu.pantograph import PantographModel
 from pantoexu.passage import plan_passage
@@ -21,7 +22,8 @@ def state():
 
 def _compliance(state):
     pant = PantographModel.from_spec(state.case.pantograph)
-    return step_compliance.StepCompliance(state, pant, state.case.run.dt_s, NEWMARK_BETA, NEWMARK_GAMMA)
+    cat = model_catenary(state, nodal_frames(state.mesh))
+    return step_compliance.StepCompliance(cat, pant, state.case.run.dt_s, NEWMARK_BETA, NEWMARK_GAMMA)
 
 
 @pytest.mark.parametrize("reach_m", [step_compliance.PATCH_REACH_M, 3.0])

@@ -150,7 +150,10 @@ def prune(A, rtol: float = 1e-12):
     their row's scale; they cost time in every product of the dynamic solvers
     (notes/performance.md) and carry nothing.
     """
-    A = A.tocoo()
+    A = sp.csr_matrix(A)
+    A.sum_duplicates()
     d = np.sqrt(np.abs(A.diagonal()))
-    keep = np.abs(A.data) > rtol * d[A.row] * d[A.col]
-    return sp.csr_matrix((A.data[keep], (A.row[keep], A.col[keep])), shape=A.shape)
+    rows = np.repeat(np.arange(A.shape[0]), np.diff(A.indptr))
+    keep = np.abs(A.data) > rtol * d[rows] * d[A.indices]
+    indptr = np.concatenate([[0], np.cumsum(np.bincount(rows[keep], minlength=A.shape[0]))])
+    return sp.csr_matrix((A.data[keep], A.indices[keep], indptr), shape=A.shape)

@@ -1,0 +1,133 @@
+"""Nodal frames: each wire node's DOFs along its own wire instead of the global axes.
+
+A beam element's matrices are sparse in its own axes (axial, two bending planes,
+torsion: 40 of 144 entries) and dense once rotated to the global axes, because a
+sagged, staggered wire is never quite parallel to x. Between two key points (supports,
+dropper points) the mesh is a straight polyline (mesh._polyline), so every node inside
+such an interval can take the axes of its elements as its own: in those coordinates
+its elements' matrices are the local ones. Key nodes keep the global axes, so that
+droppers, steady arms, clamps, supports and anchors, and everything that reads their
+vertical displacement, see the same coordinates as before.
+
+This is an exact, orthogonal change of coordinates: x_nodal = T x_global with T
+block-diagonal (one rotation per node, for its 3 displacements and its 3 rotations),
+A_nodal = T A T^T for a matrix. On an 8-span window it takes M, K and C from ~74 000
+to ~30 000 non-zeros each and the LU of the step matrix from ~227 000 to ~133 000
+(notes/performance.md, round 9).
+
+Example
+-------
+>>> import numpy as np
+>>> R = np.tile(np.eye(3), (2, 1, 1)); R[1] = [[0, 1, 0], [-1, 0, 0], [0, 0, 1]]
+>>> fr = NodalFrames(R)
+>>> x = np.arange(12.0)
+>>> bool(np.allclose(fr.to_global(fr.to_nodal(x)), x)), fr.to_nodal(x)[6:9].tolist()
+(True, [7.0, -6.0, 8.0])
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from .beam import local_axes
+from .mesh import Mesh
+from .statics import StaticState
+
+
+@dataclass(frozen=True)
+class NodalFrames:
+    """R (N, 3, 3): node k's axes as the rows of R[k] (global components), for both its
+    displacements and its rotations; identity where a node keeps the global axes."""
+
+    R: np.ndarray
+
+    @property
+    def T(self) -> sp.csr_matrix:
+        """x_nodal = T x_global, (6N, 6N), orthogonal."""
+        blocks = np.repeat(self.R, 2, axis=0)  # (2N, 3, 3): displacements, rotations
+        b = np.arange(len(blocks))[:, None, None]
+        i, j = np.arange(3)[None, :, None], np.arange(3)[None, None, :]
+        rows, cols = np.broadcast_arrays(3 * b + i, 3 * b + j)
+        n = 3 * len(blocks)
+        return sp.csr_matrix((blocks.ravel(), (rows.ravel(), cols.ravel())), shape=(n, n))
+
+    def rotated(self) -> np.ndarray:
+        """Indices of the nodes whose frame is not the global one."""
+        return np.flatnonzero(np.abs(self.R - np.eye(3)).max(axis=(1, 2)) > 0.0)
+
+    def to_nodal(self, x: np.ndarray) -> np.ndarray:
+        """A mesh-numbered vector (6N,) of displacements/rotations or forces/moments in nodal axes."""
+        return np.einsum("kij,kbj->kbi", self.R, x.reshape(-1, 2, 3)).ravel()
+
+    def to_global(self, x: np.ndarray) -> np.ndarray:
+        return np.einsum("kji,kbj->kbi", self.R, x.reshape(-1, 2, 3)).ravel()
+
+    def blocks(self, nodes: np.ndarray) -> np.ndarray:
+        """(len(nodes), 6, 6) block-diagonal rotations diag(R, R) of the nodes: global -> nodal."""
+        out = np.zeros((len(nodes), 6, 6))
+        out[:, :3, :3] = out[:, 3:, 3:] = self.R[nodes]
+        return out
+
+
+def nodal_frames(mesh: Mesh) -> NodalFrames:
+    """The frames of a mesh: nodes inside a key-point interval of a wire take their
+    elements' axes (beam.local_axes), the others the global axes."""
+    R = np.tile(np.eye(3), (mesh.n_nodes, 1, 1))
+    starts = mesh.beam_nodes[:, 0]
+    R_el, _ = local_axes(mesh.xyz[starts], mesh.xyz[mesh.beam_nodes[:, 1]])
+    keys = np.concatenate([c.key_nodes for c in mesh.chains] + [mesh.anchors])
+    inner = np.ones(len(starts), bool)
+    inner[np.isin(starts, keys)] = False
+    R[starts[inner]] = R_el[inner]
+    return NodalFrames(R)
+
+
+
+@dataclass(frozen=True)
+class ModelCatenary:
+    """The catenary's equations as the monolithic model integrates them, in nodal frames.
+
+    free (n,): the mesh DOFs that move; M, K, C (n, n) and f0 (n,): their matrices and
+    constant load (fixed DOFs' contributions included, as in the static state); u
+    (n_dofs,): every DOF's static displacement in mesh numbering (the fixed ones are held
+    there); frames: the nodal frames all of them are in; xyz (n_dofs // 6, 3): the mesh's
+    reference node positions [m] (global)."""
+
+    free: np.ndarray
+    M: sp.csr_matrix
+    K: sp.csr_matrix
+    C: sp.csr_matrix
+    f0: np.ndarray
+    u: np.ndarray
+    frames: NodalFrames
+    xyz: np.ndarray
+
+    @property
+    def n_dofs(self) -> int:
+        return len(self.u)
+
+
+def model_catenary(state: StaticState, frames: NodalFrames) -> ModelCatenary:
+    """The free part of a static state's catenary in the nodal frames.
+
+    Droppers, clamps and steady arms hang from key nodes, which keep the global axes, so
+    the droppers' B and every vertical DOF they act on are the same in both. A node in
+    its own axes has all its DOFs free or all fixed, so the rotation maps free DOFs onto
+    free DOFs."""
+    mesh = state.mesh
+    hung = np.concatenate([mesh.dropper_nodes.ravel(), mesh.lumped_nodes,
+                           [a.cw_node for a in mesh.arms], [a.mw_node for a in mesh.arms]]).astype(int)
+    rotated = frames.rotated()
+    if np.isin(rotated, hung).any():
+        raise ValueError("nodal frames: a dropper, clamp or steady-arm node must keep the global axes")
+    fixed = state.fixed.reshape(-1, 6)[rotated]
+    if (fixed.any(axis=1) != fixed.all(axis=1)).any():
+        raise ValueError("nodal frames: a node in its own axes must have all six DOFs free or all fixed")
+    from .assemble import prune
+
+    free = state.free
+    T = frames.T[free][:, free]
+    M, K, C = (prune((T @ A[free][:, free] @ T.T).tocsr()) for A in (state.M, state.K, state.C))
+    return ModelCatenary(free, M, K, C, T @ state.f0[free], frames.to_nodal(state.u), frames, mesh.xyz)
