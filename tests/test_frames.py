@@ -18,16 +18,21 @@ def state():
     return initialise(load_case(CURVE))
 
 
-def test_inner_nodes_take_their_elements_axes_and_key_nodes_the_global_ones(state):
+def test_inner_nodes_take_their_elements_axes_and_key_nodes_keep_the_vertical(state):
     mesh = state.mesh
     fr = nodal_frames(mesh)
     keys = np.concatenate([c.key_nodes for c in mesh.chains])
-    assert np.abs(fr.R[keys] - np.eye(3)).max() == 0.0
     R_el, _ = local_axes(mesh.xyz[mesh.beam_nodes[:, 0]], mesh.xyz[mesh.beam_nodes[:, 1]])
     inner = ~np.isin(mesh.beam_nodes, keys).any(axis=1)  # elements with both nodes inside an interval
     for a in (0, 1):  # both nodes of such an element are in its axes
         assert np.abs(fr.R[mesh.beam_nodes[inner, a]] - R_el[inner]).max() < 1e-12
-    assert len(fr.rotated()) == mesh.n_nodes - len(np.unique(np.concatenate([keys, mesh.anchors])))
+    hung = np.concatenate([mesh.dropper_nodes.ravel(), [a.cw_node for a in mesh.arms]])
+    assert np.isin(hung, keys).all()
+    assert np.abs(fr.R[keys, 2] - [0.0, 0.0, 1.0]).max() == 0.0  # the vertical stays a coordinate
+    assert np.abs(fr.R[keys, 0, 2]).max() == 0.0  # the first axis is level
+    starts = np.isin(mesh.beam_nodes[:, 0], keys) & ~np.isin(mesh.beam_nodes[:, 0], mesh.anchors)
+    assert np.abs(fr.R[mesh.beam_nodes[starts, 0], 1] - R_el[starts, 1]).max() < 1e-12  # the element's normal
+    assert np.abs(fr.R[mesh.anchors] - np.eye(3)).max() == 0.0
     T = fr.T
     assert abs(T @ T.T - np.eye(T.shape[0])).max() < 1e-12  # orthogonal
 
@@ -50,7 +55,8 @@ def test_the_catenary_in_nodal_frames_is_the_same_system_with_fewer_entries(stat
 def test_a_partly_fixed_node_in_its_own_axes_is_refused(state):
     fr = nodal_frames(state.mesh)
     fixed = state.fixed.copy()
-    fixed[6 * fr.rotated()[0]] = True  # one displacement of a rotated node
+    inner = np.setdiff1d(fr.rotated(), np.concatenate([c.key_nodes for c in state.mesh.chains]))
+    fixed[6 * inner[0]] = True  # one displacement of a rotated node
     with pytest.raises(ValueError, match="all six DOFs free or all fixed"):
         model_catenary(dataclasses.replace(state, fixed=fixed), fr)
 

@@ -5,14 +5,16 @@ torsion: 40 of 144 entries) and dense once rotated to the global axes, because a
 sagged, staggered wire is never quite parallel to x. Between two key points (supports,
 dropper points) the mesh is a straight polyline (mesh._polyline), so every node inside
 such an interval can take the axes of its elements as its own: in those coordinates
-its elements' matrices are the local ones. Key nodes keep the global axes, so that
-droppers, steady arms, clamps, supports and anchors, and everything that reads their
-vertical displacement, see the same coordinates as before.
+its elements' matrices are the local ones. A key node takes the plan direction of the
+element that starts there (turned about the vertical only), so that its vertical
+displacement stays a coordinate: droppers, steady arms and everything that reads a key
+node's vertical displacement see the same coordinate as before. Anchors (the wires'
+ends, with one rotation fixed about a global axis) keep the global axes.
 
 This is an exact, orthogonal change of coordinates: x_nodal = T x_global with T
 block-diagonal (one rotation per node, for its 3 displacements and its 3 rotations),
-A_nodal = T A T^T for a matrix. On an 8-span window it takes M, K and C from ~74 000
-to ~30 000 non-zeros each and the LU of the step matrix from ~227 000 to ~133 000
+A_nodal = T A T^T for a matrix. On the 22-span line it takes M, K and C from ~230 000
+to ~85 000 non-zeros each and the LU of the step matrix from ~660 000 to ~330 000
 (notes/performance.md, round 9).
 
 Example
@@ -73,14 +75,22 @@ class NodalFrames:
 
 def nodal_frames(mesh: Mesh) -> NodalFrames:
     """The frames of a mesh: nodes inside a key-point interval of a wire take their
-    elements' axes (beam.local_axes), the others the global axes."""
+    elements' axes (beam.local_axes); key nodes the axes of the element that starts there
+    turned level (its plan direction, the horizontal normal, the vertical); anchors the
+    global axes."""
     R = np.tile(np.eye(3), (mesh.n_nodes, 1, 1))
     starts = mesh.beam_nodes[:, 0]
     R_el, _ = local_axes(mesh.xyz[starts], mesh.xyz[mesh.beam_nodes[:, 1]])
-    keys = np.concatenate([c.key_nodes for c in mesh.chains] + [mesh.anchors])
-    inner = np.ones(len(starts), bool)
-    inner[np.isin(starts, keys)] = False
-    R[starts[inner]] = R_el[inner]
+    keys = np.concatenate([c.key_nodes for c in mesh.chains])
+    at_key = np.isin(starts, keys)
+    R[starts[~at_key]] = R_el[~at_key]
+    # local_axes' y is horizontal: (x, y, x cross y) turned about y until x is level
+    level = R_el[at_key].copy()
+    level[:, 0, 2] = 0.0
+    level[:, 0] /= np.linalg.norm(level[:, 0], axis=1)[:, None]
+    level[:, 2] = [0.0, 0.0, 1.0]
+    R[starts[at_key]] = level
+    R[mesh.anchors] = np.eye(3)
     return NodalFrames(R)
 
 
@@ -112,16 +122,17 @@ class ModelCatenary:
 def model_catenary(state: StaticState, frames: NodalFrames) -> ModelCatenary:
     """The free part of a static state's catenary in the nodal frames.
 
-    Droppers, clamps and steady arms hang from key nodes, which keep the global axes, so
-    the droppers' B and every vertical DOF they act on are the same in both. A node in
-    its own axes has all its DOFs free or all fixed, so the rotation maps free DOFs onto
-    free DOFs."""
+    Droppers, clamps and steady arms hang from key nodes, whose frames keep the vertical:
+    the vertical DOFs the droppers' loads and the steady arms' uplift use are the same in
+    both (the clamps' and droppers' masses and the messenger supports' springs are
+    isotropic). A node in its own axes has all its DOFs free or all fixed, so the
+    rotation maps free DOFs onto free DOFs."""
     mesh = state.mesh
     hung = np.concatenate([mesh.dropper_nodes.ravel(), mesh.lumped_nodes,
                            [a.cw_node for a in mesh.arms], [a.mw_node for a in mesh.arms]]).astype(int)
     rotated = frames.rotated()
-    if np.isin(rotated, hung).any():
-        raise ValueError("nodal frames: a dropper, clamp or steady-arm node must keep the global axes")
+    if np.abs(frames.R[hung, 2] - [0.0, 0.0, 1.0]).max(initial=0.0) > 0.0:
+        raise ValueError("nodal frames: a dropper, clamp or steady-arm node must keep the vertical as its z axis")
     fixed = state.fixed.reshape(-1, 6)[rotated]
     if (fixed.any(axis=1) != fixed.all(axis=1)).any():
         raise ValueError("nodal frames: a node in its own axes must have all six DOFs free or all fixed")
