@@ -20,7 +20,11 @@ window's rebuilds at the poles included (the run's one-time start excluded); dof
 the limit on the window's DOFs (the same reduced model), and also
 ratio_to_whole_line_limit, against the whole line's limit loop.
 
-    pantoexu bench [--spans 5 11 22 44] [--steps 300] [--json FILE] [--dynamic-spans B A] [--dt S]
+With --repeat N each row's figures are the medians of N measurements of the monolithic
+path and the limit taken alternately (these machines' speed wanders by 10–30 % within
+minutes; notes/performance.md, round 9).
+
+    pantoexu bench [--spans 5 11 22 44] [--steps 300] [--json FILE] [--dynamic-spans B A] [--dt S] [--repeat N]
 """
 from __future__ import annotations
 
@@ -134,8 +138,10 @@ def limit_steps_per_s(state, steps: int) -> float:
 
 
 def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None, dynamic_spans: tuple[int, int] | None = None,
-          dt_s: float | None = None) -> list[dict]:
-    """The rows of the benchmark (module docstring); dt_s [s] overrides the cases' time step."""
+          dt_s: float | None = None, repeat: int = 1) -> list[dict]:
+    """The rows of the benchmark (module docstring); dt_s [s] overrides the cases' time
+    step; with repeat > 1 each row's steps/s are the medians of that many alternated
+    measurements of the monolithic path and the limit."""
     out = out or sys.stdout
     rows = []
     print(f"{'case':10s} {'spans':>5s} {'dofs':>7s} {'dt_s':>8s} {'steps/s':>9s} {'RTF':>7s} "
@@ -146,8 +152,11 @@ def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None, dynamic_spans: tupl
             base = dataclasses.replace(base, run=dataclasses.replace(base.run, dt_s=float(dt_s)))
         for n in spans:
             state = initialise(case_with_spans(base, n, curved))
-            mono, dofs = monolithic_steps_per_s(state, steps)
-            limit = limit_steps_per_s(state, steps)
+            monos, limits = [], []
+            for _ in range(repeat):  # alternated, so that the machine's noise falls on both alike
+                monos.append(monolithic_steps_per_s(state, steps))
+                limits.append(limit_steps_per_s(state, steps))
+            mono, limit, dofs = float(np.median([m for m, _ in monos])), float(np.median(limits)), monos[-1][1]
             dt = state.case.run.dt_s
             row = {"case": name, "spans": n, "dofs": dofs, "dt_s": dt, "steps_per_s": mono,
                    "realtime_factor": mono * dt, "limit_steps_per_s": limit, "ratio": limit / mono}
@@ -155,8 +164,12 @@ def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None, dynamic_spans: tupl
             print(f"{name:10s} {n:5d} {dofs:7d} {dt:8.1e} {mono:9.1f} {mono * dt:7.3f} {limit:9.1f} "
                   f"{limit / mono:6.2f}", file=out, flush=True)
             if dynamic_spans is not None:
-                w_rate, w_dofs, w_state = windowed_steps_per_s(state, dynamic_spans, steps)
-                w_limit = limit_steps_per_s(w_state, steps)
+                windows, w_limits = [], []
+                for _ in range(repeat):
+                    windows.append(windowed_steps_per_s(state, dynamic_spans, steps))
+                    w_limits.append(limit_steps_per_s(windows[-1][2], steps))
+                w_rate, w_limit = float(np.median([w[0] for w in windows])), float(np.median(w_limits))
+                w_dofs = windows[-1][1]
                 label = f"{name} window {dynamic_spans[0]},{dynamic_spans[1]}"
                 rows.append({"case": label, "spans": n, "dofs": w_dofs, "dt_s": dt, "steps_per_s": w_rate,
                              "realtime_factor": w_rate * dt, "limit_steps_per_s": w_limit, "ratio": w_limit / w_rate,

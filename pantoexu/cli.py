@@ -182,7 +182,7 @@ def _cmd_bench(args) -> int:
         if n < 3:
             raise CaseError("<bench>", "--spans", n, "at least 3 spans")
     rows = bench(tuple(args.spans), args.steps, dynamic_spans=tuple(args.dynamic_spans) if args.dynamic_spans else None,
-                 dt_s=args.dt)
+                 dt_s=args.dt, repeat=args.repeat)
     if args.json:
         atomic_write_json(args.json, {"rows": rows})
     return 0
@@ -294,6 +294,8 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--json", help="also write the rows to this JSON file")
     _add_dynamic_spans(b, "also measure the moving catenary window")
     b.add_argument("--dt", type=_positive("--dt"), help="time step [s] (default: the cases' 1 ms)")
+    b.add_argument("--repeat", type=_positive_int("--repeat"), default=1,
+                   help="medians of this many alternated measurements per row (default 1)")
     b.set_defaults(func=_cmd_bench)
     return p
 

@@ -2,7 +2,11 @@
 
 - Catenary: one ObjectGenericODE2 over one NodeGenericODE2 per FE node (its free DOFs),
   with the sparse M, K (droppers taut, stress stiffening included) and C of the static
-  state, and the constant load f0; it starts at the static displacement.
+  state, and the constant load f0; it starts at the static displacement. Its
+  coordinates are in nodal frames (catenary.frames: every wire node's DOFs along its
+  wire, the same equations with 2.5x fewer non-zeros), global ones everywhere else.
+  (One node for all the catenary's DOFs makes each coordinate load cost O(n) per
+  residual: 5.6 ms per window step instead of 1.4.)
 - Pantograph: a base point whose motion is prescribed along the track (velocity-level
   coordinate constraints, their offsets set before every step); three point masses on prismatic
   joints along the base normal zeta(t) (two coordinate constraints each, their rows

@@ -63,3 +63,22 @@ def test_bench_window_rows(tmp_path):
     whole, window = rows[0], rows[1]
     assert window["dofs"] < whole["dofs"]
     assert abs(window["ratio_to_whole_line_limit"] - whole["limit_steps_per_s"] / window["steps_per_s"]) < 1e-9
+
+
+def test_bench_repeat_takes_medians(monkeypatch, capsys):
+    """--repeat N reports the medians of N alternated measurements (here stand-ins)."""
+    from pantoexu import bench
+
+    calls = []
+    mono = iter([100.0, 500.0, 300.0] * 2)
+    limit = iter([900.0, 600.0, 1200.0] * 2)
+    monkeypatch.setattr(bench, "monolithic_steps_per_s", lambda state, steps: (calls.append("m") or next(mono), 42))
+    monkeypatch.setattr(bench, "limit_steps_per_s", lambda state, steps: calls.append("l") or next(limit))
+    rows = bench.bench(spans=(3,), steps=10, repeat=3)
+    assert calls == ["m", "l"] * 6  # alternated, three of each per row
+    for r in rows:
+        assert (r["steps_per_s"], r["limit_steps_per_s"], r["ratio"], r["dofs"]) == (300.0, 900.0, 3.0, 42)
+    with pytest.raises(SystemExit) as e:
+        main(["bench", "--spans", "3", "--repeat", "0"])
+    assert e.value.code == 2
+    assert "--repeat must be >= 1, got '0'" in capsys.readouterr().err

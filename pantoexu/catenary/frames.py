@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from .assemble import prune
 from .beam import local_axes
 from .mesh import Mesh
 from .statics import StaticState
@@ -64,6 +65,7 @@ class NodalFrames:
         return np.einsum("kij,kbj->kbi", self.R, x.reshape(-1, 2, 3)).ravel()
 
     def to_global(self, x: np.ndarray) -> np.ndarray:
+        """The inverse of to_nodal: a mesh-numbered vector in nodal axes back in global axes."""
         return np.einsum("kji,kbj->kbi", self.R, x.reshape(-1, 2, 3)).ravel()
 
     def blocks(self, nodes: np.ndarray) -> np.ndarray:
@@ -92,7 +94,6 @@ def nodal_frames(mesh: Mesh) -> NodalFrames:
     R[starts[at_key]] = level
     R[mesh.anchors] = np.eye(3)
     return NodalFrames(R)
-
 
 
 @dataclass(frozen=True)
@@ -136,8 +137,6 @@ def model_catenary(state: StaticState, frames: NodalFrames) -> ModelCatenary:
     fixed = state.fixed.reshape(-1, 6)[rotated]
     if (fixed.any(axis=1) != fixed.all(axis=1)).any():
         raise ValueError("nodal frames: a node in its own axes must have all six DOFs free or all fixed")
-    from .assemble import prune
-
     free = state.free
     T = frames.T[free][:, free]
     M, K, C = (prune((T @ A[free][:, free] @ T.T).tocsr()) for A in (state.M, state.K, state.C))
