@@ -3,8 +3,8 @@
 - Catenary: one ObjectGenericODE2 over one NodeGenericODE2 per FE node (its free DOFs),
   with the sparse M, K (droppers taut, stress stiffening included) and C of the static
   state, and the constant load f0; it starts at the static displacement. Its
-  coordinates are in nodal frames (catenary.frames: every wire node's DOFs along its
-  wire, the same equations with 2.5x fewer non-zeros), global ones everywhere else.
+  coordinates are in nodal frames (catenary.frames: each wire node's DOFs along its
+  wire; the same equations with 2.4x fewer non-zeros); the pantograph's are global.
   (One node for all the catenary's DOFs makes each coordinate load cost O(n) per
   residual: 5.6 ms per window step instead of 1.4.)
 - Pantograph: a base point whose motion is prescribed along the track (velocity-level
@@ -160,7 +160,7 @@ class MonolithicModel:
             preload_force_N = 0.0 if head_load is not None else self.start.force_N
         self.preload_force_N = preload_force_N
         # the catenary's coordinates in Exudyn: each node's DOFs in its nodal frame
-        # (catenary.frames: the same equations, 2.5x fewer non-zeros)
+        # (catenary.frames: the same equations, 2.4x fewer non-zeros)
         self.frames = nodal_frames(state.mesh)
         self.cat = model_catenary(state, self.frames)
         self.SC = exu.SystemContainer()
