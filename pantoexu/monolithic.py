@@ -820,7 +820,7 @@ class MonolithicModel:
                 f"{head_dz:+.2f} m, steady arm at {self.state.layout.pole_s_m[self.state.mesh.arms[worst].pole]:.0f} m "
                 f"moved {arm[worst]:+.2f} m (limit {RUNAWAY_M} m)")
         if self.snapshots.due(self.recorder.k):
-            u = self._catenary_global(q)[0].reshape(-1, 6)[:, :3]
+            u = self._in_mesh(q, self.cat.u).reshape(-1, 6)[:, :3]
             self.snapshots.add(t, float(self.passage.s_at(t)), u, r3)
         self.recorder.add(t, wire_force, lateral, arm)
         self.max_slack = max(self.max_slack, int(self.slack.sum()))
@@ -889,24 +889,18 @@ class MonolithicModel:
         """The current state, for a next model to go on from (after simulate())."""
         sd = self.mbs.systemData
         q, v = sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t()
-        u_all, v_all = self._catenary_global(q, v)
+        u_all, v_all = self._in_mesh(q, self.cat.u), self._in_mesh(v, np.zeros_like(self.cat.u))
         chain_r, chain_v = self.chain_ref + q[self.chain_xyz], v[self.chain_xyz]
         return Handover(u_all, v_all, chain_r, chain_v, self.z0.copy(), np.array(self.stage_len, float),
                         np.array(self.stage_pre, float), self._rows.copy(), self.slack.copy(), dict(self.drop_applied),
                         list(self.applied_force), list(self.elements), self.start.force_N)
 
-    def _catenary_global(self, q, v=None):
-        """The catenary's displacement (and velocity) in mesh numbering and global axes
-        (n_dofs,) from Exudyn's coordinates; fixed DOFs at their held values (velocity 0)."""
-        free, n = self.state.free, self.n_cat
-        out = []
-        for x, held in ((q, self.cat.u), (v, None)):
-            if x is None:
-                continue
-            full = held.copy() if held is not None else np.zeros(self.state.mesh.n_dofs)
-            full[free] = x[:n]
-            out.append(self.frames.to_global(full))
-        return out
+    def _in_mesh(self, x: np.ndarray, held: np.ndarray) -> np.ndarray:
+        """A catenary vector (n_dofs,) in mesh numbering and global axes from Exudyn's
+        coordinates x (nodal frames), the fixed DOFs at `held` (nodal frames)."""
+        full = held.copy()
+        full[self.state.free] = x[:self.n_cat]
+        return self.frames.to_global(full)
 
     def head_position(self) -> np.ndarray:
         """Current head displacement from its start [m] (global)."""
