@@ -37,7 +37,7 @@ import numpy as np
 from scipy.sparse.linalg import splu
 
 from .case import Case, Segment, load_case
-from .catenary.frames import model_catenary, nodal_frames
+from .catenary.frames import element_to_nodal, model_catenary, nodal_frames
 from .contact import contact
 from .model import initialise
 from .monolithic import MonolithicModel
@@ -127,7 +127,7 @@ def limit_steps_per_s(state, steps: int) -> float:
             element = e = cp.element
             d = idx[e:e + 2].ravel()
             ok = d >= 0
-            fc[d[ok]] = np.concatenate((to_nodal[e] @ cp.node_forces[:6], to_nodal[e + 1] @ cp.node_forces[6:]))[ok]
+            fc[d[ok]] = element_to_nodal(to_nodal[e:e + 2], cp.node_forces)[ok]
         rhs = f0 + fc + M @ (u / (BETA * h * h) + v / (BETA * h) + (0.5 / BETA - 1) * acc) \
             + C @ (GAMMA / (BETA * h) * u + (GAMMA / BETA - 1) * v + h * (0.5 * GAMMA / BETA - 1) * acc)
         u_new = lu.solve(rhs)

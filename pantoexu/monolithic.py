@@ -50,7 +50,7 @@ from exudyn.utilities import (LoadCoordinate, LoadForceVector, MarkerBodyPositio
                               MarkerNodeCoordinates, NodeGenericODE2, NodePointGround, ObjectConnectorCoordinate,
                               ObjectConnectorCoordinateVector, ObjectGenericODE2)
 
-from .catenary.frames import model_catenary, nodal_frames
+from .catenary.frames import element_to_nodal, model_catenary, nodal_frames
 from .catenary.statics import StaticState
 from .contact import Dewirement, check_strip, contact, nodal_load
 from .pantograph import G
@@ -161,8 +161,7 @@ class MonolithicModel:
         self.preload_force_N = preload_force_N
         # the catenary's coordinates in Exudyn: each node's DOFs in its nodal frame
         # (catenary.frames: the same equations, 2.4x fewer non-zeros)
-        self.frames = nodal_frames(state.mesh)
-        self.cat = model_catenary(state, self.frames)
+        self.cat = model_catenary(state, nodal_frames(state.mesh))
         self.SC = exu.SystemContainer()
         self.mbs = self.SC.AddSystem()
         self._build_catenary()
@@ -181,8 +180,8 @@ class MonolithicModel:
         free = cat.free
         node_of_dof = free // 6
         counts = np.bincount(node_of_dof, minlength=self.state.mesh.n_nodes)
-        u0 = self.frames.to_nodal(self.start.u)[free]
-        v0 = self.frames.to_nodal(self.handover.v)[free] if self.handover is not None else np.zeros(len(free))
+        u0 = cat.frames.to_nodal(self.start.u)[free]
+        v0 = cat.frames.to_nodal(self.handover.v)[free] if self.handover is not None else np.zeros(len(free))
         self.cat_nodes = []  # Exudyn node of every FE node with free DOFs
         self.cat_node_of = np.full(self.state.mesh.n_nodes, -1)  # position in cat_nodes (-1: none)
         start = 0
@@ -473,7 +472,7 @@ class MonolithicModel:
         self.wire_static = [u_model[6 * w.nodes[:, None] + np.arange(6)] for w in self.passage.wires]
         self.wire_gidx = [self.gidx[6 * w.nodes[:, None] + np.arange(6)] for w in self.passage.wires]
         # per wire node: global -> nodal axes of its displacements and rotations (6, 6)
-        self.wire_to_nodal = [self.frames.blocks(w.nodes) for w in self.passage.wires]
+        self.wire_to_nodal = [self.cat.frames.blocks(w.nodes) for w in self.passage.wires]
         self.wire_to_global = [np.ascontiguousarray(b.transpose(0, 2, 1)) for b in self.wire_to_nodal]
         self.drop_cw, self.drop_mw = self.gidx[self.drop_dofs].T.copy()  # each dropper's CW z and MW z coordinate
         arm_nodes = np.array([a.cw_node for a in st.mesh.arms], int)
@@ -576,8 +575,7 @@ class MonolithicModel:
                     if mk >= 0:
                         mbs.SetLoadParameter(ld, 'markerNumber', int(mk))
                 self.load_element[w_i] = cp.element
-            e, to_nodal = cp.element, self.wire_to_nodal[w_i]
-            forces = np.concatenate((to_nodal[e] @ cp.node_forces[:6], to_nodal[e + 1] @ cp.node_forces[6:]))
+            forces = element_to_nodal(self.wire_to_nodal[w_i][cp.element:cp.element + 2], cp.node_forces)
             for ld, mk, f in zip(loads, marks, forces.tolist()):
                 mbs.SetLoadParameter(ld, 'load', f if mk >= 0 else 0.0)
         for w_i, cp in enumerate(pts):
@@ -900,7 +898,7 @@ class MonolithicModel:
         coordinates x (nodal frames), the fixed DOFs at `held` (nodal frames)."""
         full = held.copy()
         full[self.state.free] = x[:self.n_cat]
-        return self.frames.to_global(full)
+        return self.cat.frames.to_global(full)
 
     def head_position(self) -> np.ndarray:
         """Current head displacement from its start [m] (global)."""

@@ -45,7 +45,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
-from .catenary.frames import ModelCatenary
+from .catenary.frames import ModelCatenary, element_to_nodal
 from .contact import WireGeometry, nodal_load_basis, shape_basis
 from .pantograph import PantographModel
 
@@ -217,8 +217,7 @@ class StepCompliance:
         def make() -> ElementLoad:
             dofs = self.pos[(6 * wire.nodes[e:e + 2, None] + np.arange(6)).ravel()]
             keep = dofs >= 0
-            W = nodal_load_basis(wire, e, zeta)  # global axes, into the two nodes' axes:
-            W = np.einsum("nij,njk->nik", self.frames.blocks(wire.nodes[e:e + 2]), W.reshape(2, 6, -1)).reshape(12, -1)
+            W = element_to_nodal(self.frames.blocks(wire.nodes[e:e + 2]), nodal_load_basis(wire, e, zeta))
             return ElementLoad(dofs, W, self._influence(dofs[keep], W[keep], 0.5 * (wire.x0[e] + wire.x0[e + 1])))
         return self._elements.get_or_make((w_i, e), make)
 

@@ -75,6 +75,12 @@ class NodalFrames:
         return out
 
 
+def element_to_nodal(blocks: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """x (12,) or (12, k) on an element's two nodes (6 per node, global axes) in the
+    nodes' own axes; blocks (2, 6, 6): NodalFrames.blocks of the two nodes."""
+    return (blocks @ x.reshape(2, 6, -1)).reshape(x.shape)
+
+
 def nodal_frames(mesh: Mesh) -> NodalFrames:
     """The frames of a mesh: nodes inside a key-point interval of a wire take their
     elements' axes (beam.local_axes); key nodes the axes of the element that starts there
