@@ -38,7 +38,7 @@ from scipy.sparse.linalg import splu
 
 from .case import Case, Segment, load_case
 from .catenary.frames import element_to_nodal, model_catenary, nodal_frames
-from .contact import contact
+from .contact import WireDofs, contact
 from .model import initialise
 from .monolithic import MonolithicModel
 from .passage import base_pose, plan_passage, strip_ends
@@ -111,7 +111,7 @@ def limit_steps_per_s(state, steps: int) -> float:
     pos[free] = np.arange(len(free))
     idx = pos[6 * wire.nodes[:, None] + np.arange(6)]
     to_nodal = cat.frames.blocks(wire.nodes)
-    to_global = to_nodal.transpose(0, 2, 1)
+    dofs = WireDofs(idx, np.zeros(idx.shape), cat.frames.R[wire.nodes])
     u, v, acc = cat.u[free].copy(), np.zeros(len(free)), np.zeros(len(free))
     f0 = cat.f0
     z3 = state.case.catenary.contact_wire_height_m - pant.roof_height_m + 0.01
@@ -120,8 +120,7 @@ def limit_steps_per_s(state, steps: int) -> float:
     for k in range(steps):
         r0, A = base_pose(state, pant, float(pas.s_at((k + 1) * h)))
         ra, rb = strip_ends(r0 + z3 * A[:, 2], A, pant.strip_length_m)
-        cp = contact(wire, lambda j: to_global[j] @ np.where(idx[j] >= 0, u[np.maximum(idx[j], 0)], 0.0), ra, rb,
-                     A[:, 2], pas.contact_stiffness, pas.wire_radius_m, element)
+        cp = contact(wire, dofs, u, ra, rb, A[:, 2], pas.contact_stiffness, pas.wire_radius_m, element)
         fc = np.zeros(len(free))
         if cp is not None:
             element = e = cp.element

@@ -4,7 +4,8 @@ Per contact wire: find the element whose xy projection crosses the strip's; eval
 the displaced wire point with the beam shape functions (linear axially, Hermite
 transversely); signed gap along the strip normal; force K max(0, -g).
 
-Written with plain floats and small numpy arrays: this runs inside every residual.
+The search and the wire point are compiled with numba (`_wire_point`): they run in
+every residual of the monolithic model, where the same code in Python took ~40 us a call.
 """
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ from dataclasses import dataclass
 from math import sqrt
 
 import numpy as np
+from numba import njit
 
 
 class Dewirement(RuntimeError):
@@ -57,28 +59,62 @@ class ContactPoint:
                             self.on_strip)
 
 
+@njit(cache=True)
 def hermite(xi: float):
+    """The beam's cubic shape functions at xi: N1, N2 (per unit length), N3, N4."""
     x2, x3 = xi * xi, xi * xi * xi
     return 1 - 3 * x2 + 2 * x3, xi - 2 * x2 + x3, 3 * x2 - 2 * x3, -x2 + x3
 
 
-def crossing(wire: WireGeometry, nodal, ra: np.ndarray, rb: np.ndarray, start: int):
-    """Element e and (xi, mu) where the strip a-b crosses the wire in the xy plane.
+@dataclass(frozen=True)
+class WireDofs:
+    """Where one wire's nodal values are read from a coordinate vector q.
 
-    nodal(k) -> (6,): displacement and rotation of wire node k (global). mu is the
-    distance from a along the strip's xy projection. Searches outwards from `start`.
-    Returns (e, xi, mu, lw, u_e, u_e1), lw the strip's length in xy and u_e, u_e1 the
-    nodal values of the element's nodes, or None off the wire's ends.
+    Node k's six values (three displacements, three rotations) are q[index[k]], or
+    held[k] where index is -1 (a DOF the model does not have), in the node's axes R[k]
+    (rows: the axes, global components; catenary.frames). index (n, 6) int, held (n, 6),
+    R (n, 3, 3).
     """
-    ax, ay = float(ra[0]), float(ra[1])
-    wx, wy = float(rb[0]) - ax, float(rb[1]) - ay
+
+    index: np.ndarray
+    held: np.ndarray
+    R: np.ndarray
+
+
+def global_dofs(wire: WireGeometry) -> WireDofs:
+    """The wire's nodes in a mesh-numbered vector in global axes (a displacement u)."""
+    n = len(wire.nodes)
+    return WireDofs(6 * np.asarray(wire.nodes, np.int64)[:, None] + np.arange(6), np.zeros((n, 6)),
+                    np.tile(np.eye(3), (n, 1, 1)))
+
+
+@njit(cache=True)
+def _nodal(dofs_index, held, R, q, k, out):
+    """Node k's six values in global axes into out (6,)."""
+    loc = np.empty(6)
+    for d in range(6):
+        g = dofs_index[k, d]
+        loc[d] = q[g] if g >= 0 else held[k, d]
+    for b in range(2):
+        for i in range(3):
+            out[3 * b + i] = R[k, 0, i] * loc[3 * b] + R[k, 1, i] * loc[3 * b + 1] + R[k, 2, i] * loc[3 * b + 2]
+
+
+@njit(cache=True)
+def _crossing(x0, dofs_index, held, R, q, ra, rb, start, ui, uj):
+    """Element e and (xi, mu) where the strip a-b crosses the wire in the xy plane,
+    searched outwards from `start`; ui, uj (6,) receive the element's nodal values.
+    mu: distance from a along the strip's xy projection, lw that projection's length.
+    Returns (e, xi, mu, lw), e = -1 off the wire's ends."""
+    ax, ay = ra[0], ra[1]
+    wx, wy = rb[0] - ax, rb[1] - ay
     lw = sqrt(wx * wx + wy * wy)
     wx, wy = wx / lw, wy / lw
-    x0 = wire.x0
-    n_el = len(wire.L)
+    n_el = x0.shape[0] - 1
     e = min(max(start, 0), n_el - 1)
     for _ in range(n_el):
-        ui, uj = nodal(e), nodal(e + 1)
+        _nodal(dofs_index, held, R, q, e, ui)
+        _nodal(dofs_index, held, R, q, e + 1, uj)
         pix, piy = x0[e, 0] + ui[0], x0[e, 1] + ui[1]
         ux, uy = x0[e + 1, 0] + uj[0] - pix, x0[e + 1, 1] + uj[1] - piy
         lu = sqrt(ux * ux + uy * uy)
@@ -88,60 +124,72 @@ def crossing(wire: WireGeometry, nodal, ra: np.ndarray, rb: np.ndarray, start: i
         bx, by = ax - pix, ay - piy
         lam = (-bx * wy + by * wx) / det
         mu = (ux * by - uy * bx) / det
-        xi = float(lam / lu)
+        xi = lam / lu
         if xi < 0.0:
             if e == 0:
-                return None
+                return -1, 0.0, 0.0, lw
             e -= 1
         elif xi > 1.0:
             if e == n_el - 1:
-                return None
+                return -1, 0.0, 0.0, lw
             e += 1
         else:
-            return e, xi, float(mu), lw, ui, uj
-    return None
+            return e, xi, mu, lw
+    return -1, 0.0, 0.0, lw
 
 
-def contact(wire: WireGeometry, nodal, ra: np.ndarray, rb: np.ndarray,
-            zeta: np.ndarray, K: float, r_wire: float, start: int, loads: bool = True) -> ContactPoint | None:
-    """Contact of the strip a-b (normal zeta) with one wire.
-
-    nodal(k) -> (6,): displacement and rotation of wire node k (global). Returns None
-    if the strip's projection does not cross this wire (off its ends). A wire crossing
-    the strip's line beyond the strip ends carries no force (on_strip False); whether
-    that is a dewirement is for :func:`check_strip` to judge. loads=False leaves
-    node_forces None (for a caller that sets the force itself).
-    """
-    hit = crossing(wire, nodal, ra, rb, start)
-    if hit is None:
-        return None
-    e, xi, mu, lw, q1, q2 = hit
-    on_strip = 0.0 <= mu <= lw
-    R, L = wire.R[e], float(wire.L[e])
-    # local displacements d and rotations t of both nodes: rows d1, t1, d2, t2
-    (d1x, d1y, d1z), (_, t1y, t1z), (d2x, d2y, d2z), (_, t2y, t2z) = \
-        (R @ np.concatenate([q1, q2]).reshape(4, 3).T).T.tolist()
+@njit(cache=True)
+def _wire_point(x0, Rw, L, dofs_index, held, R, q, ra, rb, zeta, r_wire, start):
+    """The crossing (e, xi, mu, lw) and, there, the gap along zeta [m], the lateral
+    position on the strip from its centre [m] and the strip point d below the wire
+    point (3,). e = -1: the strip does not cross the wire."""
+    ui, uj = np.empty(6), np.empty(6)
+    d = np.zeros(3)
+    e, xi, mu, lw = _crossing(x0, dofs_index, held, R, q, ra, rb, start, ui, uj)
+    if e < 0:
+        return e, xi, mu, lw, 0.0, 0.0, d
+    # local displacements and rotations of both nodes
+    loc = np.empty(12)
+    for b in range(4):
+        src = ui if b < 2 else uj
+        o = 3 * (b % 2)
+        for i in range(3):
+            loc[3 * b + i] = Rw[e, i, 0] * src[o] + Rw[e, i, 1] * src[o + 1] + Rw[e, i, 2] * src[o + 2]
     h1, h2, h3, h4 = hermite(xi)
-    loc = ((1 - xi) * d1x + xi * d2x,
-           h1 * d1y + h2 * L * t1z + h3 * d2y + h4 * L * t2z,
-           h1 * d1z - h2 * L * t1y + h3 * d2z - h4 * L * t2y)
-    # plain floats from here: the wire point c, the strip's line a-b, its point d below c
-    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
-    (pix, piy, piz), (pjx, pjy, pjz) = wire.x0[e:e + 2].tolist()
-    cx = pix + xi * (pjx - pix) + loc[0] * r00 + loc[1] * r10 + loc[2] * r20
-    cy = piy + xi * (pjy - piy) + loc[0] * r01 + loc[1] * r11 + loc[2] * r21
-    cz = piz + xi * (pjz - piz) + loc[0] * r02 + loc[1] * r12 + loc[2] * r22
-    (ax, ay, az), (bx, by, bz), (zx, zy, zz) = ra.tolist(), rb.tolist(), zeta.tolist()
-    ux, uy, uz = bx - ax, by - ay, bz - az
-    norm = sqrt(ux * ux + uy * uy + uz * uz)
-    ux, uy, uz = ux / norm, uy / norm, uz / norm
-    along = ux * (cx - ax) + uy * (cy - ay) + uz * (cz - az)
-    dx, dy, dz = ax + along * ux, ay + along * uy, az + along * uz
-    gap = (cx - dx) * zx + (cy - dy) * zy + (cz - dz) * zz - r_wire
+    Le = L[e]
+    lx = (1 - xi) * loc[0] + xi * loc[6]
+    ly = h1 * loc[1] + h2 * Le * loc[5] + h3 * loc[7] + h4 * Le * loc[11]
+    lz = h1 * loc[2] - h2 * Le * loc[4] + h3 * loc[8] - h4 * Le * loc[10]
+    c = np.empty(3)
+    for i in range(3):
+        c[i] = x0[e, i] + xi * (x0[e + 1, i] - x0[e, i]) + lx * Rw[e, 0, i] + ly * Rw[e, 1, i] + lz * Rw[e, 2, i]
+    u = rb - ra
+    norm = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
+    u = u / norm
+    along = u[0] * (c[0] - ra[0]) + u[1] * (c[1] - ra[1]) + u[2] * (c[2] - ra[2])
+    d = ra + along * u
+    gap = (c[0] - d[0]) * zeta[0] + (c[1] - d[1]) * zeta[1] + (c[2] - d[2]) * zeta[2] - r_wire
+    return e, xi, mu, lw, gap, along - 0.5 * norm, d
+
+
+def contact(wire: WireGeometry, dofs: WireDofs, q: np.ndarray, ra: np.ndarray, rb: np.ndarray,
+            zeta: np.ndarray, K: float, r_wire: float, start: int, loads: bool = True) -> ContactPoint | None:
+    """Contact of the strip a-b (normal zeta) with one wire, its nodal values read from q
+    through `dofs`.
+
+    Returns None if the strip's projection does not cross this wire (off its ends),
+    searching from element `start`. A wire crossing the strip's line beyond the strip
+    ends carries no force (on_strip False); whether that is a dewirement is for
+    :func:`check_strip` to judge. loads=False leaves node_forces None (for a caller
+    that sets the force itself).
+    """
+    e, xi, mu, lw, gap, lateral, d = _wire_point(wire.x0, wire.R, wire.L, dofs.index, dofs.held, dofs.R, q,
+                                                 ra, rb, zeta, r_wire, start)
+    if e < 0:
+        return None
+    on_strip = 0.0 <= mu <= lw
     f = K * -gap if gap < 0.0 and on_strip else 0.0
-    lateral = along - 0.5 * norm  # from the strip's centre
-    return ContactPoint(e, xi, lateral, gap, f, np.array([dx, dy, dz]),
-                        nodal_load(wire, e, xi, f * zeta) if loads else None, on_strip)
+    return ContactPoint(e, xi, lateral, gap, f, d, nodal_load(wire, e, xi, f * zeta) if loads else None, on_strip)
 
 
 def check_strip(points: list, half_length_m: float) -> list:

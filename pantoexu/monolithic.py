@@ -43,16 +43,18 @@ import dataclasses
 import math
 import sys
 import time
+from math import sqrt
 
 import exudyn as exu
 import numpy as np
+from numba import njit
 from exudyn.utilities import (LoadCoordinate, LoadForceVector, MarkerBodyPosition, MarkerNodeCoordinate,
                               MarkerNodeCoordinates, NodeGenericODE2, NodePointGround, ObjectConnectorCoordinate,
                               ObjectConnectorCoordinateVector, ObjectGenericODE2)
 
 from .catenary.frames import element_to_nodal, model_catenary, nodal_frames
 from .catenary.statics import StaticState
-from .contact import Dewirement, check_strip, contact, nodal_load
+from .contact import Dewirement, WireDofs, check_strip, contact, nodal_load
 from .pantograph import G
 from .passage import (QuasiStaticContact, Recorder, Run, SimulationError, SnapshotRecorder, base_pose,
                       quasi_static_contact, rigid_wire_head_height, solver_inputs, strip_ends)
@@ -62,7 +64,9 @@ NEWMARK_BETA, NEWMARK_GAMMA = 0.25, 0.5
 DROPPER_SLOTS = 96  # droppers that may be slack at the same time
 BASE_VELOCITY_DS_M = 1e-3  # central-difference spacing of the base's velocity along the track
 JACOBIAN_TURN_RAD = 1e-3  # the joints' rows and the kept LU are refreshed when zeta has turned this much ...
-JACOBIAN_MIN_STEPS = 25  # ... but not more often (a refresh costs about five steps)
+JACOBIAN_MIN_STEPS = 100  # ... but not more often: a refresh costs ~11 ms, nine window steps, and in
+# transitions (where zeta turns 1e-3 rad in fewer steps than this) every 25 steps cost a fifth of the time
+# for 3e-5 N less error than every 100 (notes/performance.md, round 10)
 JACOBIAN_MAX_STEPS = 1000  # and at least this often
 FRAME_TOL = 1e-12  # a frame that moved less than this since the joints were aligned has not turned
 STAGE_GAP_M = 0.15  # geometric spacing of m1, m2 below the head along zeta (no physical effect)
@@ -342,9 +346,10 @@ class MonolithicModel:
         - the load (R(t) - R_J)^T lambda on the mass turns the reaction R_J^T lambda onto R(t),
           lambda the last step's multipliers (smooth: _smooth_joint_accelerations).
         What remains is the turn since the refresh (< JACOBIAN_TURN_RAD) times the step's
-        changes in z and lambda: 3e-5 N in the contact force against the joint re-aligned
-        every step, both at Newton tolerance 1e-10, on a transition into R = 1500 m; 7e-3 N
-        where a transition meets the circular curve (the roll rate's kink), on R = 6000 m."""
+        changes in z and lambda: 1.2e-4 N in the contact force against the joint re-aligned
+        every step on a transition into R = 1500 m (3e-5 N with a refresh every 25 steps
+        instead of 100); 7e-3 N where a transition meets the circular curve (the roll
+        rate's kink), on R = 6000 m, measured with refreshes every 25 steps."""
         A = self._frame_at(t)
         turning = np.abs(A - self._aligned_frame).max() > FRAME_TOL
         if not turning and not self._holding:
@@ -469,11 +474,11 @@ class MonolithicModel:
         self.gidx = np.where(self.local >= 0, start[np.maximum(node, 0)] + self.local, -1)
         # what a DOF the model does not have stays at (zero at supports, static outside a window)
         u_model = self.cat.u
-        self.wire_static = [u_model[6 * w.nodes[:, None] + np.arange(6)] for w in self.passage.wires]
-        self.wire_gidx = [self.gidx[6 * w.nodes[:, None] + np.arange(6)] for w in self.passage.wires]
+        self.wire_dofs = [WireDofs(self.gidx[6 * w.nodes[:, None] + np.arange(6)],
+                                   u_model[6 * w.nodes[:, None] + np.arange(6)], self.cat.frames.R[w.nodes])
+                          for w in self.passage.wires]
         # per wire node: global -> nodal axes of its displacements and rotations (6, 6)
         self.wire_to_nodal = [self.cat.frames.blocks(w.nodes) for w in self.passage.wires]
-        self.wire_to_global = [np.ascontiguousarray(b.transpose(0, 2, 1)) for b in self.wire_to_nodal]
         self.drop_cw, self.drop_mw = self.gidx[self.drop_dofs].T.copy()  # each dropper's CW z and MW z coordinate
         arm_nodes = np.array([a.cw_node for a in st.mesh.arms], int)
         self.arm_gidx = self.gidx[6 * arm_nodes + 2]
@@ -495,6 +500,7 @@ class MonolithicModel:
         self.head_step_inverse = np.linalg.inv(self.pant.step_matrix(self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA))
         self.k_drop = st.droppers.k(st.l0_m)
         self.N0_drop = st.droppers.N0(st.l0_m)
+        self._all_droppers = np.arange(len(self.N0_drop))
         self.beta = st.case.catenary.rayleigh_beta_s
         # a dropper's stiffness within one step, elastic plus Rayleigh viscous (step_compliance)
         self.k_step_drop = self.k_drop * (1.0 + self.beta * NEWMARK_GAMMA / (NEWMARK_BETA * self.passage.dt_s))
@@ -510,6 +516,7 @@ class MonolithicModel:
             self.drop_applied = {d: c for d, c in ho.drop_applied.items() if self.slack[d]}
         self.residual_calls = 0
         self._last_contact = None
+        self._key_index: dict[tuple, np.ndarray] = {}  # _contact_key's coordinates per crossed elements
         self._predicted = False  # the last pre-Newton call solved the loads from a predictor
         self._kept_prediction = False  # the iterate Exudyn checks has the predicted loads
         self.predictions_refused = 0
@@ -545,12 +552,8 @@ class MonolithicModel:
         ra, rb = strip_ends(r3, A, self.pant.strip_length_m)
         zeta = A[:, 2]
         pts = []
-        for w_i, (wire, gi, u0, to_global) in enumerate(zip(self.passage.wires, self.wire_gidx, self.wire_static,
-                                                            self.wire_to_global)):
-            def nodal(k, gi=gi, u0=u0, to_global=to_global):
-                g = gi[k]
-                return to_global[k] @ np.where(g >= 0, q[g], u0[k])
-            cp = contact(wire, nodal, ra, rb, zeta, self.passage.contact_stiffness,
+        for w_i, (wire, dofs) in enumerate(zip(self.passage.wires, self.wire_dofs)):
+            cp = contact(wire, dofs, q, ra, rb, zeta, self.passage.contact_stiffness,
                          self.passage.wire_radius_m, self.elements[w_i], loads=self.compliance is None)
             if cp is not None and cp.on_strip and not self.wire_loads[w_i]:
                 raise SimulationError(f"the strip touches contact wire {w_i} at t = {t:.4f} s, but that wire "
@@ -591,11 +594,11 @@ class MonolithicModel:
         idx = np.flatnonzero(self.slack)
         return idx, self._dropper_forces(q, v, idx)
 
-    def _dropper_forces(self, q, v, idx=slice(None)) -> np.ndarray:
+    def _dropper_forces(self, q, v, idx: np.ndarray | None = None) -> np.ndarray:
         """Droppers' total (elastic + beta K viscous) forces N0 + k (d + beta_R d') [N] from
         coordinates q, v (droppers idx; default all)."""
-        cw, mw = self.drop_cw[idx], self.drop_mw[idx]
-        return self.N0_drop[idx] + self.k_drop[idx] * (q[mw] - q[cw] + self.beta * (v[mw] - v[cw]))
+        return _total_dropper_forces(self.N0_drop, self.k_drop, self.drop_cw, self.drop_mw, self.beta, q, v,
+                                     self._all_droppers if idx is None else idx)
 
     def _apply_droppers(self, idx: np.ndarray, comp: np.ndarray):
         """Set the slack droppers' loads `comp` on their pool slots; free the slots of
@@ -633,12 +636,7 @@ class MonolithicModel:
         if kept and self._prediction_error(q, t, N) > PREDICTED_LOAD_TOL_N:
             self.predictions_refused += 1
             return [1.0, -1.0]  # repeat the step, loads re-solved in every iteration
-        new = self.slack.copy()
-        new[N < -SLACK_TOL_N] = True
-        new[N > SLACK_TOL_N] = False
-        new &= self.drop_live
-        changed = int((new != self.slack).sum())
-        self.slack = new
+        self.slack, changed = _slack_update(N, self.slack, self.drop_live, SLACK_TOL_N)
         return [float(changed), -1.0]
 
     def _prediction_error(self, q, t, N) -> float:
@@ -726,21 +724,11 @@ class MonolithicModel:
         uplift, inertia, turn loads) and the base's offset from where the step takes it,
         through the pantograph's step matrix, plus the head's move across the held rows
         onto its joint's line (_align_with_track)."""
-        g = self.chain_xyz
-        P, V = self.chain_ref + q[g], v[g]  # (4, 3): base, m1, m2, m3
         pant, h = self.pant, self.passage.dt_s
-        d = P[1:] - P[:-1]  # stage s between chain[s] and chain[s + 1]
-        length = np.sqrt((d * d).sum(axis=1))
-        tension = np.zeros(4)  # none above the head
-        tension[:3] = pant.k * (length - self.stage_len) + pant.c * ((V[1:] - V[:-1]) * d).sum(axis=1) / length \
-            - self.stage_pre
-        zj = self._held_zeta  # the joints' free direction (_align_with_track)
-        R = tension[1:] - tension[:3] - pant.m * (G * zj[2] + a[g[1:]] @ zj) + self._turn_force @ zj
-        r_b = self._base_end
-        R[0] += pant.uplift_N + (pant.k[0] + NEWMARK_GAMMA / (NEWMARK_BETA * h) * pant.c[0]) * ((r_b - P[0]) @ zeta)
-        # the head's move onto its joint's line, across the held rows
-        across = self._rows.T @ (self._rows @ (r_b - P[3]) - self._offsets[2])
-        return float(self.head_step_inverse[2] @ R + across @ zeta)
+        base_k = pant.k[0] + NEWMARK_GAMMA / (NEWMARK_BETA * h) * pant.c[0]
+        return _head_step(q, v, a, self.chain_xyz, self.chain_ref, pant.k, pant.c, self.stage_len, self.stage_pre,
+                          pant.m, self._held_zeta, self._turn_force, self._base_end, self._rows, self._offsets[2],
+                          zeta, self.head_step_inverse[2], pant.uplift_N, base_k)
 
     # ------------------------------------------------------------------ stepping
     def _settings(self) -> exu.SimulationSettings:
@@ -773,14 +761,15 @@ class MonolithicModel:
         ss.show.computationTime = False
         return ss
 
-    def _contact_key(self, q, pts) -> tuple:
+    def _contact_key(self, q, pts) -> bytes:
         """The coordinates a contact evaluation depends on (head and crossing elements)."""
-        key = q[self.head_xyz].tolist()
-        for gi, cp in zip(self.wire_gidx, pts):
-            if cp is not None:
-                g = gi[cp.element:cp.element + 2].ravel()
-                key.extend(q[g[g >= 0]].tolist())
-        return tuple(key)
+        elements = tuple(-1 if cp is None else cp.element for cp in pts)
+        idx = self._key_index.get(elements)
+        if idx is None:
+            idx = np.concatenate([self.head_xyz] + [d.index[e:e + 2].ravel() for d, e in zip(self.wire_dofs, elements)
+                                                    if e >= 0])
+            idx = self._key_index[elements] = idx[idx >= 0]
+        return q.take(idx).tobytes()
 
     def _converged_contact(self, q, t):
         """The contact at the accepted state of the step ending at t: the last residual's
@@ -806,12 +795,12 @@ class MonolithicModel:
         force = sum(wire_force)
         active = [p for p in on if p.force_N > 0] or on
         lateral = sum(p.lateral_m * p.force_N for p in active) / force if force > 0 else active[0].lateral_m
-        arm = np.where(self.arm_gidx >= 0, q[self.arm_gidx] - self.arm_static, 0.0)
+        arm, largest = _arm_uplift(q, self.arm_gidx, self.arm_static)
         head_dz = float((r3 - self._base_at(t)[0]) @ zeta) - self.z0[2]
-        if not (math.isfinite(force) and np.all(np.isfinite(arm))):
+        if not (math.isfinite(force) and math.isfinite(largest)):
             raise SimulationError(f"the solution is no longer finite at t = {t:.4f} s "
                                   f"(s = {float(self.passage.s_at(t)):.2f} m)")
-        if abs(head_dz) > RUNAWAY_M or np.abs(arm).max() > RUNAWAY_M:
+        if abs(head_dz) > RUNAWAY_M or largest > RUNAWAY_M:
             worst = int(np.argmax(np.abs(arm)))
             raise SimulationError(
                 f"runaway displacement at t = {t:.4f} s (s = {float(self.passage.s_at(t)):.2f} m): head moved "
@@ -909,3 +898,85 @@ class MonolithicModel:
         node = self.mbs.GetObject(self.base)['nodeNumber']
         r = np.array(self.mbs.GetNodeOutput(node, exu.OutputVariableType.Position))
         return r, self._frame_at(self.mbs.systemData.GetTime())
+
+
+# ------------------------------------------------------------------ compiled kernels
+# Called once or twice per step; in numpy their few small array operations cost more in
+# call overhead than in arithmetic.
+
+@njit(cache=True)
+def _head_step(q, v, a, g, ref, k, c, length0, pre, m, zj, turn, r_b, rows, offsets, zeta, inverse, uplift, base_k):
+    """MonolithicModel._head_step's arithmetic: g (4, 3) the ODE2 indices and ref (4, 3)
+    the reference positions of base, m1, m2, m3; k, c, length0, pre (3,) the stages;
+    zj the joints' free direction, turn (3, 3) the turn loads, r_b the base's step end,
+    rows (2, 3) and offsets (2,) the head's held joint, inverse (3,) the head's row of
+    the pantograph's step matrix inverse, base_k the base stage's step stiffness."""
+    P = np.empty((4, 3))
+    V = np.empty((4, 3))
+    for i in range(4):
+        for j in range(3):
+            P[i, j] = ref[i, j] + q[g[i, j]]
+            V[i, j] = v[g[i, j]]
+    tension = np.zeros(4)  # none above the head
+    for s in range(3):
+        d0, d1, d2 = P[s + 1, 0] - P[s, 0], P[s + 1, 1] - P[s, 1], P[s + 1, 2] - P[s, 2]
+        length = sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+        rate = (V[s + 1, 0] - V[s, 0]) * d0 + (V[s + 1, 1] - V[s, 1]) * d1 + (V[s + 1, 2] - V[s, 2]) * d2
+        tension[s] = k[s] * (length - length0[s]) + c[s] * rate / length - pre[s]
+    step = 0.0
+    for i in range(3):
+        acc = a[g[i + 1, 0]] * zj[0] + a[g[i + 1, 1]] * zj[1] + a[g[i + 1, 2]] * zj[2]
+        R = tension[i + 1] - tension[i] - m[i] * (G * zj[2] + acc) \
+            + turn[i, 0] * zj[0] + turn[i, 1] * zj[1] + turn[i, 2] * zj[2]
+        if i == 0:
+            R += uplift + base_k * ((r_b[0] - P[0, 0]) * zeta[0] + (r_b[1] - P[0, 1]) * zeta[1]
+                                    + (r_b[2] - P[0, 2]) * zeta[2])
+        step += inverse[i] * R
+    for r in range(rows.shape[0]):  # the head's move onto its joint's line, across the held rows
+        off = rows[r, 0] * (r_b[0] - P[3, 0]) + rows[r, 1] * (r_b[1] - P[3, 1]) + rows[r, 2] * (r_b[2] - P[3, 2]) \
+            - offsets[r]
+        step += off * (rows[r, 0] * zeta[0] + rows[r, 1] * zeta[1] + rows[r, 2] * zeta[2])
+    return step
+
+
+@njit(cache=True)
+def _total_dropper_forces(N0, k, cw, mw, beta, q, v, idx):
+    """Droppers idx's total forces N0 + k (d + beta d') [N], d = q[mw] - q[cw] their elongation."""
+    out = np.empty(len(idx))
+    for j in range(len(idx)):
+        d = idx[j]
+        out[j] = N0[d] + k[d] * (q[mw[d]] - q[cw[d]] + beta * (v[mw[d]] - v[cw[d]]))
+    return out
+
+
+@njit(cache=True)
+def _slack_update(N, slack, live, tol):
+    """The slack set after a converged step (|N| <= tol keeps a dropper's state) and how
+    many droppers changed."""
+    new = slack.copy()
+    changed = 0
+    for d in range(len(N)):
+        if N[d] < -tol:
+            new[d] = True
+        elif N[d] > tol:
+            new[d] = False
+        new[d] = new[d] and live[d]
+        changed += new[d] != slack[d]
+    return new, changed
+
+
+@njit(cache=True)
+def _arm_uplift(q, idx, static):
+    """Each steady arm's contact-wire uplift [m] from static (0 for a DOF the model does
+    not have) and the largest |uplift| (NaN if any is not finite)."""
+    arm = np.zeros(len(idx))
+    largest = 0.0
+    for i in range(len(idx)):
+        if idx[i] >= 0:
+            arm[i] = q[idx[i]] - static[i]
+        x = abs(arm[i])
+        if not np.isfinite(x):
+            largest = np.nan
+        elif x > largest:
+            largest = x
+    return arm, largest

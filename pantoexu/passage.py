@@ -12,7 +12,7 @@ import numpy as np
 
 from .catenary.statics import StaticState
 from .catenary.statics import solve_static
-from .contact import WireGeometry, contact, nodal_load, wire_geometry
+from .contact import WireGeometry, contact, global_dofs, nodal_load, wire_geometry
 from .pantograph import PantographModel
 
 
@@ -86,7 +86,7 @@ def rigid_wire_head_height(state: StaticState, pant: PantographModel, passage: P
     z3 = state.case.catenary.contact_wire_height_m - pant.roof_height_m
     for _ in range(3):
         ra, rb = strip_ends(r0 + z3 * zeta, A, pant.strip_length_m)
-        hits = [(w, contact(w, _nodal(u, w), ra, rb, zeta, passage.contact_stiffness,
+        hits = [(w, contact(w, global_dofs(w), u, ra, rb, zeta, passage.contact_stiffness,
                             passage.wire_radius_m, 0)) for w in passage.wires]
         hits = [h for h in hits if h[1] is not None and h[1].on_strip]
         if not hits:
@@ -94,11 +94,6 @@ def rigid_wire_head_height(state: StaticState, pant: PantographModel, passage: P
         wire, top = min(hits, key=lambda h: h[1].gap_m)  # the lowest wire touches first
         z3 += top.gap_m + pant.F0 / passage.contact_stiffness
     return z3, wire, top, zeta
-
-
-def _nodal(u: np.ndarray, wire: WireGeometry):
-    un = u[6 * wire.nodes[:, None] + np.arange(6)]
-    return lambda k: un[k]
 
 
 @dataclass(frozen=True)

@@ -43,6 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
+from numba import njit
 from scipy.sparse.linalg import splu
 
 from .catenary.frames import ModelCatenary, element_to_nodal
@@ -86,7 +87,9 @@ class Patch:
         self.rows = np.flatnonzero(dist <= radius)
         self.whole = len(self.rows) == sc.n
         self.edge = dist[self.rows] > radius - 0.2 * PATCH_REACH_M
-        self.lu = splu(sc.S[self.rows][:, self.rows].tocsc())
+        # S is symmetric positive definite: its diagonal pivots are stable, and keeping
+        # them leaves a third less fill than partial pivoting (solves ~40 % cheaper)
+        self.lu = splu(sc.S[self.rows][:, self.rows].tocsc(), diag_pivot_thresh=0.0)
 
 
 @dataclass
@@ -94,15 +97,16 @@ class Influence:
     """S^-1 of a few unit loads, kept on the rows where it is not negligible (zero beyond).
 
     rows (r,): sorted free-DOF positions; X (r, k): the responses there; own (k, k):
-    their values at the loads' own DOFs (the loads' compliances); KCM (r, 3n): those
-    rows of [K C M], f0 (r,): of the constant load, for residuals. A condensed influence
+    their values at the loads' own DOFs (the loads' compliances); KCM: those rows of
+    [K C M] (r, 3n) as CSR arrays (indptr, indices, data), f0 (r,): of the constant
+    load, for residuals. A condensed influence
     holds G (k, c) = X^T KCM in its non-zero columns `cols` (c,) of [q, v, a] and
     g0 = X^T f0 instead (see condensed)."""
 
     rows: np.ndarray
     X: np.ndarray
     own: np.ndarray
-    KCM: object
+    KCM: tuple[np.ndarray, np.ndarray, np.ndarray] | None
     f0: np.ndarray | None
     cols: np.ndarray | None = None
     G: np.ndarray | None = None
@@ -110,26 +114,26 @@ class Influence:
 
     def values(self, x: np.ndarray, at: np.ndarray) -> np.ndarray:
         """Response combination X @ x at free-DOF positions `at` (-1 or not kept: 0)."""
-        rows = self.rows
-        i = np.minimum(np.searchsorted(rows, at), len(rows) - 1)
-        hit = (rows[i] == at) & (at >= 0)
-        return np.where(hit, self.X[i] @ x, 0.0)
+        return _values_at(self.rows, self.X, x, at)
 
-    def project(self, x: np.ndarray, qva: np.ndarray) -> float:
-        """(X x)^T (f0 - [K C M] qva): the residual [N] of the catenary's state qva =
-        [q, v, a] seen by the response X x."""
+    def project(self, x: np.ndarray, qva: tuple[np.ndarray, np.ndarray, np.ndarray]) -> float:
+        """(X x)^T (f0 - [K C M] [q; v; a]): the residual [N] of the catenary's state
+        qva = (q, v, a) (free DOFs) seen by the response X x."""
+        q, v, a = qva
         if self.G is not None:
-            return float(x @ (self.g0 - self.G @ qva[self.cols]))
-        return float((self.X @ x) @ (self.f0 - self.KCM @ qva))
+            return _condensed_seen(self.G, self.g0, self.cols, x, q, v, a)
+        return _residual_seen(self.X, x, self.f0, *self.KCM, q, v, a)
 
-    def condensed(self) -> "Influence":
+    def condensed(self, n_cols: int) -> "Influence":
         """The same influence with X^T [K C M] formed once: for a single load that stays
         in the solve for many steps (a slack dropper; a contact element is crossed in
-        ~10 steps, fewer than forming it costs), project() then touches k rows, not r."""
-        KCM = self.KCM
-        cols = np.flatnonzero(np.bincount(KCM.indices, minlength=KCM.shape[1]))
-        return Influence(self.rows, self.X, self.own, None, None, cols,
-                         np.ascontiguousarray((KCM.T @ self.X)[cols].T), self.X.T @ self.f0)
+        ~10 steps, fewer than forming it costs), project() then touches k rows, not r.
+        n_cols: the columns of [K C M] (3 n)."""
+        indptr, indices, data = self.KCM
+        G = sp.csr_matrix((data, indices, indptr), shape=(len(self.rows), n_cols)).T @ self.X
+        cols = np.flatnonzero(np.bincount(indices, minlength=n_cols))
+        return Influence(self.rows, self.X, self.own, None, None, cols, np.ascontiguousarray(G[cols].T),
+                         self.X.T @ self.f0)
 
 
 @dataclass
@@ -201,12 +205,12 @@ class StepCompliance:
             B = np.zeros((len(patch.rows), loads.shape[1]))
             B[at] = loads
             X = patch.lu.solve(B)
-            mag = np.abs(X).max(axis=1)
-            if patch.whole or not patch.edge.any() or mag[patch.edge].max() <= PATCH_TOL * mag.max():
-                keep = mag > PATCH_TOL * mag.max()
+            keep, at_edge = _kept_rows(X, patch.edge, PATCH_TOL)
+            if patch.whole or not at_edge:
                 rows = patch.rows[keep]
                 own = loads.T @ X[at]
-                return Influence(rows, X[keep], own, self.KCM[rows], self.f0[rows])
+                KCM = self.KCM
+                return Influence(rows, X[keep], own, _csr_rows(KCM.indptr, KCM.indices, KCM.data, rows), self.f0[rows])
             self.reach *= 1.5
             self._patches.clear()
 
@@ -228,7 +232,7 @@ class StepCompliance:
             rows = self.pos[dofs]
             keep = rows >= 0
             signs = np.array([[-1.0], [1.0]])[keep]
-            return self._influence(rows[keep], signs, self.dof_xyz[rows[keep]].mean(axis=0)).condensed()
+            return self._influence(rows[keep], signs, self.dof_xyz[rows[keep]].mean(axis=0)).condensed(3 * self.n)
         return self._droppers.get_or_make(d, make)
 
     # ------------------------------------------------------------------ solve
@@ -268,30 +272,166 @@ class StepCompliance:
         f_q = droppers.f_q
         if predictor is not None:
             # the catenary's own Newton step y^T r, r with the droppers' applied loads
-            qva = np.concatenate(predictor)
-            seen = np.array([c.element.influence.project(ph, qva) for c, ph in zip(contacts, phi)]
-                            + [xi.project(_ONE, qva) for xi in x])
+            seen = np.array([c.element.influence.project(ph, predictor) for c, ph in zip(contacts, phi)]
+                            + [xi.project(_ONE, predictor) for xi in x])
             seen += C[:, m:] @ droppers.applied
             gap_q = gap_q + seen[:m]
             f_q = f_q + droppers.k_e * seen[m:]
-        # droppers: (I - k_e C_dd) dz - k_e C_dc dF = f(q) - f_a
-        A = np.zeros((m + p, m + p))
-        rhs = np.zeros(m + p)
-        A[m:] = -droppers.k_e[:, None] * C[m:]
-        diag = np.arange(m, m + p)
-        A[diag, diag] += 1.0
-        rhs[m:] = f_q - droppers.applied
-        # contacts: active dF/K + C_c. dz = -gap(q) - F_a/K; inactive dF = -F_a
-        active = gap_q - C[:m, :m] @ z_a[:m] < 0.0
-        for _ in range(2 * m + 1):
-            for j in range(m):
-                A[j] = C[j] if active[j] else 0.0
-                A[j, j] += 1.0 / stiffness if active[j] else 1.0
-                rhs[j] = -gap_q[j] - z_a[j] / stiffness if active[j] else -z_a[j]
-            z = z_a + np.linalg.solve(A, rhs)
-            gap = gap_q + C[:m] @ (z - z_a)
-            now = np.where(active, z[:m] > 0.0, gap < 0.0)
-            if (now == active).all():
-                break
-            active = now
+        z = _coupled_loads(C, z_a, gap_q, f_q, droppers.applied, droppers.k_e, m, stiffness)
         return np.maximum(z[:m], 0.0), z[m:]
+
+
+# ------------------------------------------------------------------ compiled kernels
+# The step solve runs once or twice per step on a handful of loads: in numpy each of
+# these small products cost 5-30 us of call overhead, more than their arithmetic.
+
+@njit(cache=True)
+def _values_at(rows, X, x, at):
+    """(X @ x)[i] where rows[i] == at[j], for each j (0 where at[j] is -1 or not a row)."""
+    out = np.zeros(len(at))
+    for j in range(len(at)):
+        i = np.searchsorted(rows, at[j])
+        if at[j] >= 0 and i < len(rows) and rows[i] == at[j]:
+            s = 0.0
+            for c in range(X.shape[1]):
+                s += X[i, c] * x[c]
+            out[j] = s
+    return out
+
+
+@njit(cache=True)
+def _residual_seen(X, x, f0, indptr, indices, data, q, v, a):
+    """(X x)^T (f0 - KCM [q; v; a]), KCM given by its CSR arrays (rows of X)."""
+    n = q.shape[0]
+    s = 0.0
+    for i in range(X.shape[0]):
+        y = 0.0
+        for c in range(X.shape[1]):
+            y += X[i, c] * x[c]
+        r = f0[i]
+        for k in range(indptr[i], indptr[i + 1]):
+            col = indices[k]  # written out: a helper taking the arrays costs 20x here
+            r -= data[k] * (q[col] if col < n else (v[col - n] if col < 2 * n else a[col - 2 * n]))
+        s += y * r
+    return s
+
+
+@njit(cache=True)
+def _condensed_seen(G, g0, cols, x, q, v, a):
+    """x^T (g0 - G [q; v; a][cols])."""
+    n = q.shape[0]
+    s = 0.0
+    for j in range(G.shape[0]):
+        r = g0[j]
+        for k in range(len(cols)):
+            col = cols[k]
+            r -= G[j, k] * (q[col] if col < n else (v[col - n] if col < 2 * n else a[col - 2 * n]))
+        s += x[j] * r
+    return s
+
+
+@njit(cache=True)
+def _small_solve(A, b):
+    """x with A x = b, Gaussian elimination with partial pivoting (A is a few by a few:
+    LAPACK's call costs more here)."""
+    n = len(b)
+    M = A.copy()
+    x = b.copy()
+    for c in range(n):
+        p = c
+        for r in range(c + 1, n):
+            if abs(M[r, c]) > abs(M[p, c]):
+                p = r
+        if p != c:
+            for k in range(n):
+                M[c, k], M[p, k] = M[p, k], M[c, k]
+            x[c], x[p] = x[p], x[c]
+        for r in range(c + 1, n):
+            f = M[r, c] / M[c, c]
+            for k in range(c, n):
+                M[r, k] -= f * M[c, k]
+            x[r] -= f * x[c]
+    for c in range(n - 1, -1, -1):
+        s = x[c]
+        for k in range(c + 1, n):
+            s -= M[c, k] * x[k]
+        x[c] = s / M[c, c]
+    return x
+
+
+@njit(cache=True)
+def _coupled_loads(C, z_a, gap_q, f_q, applied, k_e, m, stiffness):
+    """The loads z (m contacts, then the droppers) of the step's linear model, given the
+    compliances C, the applied loads z_a, the iterate's gaps gap_q and dropper loads f_q.
+
+    droppers: (I - k_e C_dd) dz - k_e C_dc dF = f(q) - f_a; contacts: active
+    dF/K + C_c. dz = -gap(q) - F_a/K, inactive dF = -F_a; the active set is iterated
+    until consistent."""
+    n = C.shape[0]
+    if n == 0:
+        return z_a.copy()
+    A = np.zeros((n, n))
+    rhs = np.zeros(n)
+    for i in range(m, n):
+        for j in range(n):
+            A[i, j] = -k_e[i - m] * C[i, j]
+        A[i, i] += 1.0
+        rhs[i] = f_q[i - m] - applied[i - m]
+    active = np.empty(m, np.bool_)
+    for j in range(m):
+        g = gap_q[j]
+        for k in range(m):
+            g -= C[j, k] * z_a[k]
+        active[j] = g < 0.0
+    z = z_a.copy()
+    for _ in range(2 * m + 1):
+        for j in range(m):
+            for k in range(n):
+                A[j, k] = C[j, k] if active[j] else 0.0
+            A[j, j] += 1.0 / stiffness if active[j] else 1.0
+            rhs[j] = -gap_q[j] - z_a[j] / stiffness if active[j] else -z_a[j]
+        dz = _small_solve(A, rhs)
+        z = z_a + dz
+        same = True
+        for j in range(m):
+            g = gap_q[j]
+            for k in range(n):
+                g += C[j, k] * dz[k]
+            now = z[j] > 0.0 if active[j] else g < 0.0
+            same = same and now == active[j]
+            active[j] = now
+        if same:
+            break
+    return z
+
+
+@njit(cache=True)
+def _kept_rows(X, edge, tol):
+    """The rows where some response of X exceeds tol times the largest, and whether one
+    of the rows flagged `edge` does (the patch is then too small)."""
+    peak = 0.0
+    mag = np.zeros(X.shape[0])
+    for i in range(X.shape[0]):
+        for c in range(X.shape[1]):
+            mag[i] = max(mag[i], abs(X[i, c]))
+        peak = max(peak, mag[i])
+    keep = mag > tol * peak
+    at_edge = False
+    for i in range(X.shape[0]):
+        at_edge = at_edge or (edge[i] and keep[i])
+    return keep, at_edge
+
+
+@njit(cache=True)
+def _csr_rows(indptr, indices, data, rows):
+    """The CSR arrays (indptr, indices, data) of the rows `rows` of a CSR matrix."""
+    ip = np.zeros(len(rows) + 1, np.int64)
+    for i in range(len(rows)):
+        ip[i + 1] = ip[i] + indptr[rows[i] + 1] - indptr[rows[i]]
+    ix = np.empty(ip[-1], indices.dtype)
+    dx = np.empty(ip[-1])
+    for i in range(len(rows)):
+        lo, hi = indptr[rows[i]], indptr[rows[i] + 1]
+        ix[ip[i]:ip[i + 1]] = indices[lo:hi]
+        dx[ip[i]:ip[i + 1]] = data[lo:hi]
+    return ip, ix, dx

@@ -65,10 +65,11 @@ def _curve_state(*segments):
 
 def test_held_joint_rows_give_the_joint_along_the_turning_zeta(monkeypatch):
     """On a transition zeta turns by 3.8e-5 rad per step. The joints' rows are held
-    between Jacobian refreshes (every ~1e-3 rad), with offsets and turn loads that keep
-    the joint along zeta(t): the contact force matches a run whose rows (and Jacobian)
-    are re-aligned every step to 3e-4 N (measured: 3.0e-5 N), and the held run keeps one
-    solve per step. Without the turn loads the difference is 0.065 N, without the
+    between Jacobian refreshes (every ~1e-3 rad, at most every JACOBIAN_MIN_STEPS), with
+    offsets and turn loads that keep the joint along zeta(t): the contact force matches a
+    run whose rows (and Jacobian) are re-aligned every step to 3e-4 N (measured: 1.2e-4 N
+    with a refresh every 100 steps, 3.0e-5 N every 25), and the held run keeps one solve
+    per step. Without the turn loads the difference is 0.065 N, without the
     smoothed joint accelerations (the multipliers then alternate) 0.0033 N, without the
     offsets 17.7 N."""
     from pantoexu import monolithic

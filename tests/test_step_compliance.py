@@ -75,7 +75,7 @@ def test_projections_are_the_whole_residual_seen_by_the_response(state):
     for infl, x in ((el.influence, rng.normal(size=6)), (drop, np.ones(1))):
         y = np.zeros(sc.n)
         y[infl.rows] = infl.X @ x
-        assert infl.project(x, qva) == pytest.approx(y @ r, rel=1e-10, abs=1e-12 * np.abs(y).sum() * np.abs(r).max())
+        assert infl.project(x, (qva[:sc.n], qva[sc.n:2 * sc.n], qva[2 * sc.n:])) == pytest.approx(y @ r, rel=1e-10, abs=1e-12 * np.abs(y).sum() * np.abs(r).max())
 
 
 def test_step_solve_converges_in_one_newton_solve_to_the_plain_iterations_state(state):
@@ -116,3 +116,75 @@ def test_refused_predictions_repeat_the_step_to_the_same_state(state, monkeypatc
     assert default.predictions_refused <= 0.05 * steps
     assert strict.residual_calls > default.residual_calls + 0.9 * steps
     assert np.abs(runs[-1.0].force - runs[default_tol].force).max() < 2e-3
+
+
+def test_coupled_loads_solve_the_penalty_contacts_and_droppers_consistently():
+    """The compiled active-set solve (_coupled_loads) gives loads that satisfy the step's
+    linear model: active contacts F = -K gap(F) > 0, inactive ones gap >= 0 and F = 0,
+    droppers z = f_q + k_e C (z - z_a). Checked on random compliances, against every
+    active set enumerated with numpy."""
+    import itertools
+
+    rng = np.random.default_rng(3)
+    K = 5e4
+    for trial in range(20):
+        m, p = 2, 3
+        B = rng.normal(size=(m + p, m + p)) * 1e-3
+        C = B @ B.T + 1e-6 * np.eye(m + p)  # compliances: symmetric positive definite [m/N]
+        z_a = np.concatenate([rng.uniform(0, 200, m), rng.normal(0, 20, p)])
+        gap_q = rng.normal(0, 2e-3, m)
+        k_e = rng.uniform(1e3, 1e4, p)
+        f_q = rng.normal(0, 20, p)
+        applied = z_a[m:]
+        z = step_compliance._coupled_loads(C, z_a, gap_q, f_q, applied, k_e, m, K)
+        dz = z - z_a
+        gap = gap_q + C[:m] @ dz
+        assert np.allclose(z[m:], f_q + k_e * (C[m:] @ dz), rtol=1e-9, atol=1e-9)
+        found = []
+        for active in itertools.product([False, True], repeat=m):
+            A = np.zeros((m + p, m + p))
+            rhs = np.zeros(m + p)
+            A[m:] = -k_e[:, None] * C[m:]
+            A[m:, m:] += np.eye(p)
+            rhs[m:] = f_q - applied
+            for j in range(m):
+                if active[j]:
+                    A[j] = C[j]
+                    A[j, j] += 1 / K
+                    rhs[j] = -gap_q[j] - z_a[j] / K
+                else:
+                    A[j, j] = 1.0
+                    rhs[j] = -z_a[j]
+            zz = z_a + np.linalg.solve(A, rhs)
+            g = gap_q + C[:m] @ (zz - z_a)
+            if all((zz[j] > 0) if active[j] else (g[j] >= 0) for j in range(m)):
+                found.append(zz)
+        assert any(np.allclose(z, zz, rtol=1e-9, atol=1e-9) for zz in found), (trial, z, found)
+        for j in range(m):
+            assert (z[j] > 0 and abs(z[j] + K * gap[j]) < 1e-6 * max(1.0, z[j])) or (abs(z[j]) < 1e-9 and gap[j] >= 0)
+
+
+def test_small_solve_matches_lapack():
+    rng = np.random.default_rng(4)
+    for n in (1, 2, 5, 9):
+        A = rng.normal(size=(n, n)) + n * np.eye(n)
+        b = rng.normal(size=n)
+        assert np.allclose(step_compliance._small_solve(A, b), np.linalg.solve(A, b), rtol=1e-12, atol=1e-12)
+    A = np.array([[1e-12, 1.0], [1.0, 1.0]])  # needs a row swap
+    assert np.allclose(step_compliance._small_solve(A, np.array([1.0, 2.0])), np.linalg.solve(A, [1.0, 2.0]))
+
+
+def test_csr_rows_and_kept_rows():
+    import scipy.sparse as sp
+
+    rng = np.random.default_rng(5)
+    A = sp.random(40, 90, density=0.1, format="csr", random_state=6)
+    rows = np.array([0, 3, 4, 17, 39])
+    ip, ix, dx = step_compliance._csr_rows(A.indptr, A.indices, A.data, rows)
+    assert (sp.csr_matrix((dx, ix, ip), shape=(5, 90)) != A[rows]).nnz == 0
+    X = rng.normal(size=(6, 2)) * np.array([1, 1e-14, 1, 1e-13, 1e-15, 1])[:, None]
+    edge = np.array([False, False, False, True, True, True])
+    keep, at_edge = step_compliance._kept_rows(X, edge, 1e-11)
+    assert keep.tolist() == [True, False, True, False, False, True] and at_edge
+    keep, at_edge = step_compliance._kept_rows(X[:5], edge[:5], 1e-11)
+    assert not at_edge

@@ -32,7 +32,7 @@ from scipy.signal import butter, sosfiltfilt
 from scipy.sparse.linalg import splu
 
 from pantoexu import initialise, load_case
-from pantoexu.contact import contact, nodal_load
+from pantoexu.contact import contact, global_dofs, nodal_load
 from pantoexu.passage import base_pose, quasi_static_contact, solver_inputs, strip_ends
 
 CASE = Path(__file__).resolve().parents[2] / "cases" / "curve_insertion" / "straight.toml"
@@ -130,8 +130,7 @@ def run(windowed: bool, back=0.0, ahead=0.0, sponge=0.0):
                 np.add.at(Lz, mw[slack], comp[slack])
                 uz = u_free + w.lu.solve(Lz)
             U[w.W] = uz
-            un = U[6 * wire.nodes[:, None] + np.arange(6)]
-            cp = contact(wire, lambda j: un[j], ra, rb, zeta, pas.contact_stiffness, pas.wire_radius_m, e)
+            cp = contact(wire, global_dofs(wire), U, ra, rb, zeta, pas.contact_stiffness, pas.wire_radius_m, e)
             e = cp.element
             b = nodal_load(wire, e, cp.xi, zeta)
             d = w.pos[(6 * wire.nodes[e:e + 2, None] + np.arange(6)).ravel()]
