@@ -70,6 +70,9 @@ JACOBIAN_MIN_STEPS = 100  # ... but not more often: a refresh costs ~11 ms, nine
 JACOBIAN_MAX_STEPS = 1000  # and at least this often
 FRAME_TOL = 1e-12  # a frame that moved less than this since the joints were aligned has not turned
 STAGE_GAP_M = 0.15  # geometric spacing of m1, m2 below the head along zeta (no physical effect)
+MARKER_MARGIN_M = 10.0  # contact-wire coordinates get load markers this far beyond the passage's ends ...
+MARKER_REACH_M = 3.0  # ... and this far from the track in plan (stagger, strip half-length, cant: ~1 m)
+MISSING_MARKER = -2
 RUNAWAY_M = 1.5  # a head or steady-arm displacement beyond this is a divergence
 SLACK_TOL_N = 1e-3  # a dropper changes state only when |N| exceeds this (no chattering at N = 0)
 # the loads predicted in a step's first iteration are kept for its convergence check when
@@ -430,14 +433,34 @@ class MonolithicModel:
         return np.array(rows)
 
     # ---------------------------------------------------------- contact, droppers
+    def _passage_nodes(self, wire) -> np.ndarray:
+        """Which nodes of a contact wire (n,) lie where the strip passes: within
+        MARKER_REACH_M (plan distance) of the track between the passage's ends, extended
+        by MARKER_MARGIN_M along the track."""
+        pas = self.passage
+        s = np.arange(max(pas.start_m - MARKER_MARGIN_M, 0.0),
+                      min(pas.end_m + MARKER_MARGIN_M, self.state.track.length_m) + 0.5, 0.5)
+        s[-1] = min(s[-1], self.state.track.length_m)
+        track = self.state.track.position(s)[:, :2]
+        xy = wire.x0[:, :2]
+        box = np.flatnonzero(((xy >= track.min(axis=0) - MARKER_REACH_M) &
+                              (xy <= track.max(axis=0) + MARKER_REACH_M)).all(axis=1))
+        near = np.zeros(len(wire.nodes), bool)
+        d2 = ((xy[box, None] - track[None]) ** 2).sum(axis=2)
+        near[box] = d2.min(axis=1) <= MARKER_REACH_M ** 2
+        return near
+
     def _build_contact_loads(self):
         st = self.state
-        # markers for every free coordinate of every contact-wire node
+        # markers for the free coordinates of the contact-wire nodes the strip can reach:
+        # -1 a coordinate the model does not have, MISSING_MARKER one it has but without a
+        # marker (a contact there stops the run, _apply_contact)
         self.wire_markers = []
         for w in self.passage.wires:
             dofs = 6 * w.nodes[:, None] + np.arange(6)
-            marks = np.full(dofs.shape, -1)
-            for idx in zip(*np.nonzero(self.local[dofs] >= 0)):
+            marks = np.where(self.local[dofs] >= 0, MISSING_MARKER, -1)
+            near = self._passage_nodes(w)
+            for idx in zip(*np.nonzero((self.local[dofs] >= 0) & near[:, None])):
                 marks[idx] = int(self._marker(int(dofs[idx])))
             self.wire_markers.append(marks)
         # 12 coordinate loads per wire, re-targeted to the element in contact (none for a
@@ -556,8 +579,9 @@ class MonolithicModel:
             cp = contact(wire, dofs, q, ra, rb, zeta, self.passage.contact_stiffness,
                          self.passage.wire_radius_m, self.elements[w_i], loads=self.compliance is None)
             if cp is not None and cp.on_strip and not self.wire_loads[w_i]:
-                raise SimulationError(f"the strip touches contact wire {w_i} at t = {t:.4f} s, but that wire "
-                                      f"is outside the catenary window (make the window larger)")
+                raise SimulationError(f"the strip touches contact wire {w_i} at t = {t:.4f} s, but the model "
+                                      f"does not load that wire: it is outside the catenary window (make the "
+                                      f"window larger) or more than {MARKER_REACH_M} m from the track")
             pts.append(cp)
             if cp is not None and converged:
                 self.elements[w_i] = cp.element
@@ -568,12 +592,15 @@ class MonolithicModel:
         total_f = np.zeros(3)
         for w_i, cp in enumerate(pts):
             loads = self.wire_loads[w_i]
-            if cp is None or self.rigid_wire:
+            if cp is None or self.rigid_wire or not cp.on_strip:  # no force on this wire
                 for ld in loads:
                     mbs.SetLoadParameter(ld, 'load', 0.0)
                 continue
             marks = self.wire_markers[w_i][cp.element:cp.element + 2].ravel()
             if self.load_element[w_i] != cp.element:
+                if (marks == MISSING_MARKER).any():
+                    raise SimulationError(f"the strip touches contact wire {w_i} at element {cp.element}, outside "
+                                          f"the stretch the model loads (monolithic.MARKER_MARGIN_M, _REACH_M)")
                 for ld, mk in zip(loads, marks):
                     if mk >= 0:
                         mbs.SetLoadParameter(ld, 'markerNumber', int(mk))

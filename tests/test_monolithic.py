@@ -239,3 +239,25 @@ def test_pantograph_stays_on_a_long_curve():
     run = MonolithicModel(st, rigid_wire=True).simulate()
     assert run.t[-1] > 14.9
     assert np.all(run.force > 0.5 * st.case.pantograph.static_force_N)
+
+
+def test_contact_loads_exist_only_along_the_passage(short_state):
+    """Load markers are made for the contact-wire coordinates along the passage (with
+    MARKER_MARGIN_M beyond its ends), not for the whole wire; a contact on an element
+    without them stops the run with a message instead of dropping its loads."""
+    from pantoexu import monolithic
+    from pantoexu.contact import ContactPoint
+    from pantoexu.passage import SimulationError
+
+    m = MonolithicModel(short_state, start_m=95.0, end_m=100.0)
+    wire = m.passage.wires[0]
+    marks = m.wire_markers[0]
+    has = (marks >= 0).any(axis=1)
+    x = wire.x0[:, 0]
+    assert has[(x > 90.0) & (x < 105.0)].all()
+    beyond = monolithic.MARKER_MARGIN_M + monolithic.MARKER_REACH_M + 1.0
+    assert not has[(x < 95.0 - beyond) | (x > 100.0 + beyond)].any()
+    far = int(np.flatnonzero(x < 60.0)[-1])
+    cp = ContactPoint(far, 0.5, 0.0, -1e-3, 50.0, np.zeros(3), np.ones(12), True)
+    with pytest.raises(SimulationError, match="outside the stretch"):
+        m._apply_contact([cp], np.zeros(3), np.array([0.0, 0.0, 1.0]))
