@@ -383,12 +383,7 @@ class MonolithicModel:
         it made the kept Jacobian's one solve leave mN of residual across the joints, and
         Newton take extra solves on curves (notes/performance.md, round 5)."""
         a = self.mbs.systemData.GetODE2Coordinates_tt(copy=False)  # a view: written in place
-        g, rows, last = self.chain_xyz[1:], self._rows, self._last_joint_acc
-        cur = a[g]  # (3, 3): m1, m2, m3
-        if last is not None:
-            cur += 0.5 * (((last - cur) @ rows.T) @ rows)
-            a[g] = cur
-        self._last_joint_acc = cur
+        self._last_joint_acc = _smoothed_across(a, self.chain_xyz[1:], self._rows, self._last_joint_acc)
 
     def _hold_joints(self, t, zeta: np.ndarray):
         """Set the held joints' offsets and turn loads for the step ending at t
@@ -397,13 +392,10 @@ class MonolithicModel:
         sd = mbs.systemData
         q, v, a = sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False), \
             sd.GetODE2Coordinates_tt(copy=False)
-        lam = sd.GetAECoordinates(copy=False)[self.line_ae_xy]  # (3, 2): the joints' multipliers of the last step
-        turn = self._constraint_rows(zeta) - self._rows  # R(t) - R_J
-        r_b, h, held = self._base_end, self.passage.dt_s, self._rows @ zeta
-        g = self.chain_xyz[1:]
-        p = self.chain_ref[1:] + q[g] + h * (v[g] + 0.5 * h * a[g])  # (3, 3): m1, m2, m3 predicted
-        self._offsets = -((p - r_b) @ zeta)[:, None] * held
-        self._turn_force = lam @ turn
+        lam = sd.GetAECoordinates(copy=False)  # the joints' multipliers of the last step: at line_ae_xy
+        self._offsets, self._turn_force = _joint_holds(q, v, a, lam, self.chain_xyz[1:], self.chain_ref[1:],
+                                                       self.line_ae_xy, self._base_end, zeta, self.passage.dt_s,
+                                                       self._rows, self._constraint_rows(zeta))
         for c, ld, offset, force in zip(self.line_constraints, self.turn_loads, self._offsets.tolist(),
                                         self._turn_force.tolist()):
             mbs.SetObjectParameter(c, "offset", offset)
@@ -426,11 +418,7 @@ class MonolithicModel:
         joint; turning them with the track's yaw instead (xi, eta) would make the kept
         Jacobian's constraint rows stale ten times faster on a canted curve, where zeta
         itself turns only by the yaw rate times the cant angle."""
-        rows = []
-        for r in self._rows:
-            r = r - (r @ zeta) * zeta - sum((r @ p) * p for p in rows)
-            rows.append(r / math.sqrt(r @ r))
-        return np.array(rows)
+        return _rows_normal_to(self._rows, zeta)
 
     # ---------------------------------------------------------- contact, droppers
     def _passage_nodes(self, wire) -> np.ndarray:
@@ -1007,3 +995,68 @@ def _arm_uplift(q, idx, static):
         elif x > largest:
             largest = x
     return arm, largest
+
+
+@njit(cache=True)
+def _rows_normal_to(rows, zeta):
+    """MonolithicModel._constraint_rows: `rows` (2, 3) made orthonormal and normal to zeta
+    (Gram-Schmidt, in order)."""
+    out = np.empty_like(rows)
+    for i in range(rows.shape[0]):
+        along = rows[i, 0] * zeta[0] + rows[i, 1] * zeta[1] + rows[i, 2] * zeta[2]
+        r = np.empty(3)
+        for k in range(3):
+            r[k] = rows[i, k] - along * zeta[k]
+        for j in range(i):
+            c = rows[i, 0] * out[j, 0] + rows[i, 1] * out[j, 1] + rows[i, 2] * out[j, 2]
+            for k in range(3):
+                r[k] -= c * out[j, k]
+        n = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
+        for k in range(3):
+            out[i, k] = r[k] / n
+    return out
+
+
+@njit(cache=True)
+def _joint_holds(q, v, a, ae, g, ref, ae_xy, r_b, zeta, h, rows, rows_now):
+    """MonolithicModel._hold_joints' offsets (3, 2) and turn loads (3, 3) for m1, m2, m3
+    (ODE2 indices g (3, 3), reference positions ref (3, 3), multipliers at ae[ae_xy] (3, 2)):
+    the held rows' offsets put each mass's line through r_b + z* zeta, z* its predicted
+    height q + h v + h^2/2 a along zeta; the loads (R(t) - R_J)^T lambda."""
+    offsets = np.empty((3, 2))
+    turn = np.zeros((3, 3))
+    for i in range(3):
+        z = 0.0
+        for j in range(3):
+            k = g[i, j]
+            z += (ref[i, j] + q[k] + h * (v[k] + 0.5 * h * a[k]) - r_b[j]) * zeta[j]
+        for r in range(2):
+            offsets[i, r] = -z * (rows[r, 0] * zeta[0] + rows[r, 1] * zeta[1] + rows[r, 2] * zeta[2])
+            lam = ae[ae_xy[i, r]]
+            for j in range(3):
+                turn[i, j] += lam * (rows_now[r, j] - rows[r, j])
+    return offsets, turn
+
+
+@njit(cache=True)
+def _smoothed_across(a, g, rows, last):
+    """MonolithicModel._smooth_joint_accelerations: the masses' accelerations a[g] (3, 3)
+    with their components across the held rows replaced by the mean with the last
+    step's (`last`, None at the first step); written into a, and returned."""
+    cur = np.empty((3, 3))
+    for i in range(3):
+        for j in range(3):
+            cur[i, j] = a[g[i, j]]
+    if last is not None:
+        for i in range(3):
+            c = np.zeros(rows.shape[0])
+            for r in range(rows.shape[0]):
+                for j in range(3):
+                    c[r] += (last[i, j] - cur[i, j]) * rows[r, j]
+            for r in range(rows.shape[0]):
+                for j in range(3):
+                    cur[i, j] += 0.5 * c[r] * rows[r, j]
+        for i in range(3):
+            for j in range(3):
+                a[g[i, j]] = cur[i, j]
+    return cur
