@@ -75,6 +75,10 @@ MARKER_REACH_M = 3.0  # ... and this far from the track in plan (stagger, strip 
 MISSING_MARKER = -2
 RUNAWAY_M = 1.5  # a head or steady-arm displacement beyond this is a divergence
 SLACK_TOL_N = 1e-3  # a dropper changes state only when |N| exceeds this (no chattering at N = 0)
+SLACK_BEHIND_M = 25.0  # the step solve predicts the slack set from the slack droppers and the taut ones
+SLACK_AHEAD_M = 12.0  # from this far behind to this far ahead of the pantograph ...
+SLACK_CANDIDATE_N = 20.0  # ... whose force is below this (10 N already caught every change on the test
+# stretches, notes/performance.md round 10; one missed is caught by _post_newton, at the cost of a repeated step)
 # the loads predicted in a step's first iteration are kept for its convergence check when
 # they match the converged state's to this (else the step is repeated with loads re-solved
 # in every iteration); below the force differences the Newton tolerance itself leaves
@@ -512,6 +516,9 @@ class MonolithicModel:
         self.k_drop = st.droppers.k(st.l0_m)
         self.N0_drop = st.droppers.N0(st.l0_m)
         self._all_droppers = np.arange(len(self.N0_drop))
+        drop_s = st.mesh.node_s_m[st.mesh.dropper_nodes[:, 0]]  # track position of each dropper
+        self._drop_order = np.argsort(drop_s, kind="stable")
+        self._drop_s_sorted = drop_s[self._drop_order]
         self.beta = st.case.catenary.rayleigh_beta_s
         # a dropper's stiffness within one step, elastic plus Rayleigh viscous (step_compliance)
         self.k_step_drop = self.k_drop * (1.0 + self.beta * NEWMARK_GAMMA / (NEWMARK_BETA * self.passage.dt_s))
@@ -699,17 +706,32 @@ class MonolithicModel:
         if self.compliance is not None:
             # first iteration: the predictor has not responded to any load yet
             a = sd.GetODE2Coordinates_tt(copy=False) if newton_it == 0 else None
-            pts, comp = self._solve_step_loads(pts, zeta, idx, comp, q, v, a, t)
+            pts, idx, comp = self._solve_step_loads(pts, zeta, idx, comp, q, v, a, t)
         self._apply_droppers(idx, comp)
         self._apply_contact(pts, r3, zeta)
 
+    def _slack_candidates(self, q, v, t) -> np.ndarray:
+        """Taut droppers that may slacken in the step ending at t: from SLACK_BEHIND_M
+        behind the pantograph to SLACK_AHEAD_M ahead of it, with a force below
+        SLACK_CANDIDATE_N in the iterate."""
+        s = self.passage.start_m + self.passage.speed_mps * t
+        return _slack_candidates(self._drop_s_sorted, self._drop_order, self.slack, self.drop_live, s - SLACK_BEHIND_M,
+                                 s + SLACK_AHEAD_M, self.N0_drop, self.k_drop, self.drop_cw, self.drop_mw, self.beta,
+                                 q, v, SLACK_CANDIDATE_N)
+
     def _solve_step_loads(self, pts: list, zeta: np.ndarray, idx: np.ndarray, comp: np.ndarray, q, v, a, t):
-        """Contact forces and slack-dropper loads of the step's linear model
-        (step_compliance). a: the accelerations of a predictor that has not responded to
-        any load (first iteration of a step), None for an iterate that responded to the
-        loads applied before it."""
-        drops = DropperLoads(comp, np.array([self.drop_applied.get(d, 0.0) for d in idx.tolist()]),
-                             self.k_step_drop[idx], idx, self.drop_dofs[idx])
+        """Contact forces, the slack set and the slack droppers' loads of the step's
+        linear model (step_compliance), the slack set predicted among the slack droppers
+        and the _slack_candidates (the post-Newton check still decides it). a: the
+        accelerations of a predictor that has not responded to any load (first iteration
+        of a step), None for an iterate that responded to the loads applied before it.
+        Returns the points with their loads, the slack droppers and their loads."""
+        cand = self._slack_candidates(q, v, t)
+        both = np.concatenate([idx, cand])
+        drops = DropperLoads(np.concatenate([comp, self._dropper_forces(q, v, cand)]),
+                             np.array([self.drop_applied.get(d, 0.0) for d in both.tolist()]),
+                             self.k_step_drop[both], both, self.drop_dofs[both],
+                             np.arange(len(both)) < len(idx))
         on = [w for w, cp in enumerate(pts) if cp is not None and cp.on_strip]
         contacts = [ContactLoad(pts[w].gap_m, self.applied_force[w],
                                 self.compliance.element(w, self.passage.wires[w], pts[w].element, zeta), pts[w].xi)
@@ -722,7 +744,9 @@ class MonolithicModel:
             for c in contacts:  # the predictor's own step, without the contact loads
                 c.gap_m -= head
                 c.applied_N = 0.0
-        forces, comp = self.compliance.solve(contacts, drops, self.passage.contact_stiffness, predictor)
+        forces, loads, slack = self.compliance.solve(contacts, drops, self.passage.contact_stiffness, SLACK_TOL_N,
+                                                     predictor)
+        self.slack[both] = slack
         pts = list(pts)  # the evaluated points stay as they were
         for w, f in zip(on, forces.tolist()):
             cp = pts[w]
@@ -730,7 +754,7 @@ class MonolithicModel:
         for w, cp in enumerate(pts):  # off the strip: no load
             if cp is not None and cp.node_forces is None:
                 pts[w] = cp.loaded(cp.force_N, np.zeros(12))
-        return pts, comp
+        return pts, both[slack], loads[slack]
 
     def _head_step(self, q, v, a, t, zeta) -> float:
         """The head's displacement along zeta [m] that Exudyn's Newton step from this
@@ -954,13 +978,19 @@ def _head_step(q, v, a, g, ref, k, c, length0, pre, m, zj, turn, r_b, rows, offs
     return step
 
 
+@njit(inline="always")
+def _dropper_force(d, N0, k, cw, mw, beta, q, v):
+    """Dropper d's total force N0 + k (e + beta e') [N], e = q[mw] - q[cw] its elongation
+    (inlined where it is used: a call passing the arrays would cost more than it)."""
+    return N0[d] + k[d] * (q[mw[d]] - q[cw[d]] + beta * (v[mw[d]] - v[cw[d]]))
+
+
 @njit(cache=True)
 def _total_dropper_forces(N0, k, cw, mw, beta, q, v, idx):
-    """Droppers idx's total forces N0 + k (d + beta d') [N], d = q[mw] - q[cw] their elongation."""
+    """Droppers idx's total forces [N] (_dropper_force)."""
     out = np.empty(len(idx))
     for j in range(len(idx)):
-        d = idx[j]
-        out[j] = N0[d] + k[d] * (q[mw[d]] - q[cw[d]] + beta * (v[mw[d]] - v[cw[d]]))
+        out[j] = _dropper_force(idx[j], N0, k, cw, mw, beta, q, v)
     return out
 
 
@@ -1060,3 +1090,20 @@ def _smoothed_across(a, g, rows, last):
             for j in range(3):
                 a[g[i, j]] = cur[i, j]
     return cur
+
+
+@njit(cache=True)
+def _slack_candidates(s_sorted, order, slack, live, lo, hi, N0, k, cw, mw, beta, q, v, below):
+    """MonolithicModel._slack_candidates: the taut, live droppers with track position in
+    [lo, hi] (s_sorted: the droppers' positions sorted, order: their indices) whose total
+    force is below `below` [N]."""
+    out = np.empty(len(order), np.int64)
+    n = 0
+    for j in range(np.searchsorted(s_sorted, lo), np.searchsorted(s_sorted, hi)):
+        d = order[j]
+        if slack[d] or not live[d]:
+            continue
+        if _dropper_force(d, N0, k, cw, mw, beta, q, v) < below:
+            out[n] = d
+            n += 1
+    return out[:n]

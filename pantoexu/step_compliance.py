@@ -158,15 +158,17 @@ class ContactLoad:
 
 @dataclass
 class DropperLoads:
-    """The slack droppers in the step solve: explicit loads of the iterate f(q) [N], the
-    loads the iterate responded to [N], step stiffnesses k_e [N/m], indices and their
-    (CW z, MW z) DOFs (mesh numbering)."""
+    """The droppers in the step solve: their forces in the iterate f(q) [N], the loads the
+    iterate responded to [N], step stiffnesses k_e [N/m], indices and their (CW z, MW z)
+    DOFs (mesh numbering), and whether each is slack now (its compensating load an
+    unknown) or taut (a candidate that may slacken in this step: no load)."""
 
     f_q: np.ndarray
     applied: np.ndarray
     k_e: np.ndarray
     index: np.ndarray
     dofs: np.ndarray
+    slack: np.ndarray
 
 
 class StepCompliance:
@@ -236,12 +238,16 @@ class StepCompliance:
         return self._droppers.get_or_make(d, make)
 
     # ------------------------------------------------------------------ solve
-    def solve(self, contacts: list[ContactLoad], droppers: DropperLoads, stiffness: float,
-              predictor: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """Contact forces (m,) and slack-dropper loads (p,) [N] of the step's linear model.
+    def solve(self, contacts: list[ContactLoad], droppers: DropperLoads, stiffness: float, slack_tol: float,
+              predictor: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Contact forces (m,), the droppers' loads (p,) [N] and which of them are slack at
+        the end of the step (p,), from the step's linear model.
 
-        Contacts follow the penalty law F = K max(0, -gap) (active set iterated until
-        consistent); droppers are linear. See the module docstring for the equations.
+        Contacts follow the penalty law F = K max(0, -gap); a dropper is slack while its
+        force stays below slack_tol and turns slack below -slack_tol (the post-Newton
+        rule), a slack one carrying its force as its compensating load; both sets are
+        iterated until consistent. See the module docstring for the equations.
         predictor: the catenary's (q, v, a) (free DOFs) at a predictor that has not
         responded to its loads, with the contacts' applied_N 0 and their gap_m including
         the head's share of the step; None for an iterate that has responded."""
@@ -277,8 +283,9 @@ class StepCompliance:
             seen += C[:, m:] @ droppers.applied
             gap_q = gap_q + seen[:m]
             f_q = f_q + droppers.k_e * seen[m:]
-        z = _coupled_loads(C, z_a, gap_q, f_q, droppers.applied, droppers.k_e, m, stiffness)
-        return np.maximum(z[:m], 0.0), z[m:]
+        z, slack = _coupled_loads(C, z_a, gap_q, f_q, droppers.applied, droppers.k_e, m, stiffness,
+                                  droppers.slack, slack_tol)
+        return np.maximum(z[:m], 0.0), z[m:], slack
 
 
 # ------------------------------------------------------------------ compiled kernels
@@ -360,23 +367,21 @@ def _small_solve(A, b):
 
 
 @njit(cache=True)
-def _coupled_loads(C, z_a, gap_q, f_q, applied, k_e, m, stiffness):
+def _coupled_loads(C, z_a, gap_q, f_q, applied, k_e, m, stiffness, slack, slack_tol):
     """The loads z (m contacts, then the droppers) of the step's linear model, given the
-    compliances C, the applied loads z_a, the iterate's gaps gap_q and dropper loads f_q.
+    compliances C, the applied loads z_a, the iterate's gaps gap_q and dropper forces f_q,
+    and the droppers' slack set at the start (slack, (p,)); returns z and the slack set.
 
-    droppers: (I - k_e C_dd) dz - k_e C_dc dF = f(q) - f_a; contacts: active
-    dF/K + C_c. dz = -gap(q) - F_a/K, inactive dF = -F_a; the active set is iterated
-    until consistent."""
+    Slack dropper: (I - k_e C_dd) dz - k_e C_dc dF = f(q) - f_a (its load is its force);
+    taut: no load. Contacts: active dF/K + C_c. dz = -gap(q) - F_a/K, inactive dF = -F_a.
+    Both sets are iterated until consistent: a contact is active while it presses
+    (F > 0) or penetrates; a dropper turns slack below -slack_tol, taut above slack_tol."""
     n = C.shape[0]
+    slack = slack.copy()
     if n == 0:
-        return z_a.copy()
+        return z_a.copy(), slack
     A = np.zeros((n, n))
     rhs = np.zeros(n)
-    for i in range(m, n):
-        for j in range(n):
-            A[i, j] = -k_e[i - m] * C[i, j]
-        A[i, i] += 1.0
-        rhs[i] = f_q[i - m] - applied[i - m]
     active = np.empty(m, np.bool_)
     for j in range(m):
         g = gap_q[j]
@@ -384,12 +389,17 @@ def _coupled_loads(C, z_a, gap_q, f_q, applied, k_e, m, stiffness):
             g -= C[j, k] * z_a[k]
         active[j] = g < 0.0
     z = z_a.copy()
-    for _ in range(2 * m + 1):
+    for _ in range(2 * n + 1):
         for j in range(m):
             for k in range(n):
                 A[j, k] = C[j, k] if active[j] else 0.0
             A[j, j] += 1.0 / stiffness if active[j] else 1.0
             rhs[j] = -gap_q[j] - z_a[j] / stiffness if active[j] else -z_a[j]
+        for i in range(m, n):
+            for k in range(n):
+                A[i, k] = -k_e[i - m] * C[i, k] if slack[i - m] else 0.0
+            A[i, i] += 1.0
+            rhs[i] = f_q[i - m] - applied[i - m] if slack[i - m] else -z_a[i]
         dz = _small_solve(A, rhs)
         z = z_a + dz
         same = True
@@ -400,9 +410,16 @@ def _coupled_loads(C, z_a, gap_q, f_q, applied, k_e, m, stiffness):
             now = z[j] > 0.0 if active[j] else g < 0.0
             same = same and now == active[j]
             active[j] = now
+        for i in range(m, n):
+            force = f_q[i - m]
+            for k in range(n):
+                force += k_e[i - m] * C[i, k] * dz[k]
+            now = force <= slack_tol if slack[i - m] else force < -slack_tol
+            same = same and now == slack[i - m]
+            slack[i - m] = now
         if same:
             break
-    return z
+    return z, slack
 
 
 @njit(cache=True)

@@ -119,49 +119,71 @@ def test_refused_predictions_repeat_the_step_to_the_same_state(state, monkeypatc
 
 
 def test_coupled_loads_solve_the_penalty_contacts_and_droppers_consistently():
-    """The compiled active-set solve (_coupled_loads) gives loads that satisfy the step's
-    linear model: active contacts F = -K gap(F) > 0, inactive ones gap >= 0 and F = 0,
-    droppers z = f_q + k_e C (z - z_a). Checked on random compliances, against every
-    active set enumerated with numpy."""
+    """The compiled active-set solve (_coupled_loads) gives loads and a slack set that
+    satisfy the step's linear model: active contacts F = -K gap(F) > 0, inactive ones
+    gap >= 0 and F = 0; slack droppers carry their force as their load (z = f_q + k_e
+    C (z - z_a)), taut ones none; a dropper slack at the start stays slack while its
+    force is at most tol, a taut one turns slack only below -tol. Checked on random
+    compliances against every contact and dropper set enumerated with numpy."""
     import itertools
 
     rng = np.random.default_rng(3)
-    K = 5e4
-    for trial in range(20):
-        m, p = 2, 3
+    K, tol = 5e4, 1e-3
+    m, p = 2, 3
+    turned = 0
+    for trial in range(40):
         B = rng.normal(size=(m + p, m + p)) * 1e-3
         C = B @ B.T + 1e-6 * np.eye(m + p)  # compliances: symmetric positive definite [m/N]
-        z_a = np.concatenate([rng.uniform(0, 200, m), rng.normal(0, 20, p)])
+        slack0 = rng.random(p) < 0.5
+        z_a = np.concatenate([rng.uniform(0, 200, m), np.where(slack0, rng.normal(0, 20, p), 0.0)])
         gap_q = rng.normal(0, 2e-3, m)
         k_e = rng.uniform(1e3, 1e4, p)
         f_q = rng.normal(0, 20, p)
         applied = z_a[m:]
-        z = step_compliance._coupled_loads(C, z_a, gap_q, f_q, applied, k_e, m, K)
-        dz = z - z_a
-        gap = gap_q + C[:m] @ dz
-        assert np.allclose(z[m:], f_q + k_e * (C[m:] @ dz), rtol=1e-9, atol=1e-9)
+        z, slack = step_compliance._coupled_loads(C, z_a, gap_q, f_q, applied, k_e, m, K, slack0, tol)
+        turned += int((slack != slack0).sum())
+
+        def consistent(zz, sl):
+            dz = zz - z_a
+            gap = gap_q + C[:m] @ dz
+            force = f_q + k_e * (C[m:] @ dz)
+            ok = all((zz[j] > 0 and abs(zz[j] + K * gap[j]) < 1e-6 * max(1.0, zz[j])) or
+                     (abs(zz[j]) < 1e-9 and gap[j] >= 0) for j in range(m))
+            for i in range(p):
+                if sl[i]:
+                    ok &= bool(abs(zz[m + i] - force[i]) < 1e-9 * max(1.0, abs(force[i])))
+                    ok &= bool(force[i] <= tol if slack0[i] else force[i] < -tol)
+                else:
+                    ok &= bool(abs(zz[m + i]) < 1e-9 and (force[i] > tol if slack0[i] else force[i] >= -tol))
+            return ok
+
+        assert consistent(z, slack), (trial, z, slack)
         found = []
         for active in itertools.product([False, True], repeat=m):
-            A = np.zeros((m + p, m + p))
-            rhs = np.zeros(m + p)
-            A[m:] = -k_e[:, None] * C[m:]
-            A[m:, m:] += np.eye(p)
-            rhs[m:] = f_q - applied
-            for j in range(m):
-                if active[j]:
-                    A[j] = C[j]
-                    A[j, j] += 1 / K
-                    rhs[j] = -gap_q[j] - z_a[j] / K
-                else:
-                    A[j, j] = 1.0
-                    rhs[j] = -z_a[j]
-            zz = z_a + np.linalg.solve(A, rhs)
-            g = gap_q + C[:m] @ (zz - z_a)
-            if all((zz[j] > 0) if active[j] else (g[j] >= 0) for j in range(m)):
-                found.append(zz)
-        assert any(np.allclose(z, zz, rtol=1e-9, atol=1e-9) for zz in found), (trial, z, found)
-        for j in range(m):
-            assert (z[j] > 0 and abs(z[j] + K * gap[j]) < 1e-6 * max(1.0, z[j])) or (abs(z[j]) < 1e-9 and gap[j] >= 0)
+            for sl in itertools.product([False, True], repeat=p):
+                A = np.zeros((m + p, m + p))
+                rhs = np.zeros(m + p)
+                for j in range(m):
+                    if active[j]:
+                        A[j] = C[j]
+                        A[j, j] += 1 / K
+                        rhs[j] = -gap_q[j] - z_a[j] / K
+                    else:
+                        A[j, j] = 1.0
+                        rhs[j] = -z_a[j]
+                for i in range(p):
+                    if sl[i]:
+                        A[m + i] = -k_e[i] * C[m + i]
+                        A[m + i, m + i] += 1.0
+                        rhs[m + i] = f_q[i] - applied[i]
+                    else:
+                        A[m + i, m + i] = 1.0
+                        rhs[m + i] = -z_a[m + i]
+                zz = z_a + np.linalg.solve(A, rhs)
+                if consistent(zz, np.array(sl)):
+                    found.append((zz, sl))
+        assert any(np.allclose(z, zz, rtol=1e-9, atol=1e-9) and tuple(slack) == sl for zz, sl in found)
+    assert turned > 5  # the random cases do change the slack set
 
 
 def test_small_solve_matches_lapack():
@@ -188,3 +210,24 @@ def test_csr_rows_and_kept_rows():
     assert keep.tolist() == [True, False, True, False, False, True] and at_edge
     keep, at_edge = step_compliance._kept_rows(X[:5], edge[:5], 1e-11)
     assert not at_edge
+
+
+def test_slack_set_predicted_in_the_step_solve(state, monkeypatch):
+    """The step solve predicts which taut droppers near the pantograph slacken (and which
+    slack ones tighten), so that the post-Newton check rarely has to repeat a step for a
+    changed slack set; the converged states are the same as with the check alone."""
+    from pantoexu import monolithic
+
+    case = dataclasses.replace(state.case, pantograph=dataclasses.replace(state.case.pantograph, static_force_N=250.0))
+    st = initialise(case)
+    default = monolithic.SLACK_CANDIDATE_N
+    runs, calls = {}, {}
+    for cand in (default, -np.inf):
+        monkeypatch.setattr(monolithic, "SLACK_CANDIDATE_N", cand)
+        m = MonolithicModel(st, start_m=95.0, end_m=125.0)
+        runs[cand] = m.simulate()
+        calls[cand] = m.residual_calls / (len(runs[cand].t) - 1)
+    predicted, checked = calls[default], calls[-np.inf]
+    assert runs[-np.inf].info["max_slack_droppers"] >= 2
+    assert predicted < 2.02 and checked > predicted + 0.04, calls
+    assert np.abs(runs[-np.inf].force - runs[default].force).max() < 1e-3
