@@ -18,6 +18,12 @@ step, elastic plus Rayleigh viscous. Solving the contacts and the droppers toget
 matters: a slack dropper next to the contact changes its gap, and solved one at a time
 each correction spoils the other's (notes/performance.md).
 
+The slack set is part of the solve, like the contacts' active set: besides the slack
+droppers the caller passes taut ones that may slacken in this step (its candidates, no
+load while taut); a dropper turns slack when f_i(z) < -tol, a slack one taut when
+f_i(z) > tol (the post-Newton rule, which still checks the converged state). So a step
+that changes the slack set is not taken twice.
+
 In the first iteration of a step the iterate (Exudyn's predictor) has not yet responded
 to any load: there the catenary's share of the Newton step it will take, S^-1 r with r
 its residual at the predictor, enters the gaps and dropper elongations (y_j^T r with
