@@ -72,7 +72,7 @@ FRAME_TOL = 1e-12  # a frame that moved less than this since the joints were ali
 STAGE_GAP_M = 0.15  # geometric spacing of m1, m2 below the head along zeta (no physical effect)
 MARKER_MARGIN_M = 10.0  # contact-wire coordinates get load markers this far beyond the passage's ends ...
 MARKER_REACH_M = 3.0  # ... and this far from the track in plan (stagger, strip half-length, cant: ~1 m)
-MISSING_MARKER = -2
+MISSING_MARKER = -2  # wire_markers' entry for a coordinate the model has but no marker was made for
 RUNAWAY_M = 1.5  # a head or steady-arm displacement beyond this is a divergence
 SLACK_TOL_N = 1e-3  # a dropper changes state only when |N| exceeds this (no chattering at N = 0)
 SLACK_BEHIND_M = 25.0  # the step solve predicts the slack set from the slack droppers and the taut ones
@@ -714,7 +714,7 @@ class MonolithicModel:
         """Taut droppers that may slacken in the step ending at t: from SLACK_BEHIND_M
         behind the pantograph to SLACK_AHEAD_M ahead of it, with a force below
         SLACK_CANDIDATE_N in the iterate."""
-        s = self.passage.start_m + self.passage.speed_mps * t
+        s = float(self.passage.s_at(t))
         return _slack_candidates(self._drop_s_sorted, self._drop_order, self.slack, self.drop_live, s - SLACK_BEHIND_M,
                                  s + SLACK_AHEAD_M, self.N0_drop, self.k_drop, self.drop_cw, self.drop_mw, self.beta,
                                  q, v, SLACK_CANDIDATE_N)

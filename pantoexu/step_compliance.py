@@ -105,9 +105,8 @@ class Influence:
     rows (r,): sorted free-DOF positions; X (r, k): the responses there; own (k, k):
     their values at the loads' own DOFs (the loads' compliances); KCM: those rows of
     [K C M] (r, 3n) as CSR arrays (indptr, indices, data), f0 (r,): of the constant
-    load, for residuals. A condensed influence
-    holds G (k, c) = X^T KCM in its non-zero columns `cols` (c,) of [q, v, a] and
-    g0 = X^T f0 instead (see condensed)."""
+    load, for residuals. A condensed influence holds G (k, c) = X^T KCM in its non-zero
+    columns `cols` (c,) of [q, v, a] and g0 = X^T f0 instead (see condensed)."""
 
     rows: np.ndarray
     X: np.ndarray
