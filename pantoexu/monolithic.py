@@ -710,10 +710,10 @@ class MonolithicModel:
         self._apply_droppers(idx, comp)
         self._apply_contact(pts, r3, zeta)
 
-    def _slack_candidates(self, q, v, t) -> np.ndarray:
+    def _slack_candidates(self, q, v, t) -> tuple[np.ndarray, np.ndarray]:
         """Taut droppers that may slacken in the step ending at t: from SLACK_BEHIND_M
         behind the pantograph to SLACK_AHEAD_M ahead of it, with a force below
-        SLACK_CANDIDATE_N in the iterate."""
+        SLACK_CANDIDATE_N in the iterate; and those forces [N]."""
         s = float(self.passage.s_at(t))
         return _slack_candidates(self._drop_s_sorted, self._drop_order, self.slack, self.drop_live, s - SLACK_BEHIND_M,
                                  s + SLACK_AHEAD_M, self.N0_drop, self.k_drop, self.drop_cw, self.drop_mw, self.beta,
@@ -726,9 +726,9 @@ class MonolithicModel:
         accelerations of a predictor that has not responded to any load (first iteration
         of a step), None for an iterate that responded to the loads applied before it.
         Returns the points with their loads, the slack droppers and their loads."""
-        cand = self._slack_candidates(q, v, t)
+        cand, cand_forces = self._slack_candidates(q, v, t)
         both = np.concatenate([idx, cand])
-        drops = DropperLoads(np.concatenate([comp, self._dropper_forces(q, v, cand)]),
+        drops = DropperLoads(np.concatenate([comp, cand_forces]),
                              np.array([self.drop_applied.get(d, 0.0) for d in both.tolist()]),
                              self.k_step_drop[both], both, self.drop_dofs[both],
                              np.arange(len(both)) < len(idx))
@@ -1096,14 +1096,16 @@ def _smoothed_across(a, g, rows, last):
 def _slack_candidates(s_sorted, order, slack, live, lo, hi, N0, k, cw, mw, beta, q, v, below):
     """MonolithicModel._slack_candidates: the taut, live droppers with track position in
     [lo, hi] (s_sorted: the droppers' positions sorted, order: their indices) whose total
-    force is below `below` [N]."""
+    force is below `below` [N], and those forces."""
     out = np.empty(len(order), np.int64)
+    forces = np.empty(len(order))
     n = 0
     for j in range(np.searchsorted(s_sorted, lo), np.searchsorted(s_sorted, hi)):
         d = order[j]
         if slack[d] or not live[d]:
             continue
-        if _dropper_force(d, N0, k, cw, mw, beta, q, v) < below:
-            out[n] = d
+        f = _dropper_force(d, N0, k, cw, mw, beta, q, v)
+        if f < below:
+            out[n], forces[n] = d, f
             n += 1
-    return out[:n]
+    return out[:n], forces[:n]
