@@ -52,7 +52,7 @@ from exudyn.utilities import (LoadCoordinate, LoadForceVector, MarkerBodyPositio
                               MarkerNodeCoordinates, NodeGenericODE2, NodePointGround, ObjectConnectorCoordinate,
                               ObjectConnectorCoordinateVector, ObjectGenericODE2)
 
-from .catenary.frames import element_to_nodal, model_catenary, nodal_frames
+from .catenary.frames import ModelCatenary, element_to_nodal, model_catenary, nodal_frames
 from .catenary.statics import StaticState
 from .contact import Dewirement, WireDofs, check_strip, contact, nodal_load
 from .pantograph import G
@@ -96,7 +96,8 @@ class Handover:
     pantograph's set-up (the springs' reference lengths and preloads); rows (2, 3): the
     prismatic joints' constraint rows; slack (D,), drop_applied: the slack set and the
     loads it had; applied_force, elements: per contact wire, the last contact force [N]
-    and element."""
+    and element; patch_reach: how far the step solve's influences were found to reach
+    [m] per kind of load (step_compliance.StepCompliance.reach; None: not known)."""
 
     u: np.ndarray
     v: np.ndarray
@@ -111,6 +112,7 @@ class Handover:
     applied_force: list
     elements: list
     start_force_N: float
+    patch_reach: dict | None = None
 
 
 def _sparse(csr) -> exu.MatrixContainer:
@@ -131,7 +133,8 @@ class MonolithicModel:
                  start_m: float | None = None, end_m: float | None = None, progress: bool = False,
                  rigid_wire: bool = False, head_load=None, preload_force_N: float | None = None,
                  snapshot_every_s: float = 0.0, contact_solve: bool = True,
-                 start: QuasiStaticContact | None = None, handover: Handover | None = None):
+                 start: QuasiStaticContact | None = None, handover: Handover | None = None,
+                 catenary: ModelCatenary | None = None):
         """snapshot_every_s: keep the deformed shape this often for images (0: never);
         rigid_wire: contact with the static wire held rigid (no load on the catenary);
         head_load(t) -> N: a force on the head along zeta instead of the contact (for
@@ -142,7 +145,9 @@ class MonolithicModel:
         fixed-point iteration, same converged result, more iterations); start: the static
         start to use instead of the state's own (a window of the catenary starts from the
         whole line's); handover: go on from the state another model ended in (then the
-        passage must start where that one ended).
+        passage must start where that one ended); catenary: the state's catenary in nodal
+        frames if the caller has it (model_catenary(state, nodal_frames(state.mesh)); a
+        window takes its part of the line's: catenary.frames.restricted_catenary).
 
         The state's fixed DOFs are held at state.u (zero at supports; a catenary window
         holds the DOFs outside it at their static displacement)."""
@@ -172,7 +177,7 @@ class MonolithicModel:
         self.preload_force_N = preload_force_N
         # the catenary's coordinates in Exudyn: each node's DOFs in its nodal frame
         # (catenary.frames: the same equations, 2.4x fewer non-zeros)
-        self.cat = model_catenary(state, nodal_frames(state.mesh))
+        self.cat = catenary if catenary is not None else model_catenary(state, nodal_frames(state.mesh))
         self.SC = exu.SystemContainer()
         self.mbs = self.SC.AddSystem()
         self._build_catenary()
@@ -182,7 +187,8 @@ class MonolithicModel:
         self._index_coordinates()
         self.settings = self._settings()
         # the loads' step solve in the Newton iteration (not with a rigid wire or a head load)
-        self.compliance = (StepCompliance(self.cat, self.pant, self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA)
+        self.compliance = (StepCompliance(self.cat, self.pant, self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA,
+                                          handover.patch_reach if handover is not None else None)
                            if contact_solve and not rigid_wire and head_load is None else None)
 
     # ------------------------------------------------------------------ catenary
@@ -919,7 +925,8 @@ class MonolithicModel:
         chain_r, chain_v = self.chain_ref + q[self.chain_xyz], v[self.chain_xyz]
         return Handover(u_all, v_all, chain_r, chain_v, self.z0.copy(), np.array(self.stage_len, float),
                         np.array(self.stage_pre, float), self._rows.copy(), self.slack.copy(), dict(self.drop_applied),
-                        list(self.applied_force), list(self.elements), self.start.force_N)
+                        list(self.applied_force), list(self.elements), self.start.force_N,
+                        dict(self.compliance.reach) if self.compliance is not None else None)
 
     def _in_mesh(self, x: np.ndarray, held: np.ndarray) -> np.ndarray:
         """A catenary vector (n_dofs,) in mesh numbering and global axes from Exudyn's

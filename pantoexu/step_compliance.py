@@ -44,6 +44,7 @@ the monolithic model's coordinates).
 """
 from __future__ import annotations
 
+import math
 from collections import OrderedDict
 from dataclasses import dataclass
 
@@ -58,7 +59,8 @@ from .pantograph import PantographModel
 
 PATCH_REACH_M = 30.0  # first guess of how far a response must be kept; grown until PATCH_TOL holds
 PATCH_MARGIN_M = 15.0  # loads this far from a patch's centre share its factorisation
-PATCH_TOL = 1e-11  # largest response at the patch edge relative to its peak
+PATCH_TOL = 1e-9  # largest response at the patch edge relative to its peak
+PATCH_EDGE_M = 6.0  # the patch edge: its outer band, where the response must be below PATCH_TOL
 PATCHES_KEPT = 8
 ELEMENTS_KEPT = 16  # influences of the last contact elements
 DROPPERS_KEPT = 256  # influences of the last slack droppers
@@ -92,7 +94,7 @@ class Patch:
         self.centre = centre
         self.rows = np.flatnonzero(dist <= radius)
         self.whole = len(self.rows) == sc.n
-        self.edge = dist[self.rows] > radius - 0.2 * PATCH_REACH_M
+        self.edge = dist[self.rows] > radius - PATCH_EDGE_M
         # S is symmetric positive definite: its diagonal pivots are stable, and keeping
         # them leaves a third less fill than partial pivoting (solves ~40 % cheaper)
         self.lu = splu(sc.S[self.rows][:, self.rows].tocsc(), diag_pivot_thresh=0.0)
@@ -179,8 +181,11 @@ class DropperLoads:
 class StepCompliance:
     """The catenary's step matrix, local influences of the loads, and their coupled solve."""
 
-    def __init__(self, cat: ModelCatenary, pant: PantographModel, h: float, beta: float, gamma: float):
-        """cat: the catenary in the monolithic model's coordinates (nodal frames)."""
+    def __init__(self, cat: ModelCatenary, pant: PantographModel, h: float, beta: float, gamma: float,
+                 reach: dict | None = None):
+        """cat: the catenary in the monolithic model's coordinates (nodal frames); reach:
+        the patches' reach [m] per kind of load found by an earlier model of the same
+        catenary (a window's predecessor), instead of growing them from PATCH_REACH_M again."""
         free = cat.free
         self.frames = cat.frames
         K, C, M = cat.K, cat.C, cat.M
@@ -194,20 +199,23 @@ class StepCompliance:
         self.head = float(np.linalg.inv(pant.step_matrix(h, beta, gamma))[2, 2])
         self._elements = Recent(ELEMENTS_KEPT)
         self._droppers = Recent(DROPPERS_KEPT)
-        self._patches: list[Patch] = []
-        self.reach = PATCH_REACH_M
+        # per kind of load ("element", "dropper"): a dropper's response reaches about twice
+        # as far as a contact element's, and a patch grown for it would slow every element's
+        self._patches: dict[str, list[Patch]] = {"element": [], "dropper": []}
+        self.reach = dict(reach) if reach is not None else {"element": PATCH_REACH_M, "dropper": PATCH_REACH_M}
 
     # ------------------------------------------------------------ influences
-    def _influence(self, load_rows: np.ndarray, loads: np.ndarray, centre: np.ndarray) -> Influence:
+    def _influence(self, load_rows: np.ndarray, loads: np.ndarray, centre: np.ndarray, kind: str) -> Influence:
         """S^-1 of the loads (columns of `loads` on free rows `load_rows`) on a patch
-        around `centre` [m]; the patches grow until the response at their edge is below
-        PATCH_TOL of the peak (or a patch is the whole catenary)."""
+        around `centre` [m]; the patches of this kind of load grow until the response at
+        their edge is below PATCH_TOL of the peak (or a patch is the whole catenary)."""
+        patches = self._patches[kind]
         while True:
-            patch = next((pt for pt in self._patches if np.linalg.norm(pt.centre - centre) <= PATCH_MARGIN_M), None)
+            patch = next((pt for pt in patches if math.dist(pt.centre, centre) <= PATCH_MARGIN_M), None)
             if patch is None:
-                patch = Patch(self, centre, self.reach + PATCH_MARGIN_M)
-                self._patches.insert(0, patch)
-                del self._patches[PATCHES_KEPT:]
+                patch = Patch(self, centre, self.reach[kind] + PATCH_MARGIN_M)
+                patches.insert(0, patch)
+                del patches[PATCHES_KEPT:]
             at = np.searchsorted(patch.rows, load_rows)
             B = np.zeros((len(patch.rows), loads.shape[1]))
             B[at] = loads
@@ -218,8 +226,8 @@ class StepCompliance:
                 own = loads.T @ X[at]
                 KCM = self.KCM
                 return Influence(rows, X[keep], own, _csr_rows(KCM.indptr, KCM.indices, KCM.data, rows), self.f0[rows])
-            self.reach *= 1.5
-            self._patches.clear()
+            self.reach[kind] *= 1.5
+            patches.clear()
 
     def element(self, w_i: int, wire: WireGeometry, e: int, zeta: np.ndarray) -> ElementLoad:
         """Loads and influence of element e of contact wire w_i (solved the first time;
@@ -229,7 +237,8 @@ class StepCompliance:
             dofs = self.pos[(6 * wire.nodes[e:e + 2, None] + np.arange(6)).ravel()]
             keep = dofs >= 0
             W = element_to_nodal(self.frames.blocks(wire.nodes[e:e + 2]), nodal_load_basis(wire, e, zeta))
-            return ElementLoad(dofs, W, self._influence(dofs[keep], W[keep], 0.5 * (wire.x0[e] + wire.x0[e + 1])))
+            return ElementLoad(dofs, W, self._influence(dofs[keep], W[keep], 0.5 * (wire.x0[e] + wire.x0[e + 1]),
+                                                        "element"))
         return self._elements.get_or_make((w_i, e), make)
 
     def dropper(self, d: int, dofs: np.ndarray) -> Influence:
@@ -239,7 +248,8 @@ class StepCompliance:
             rows = self.pos[dofs]
             keep = rows >= 0
             signs = np.array([[-1.0], [1.0]])[keep]
-            return self._influence(rows[keep], signs, self.dof_xyz[rows[keep]].mean(axis=0)).condensed(3 * self.n)
+            return self._influence(rows[keep], signs, self.dof_xyz[rows[keep]].mean(axis=0),
+                                   "dropper").condensed(3 * self.n)
         return self._droppers.get_or_make(d, make)
 
     # ------------------------------------------------------------------ solve

@@ -39,6 +39,7 @@ import time
 import numpy as np
 import scipy.sparse as sp
 
+from .catenary.frames import model_catenary, nodal_frames, restricted_catenary
 from .catenary.statics import StaticState
 from .monolithic import MonolithicModel
 from .passage import Run, SimulationError, quasi_static_contact, solver_inputs
@@ -55,6 +56,12 @@ def window_state(state: StaticState, lo_m: float, hi_m: float, sponge_lo_m: floa
 
     For MonolithicModel with a `start` or `handover` from the whole line: the static
     solvers (catenary.statics, passage.quasi_static_contact) take fixed DOFs as zero."""
+    return _window(state, lo_m, hi_m, sponge_lo_m, sponge_hi_m)[0]
+
+
+def _window(state: StaticState, lo_m: float, hi_m: float, sponge_lo_m: float, sponge_hi_m: float
+            ) -> tuple[StaticState, np.ndarray]:
+    """window_state and the sponge's damping added to C's diagonal (n_dofs,), global axes."""
     n = state.mesh.n_dofs
     s = state.mesh.node_s_m[np.arange(n) // 6]
     held = ((s < lo_m) | (s > hi_m)) & ~state.fixed
@@ -65,17 +72,23 @@ def window_state(state: StaticState, lo_m: float, hi_m: float, sponge_lo_m: floa
     if sponge_hi_m > 0:
         depth = np.maximum(depth, (s - (hi_m - sponge_hi_m)) / sponge_hi_m)
     depth = np.where(held | state.fixed, 0.0, np.clip(depth, 0.0, 1.0))
-    C = (state.C + sp.diags(SPONGE_1PS * depth**2 * state.M.diagonal())).tocsr()
-    return dataclasses.replace(state, fixed=state.fixed | held, f0=f0, C=C)
+    sponge = SPONGE_1PS * depth**2 * state.M.diagonal()
+    C = (state.C + sp.diags(sponge)).tocsr()
+    return dataclasses.replace(state, fixed=state.fixed | held, f0=f0, C=C), sponge
 
 
 def span_window(state: StaticState, k: int, behind: int, ahead: int, sponge: int = SPONGE_SPANS) -> StaticState:
     """window_state for the pantograph in span k (pole k to k + 1)."""
+    return _window(state, *_span_bounds(state, k, behind, ahead, sponge))[0]
+
+
+def _span_bounds(state: StaticState, k: int, behind: int, ahead: int, sponge: int) -> tuple[float, ...]:
+    """window_state's (lo_m, hi_m, sponge_lo_m, sponge_hi_m) for the pantograph in span k."""
     poles = state.layout.pole_s_m
     lo_i, hi_i = k - behind - sponge, k + 1 + ahead + sponge
     lo, s_lo = (-math.inf, 0.0) if lo_i <= 0 else (poles[lo_i], poles[lo_i + sponge] - poles[lo_i])
     hi, s_hi = (math.inf, 0.0) if hi_i >= len(poles) - 1 else (poles[hi_i], poles[hi_i] - poles[hi_i - sponge])
-    return window_state(state, lo, hi, s_lo, s_hi)
+    return lo, hi, s_lo, s_hi
 
 
 def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float | None = None,
@@ -92,6 +105,7 @@ def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float |
     t_wall = time.perf_counter()
     pant, pas = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
     start = quasi_static_contact(state, pant, pas, pas.start_m)
+    line = model_catenary(state, nodal_frames(state.mesh))  # rotated once: each window takes its part
     setup_s = time.perf_counter() - t_wall  # the whole line's start, once per run
     poles = state.layout.pole_s_m
     step = pas.speed_mps * pas.dt_s
@@ -102,8 +116,9 @@ def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float |
     for j, (a, b) in enumerate(zip(cuts[:-1], cuts[1:])):
         s_a, s_b = float(pas.s_at(a * pas.dt_s)), float(pas.s_at(b * pas.dt_s))
         k = int(np.searchsorted(poles, s_a + 0.5 * step)) - 1
-        model = MonolithicModel(span_window(state, k, int(behind), int(ahead)), pas.dt_s, uplift_N, s_a, s_b,
-                                start=start if handover is None else None, handover=handover)
+        window, sponge = _window(state, *_span_bounds(state, k, int(behind), int(ahead), SPONGE_SPANS))
+        model = MonolithicModel(window, pas.dt_s, uplift_N, s_a, s_b, start=start if handover is None else None,
+                                handover=handover, catenary=restricted_catenary(line, window, sponge))
         try:
             runs.append(model.simulate())
         except SimulationError as e:  # its times count from the window's start

@@ -29,9 +29,12 @@ def _compliance(state):
 @pytest.mark.parametrize("reach_m", [step_compliance.PATCH_REACH_M, 3.0])
 def test_local_influences_equal_the_whole_catenarys(state, monkeypatch, reach_m):
     """An element's compliances W^T S^-1 W and a dropper's response, solved on a patch,
-    equal those of the whole catenary's S; a first reach far too short (3 m) grows until
-    the response at the patch edge is negligible, and the result is the same."""
+    equal those of the whole catenary's S; a first reach far too short (3 m, patches
+    shared within 1 m) grows until the response at the patch edge is negligible, for
+    each kind of load, and the result is the same."""
     monkeypatch.setattr(step_compliance, "PATCH_REACH_M", reach_m)
+    if reach_m < 10:
+        monkeypatch.setattr(step_compliance, "PATCH_MARGIN_M", 1.0)
     sc = _compliance(state)
     lu = splu(sc.S.tocsc())
     wire = plan_passage(state).wires[0]
@@ -39,7 +42,7 @@ def test_local_influences_equal_the_whole_catenarys(state, monkeypatch, reach_m)
     e = len(wire.L) // 2
     el = sc.element(0, wire, e, zeta)
     if reach_m < 10:
-        assert sc.reach > 10.0  # it had to grow
+        assert sc.reach["element"] > 10.0  # it had to grow
     keep = el.dofs >= 0
     W = np.zeros((sc.n, 6))
     W[el.dofs[keep]] = el.W[keep]
@@ -57,6 +60,8 @@ def test_local_influences_equal_the_whole_catenarys(state, monkeypatch, reach_m)
     e_d[sc.pos[dofs]] = [-1.0, 1.0]
     x_d = lu.solve(e_d)
     assert np.abs(infl.values(np.ones(1), probe) - x_d[probe]).max() < 1e-9 * np.abs(x_d).max()
+    if reach_m < 10:
+        assert sc.reach["dropper"] > 10.0  # each kind of load grows its own patches
 
 
 def test_projections_are_the_whole_residual_seen_by_the_response(state):

@@ -6,7 +6,8 @@ from pantoexu import initialise, load_case, simulate, statistics
 from pantoexu.bench import CASES, case_with_spans
 from pantoexu.cli import main
 from pantoexu.monolithic import MonolithicModel
-from pantoexu.window import SPONGE_1PS, span_window, window_state
+from pantoexu.catenary.frames import model_catenary, nodal_frames, restricted_catenary
+from pantoexu.window import SPONGE_1PS, _span_bounds, _window, span_window, window_state
 from conftest import ROOT
 
 SHORT = ROOT / "tests" / "data" / "short_straight.toml"
@@ -41,6 +42,26 @@ def test_held_dofs_keep_the_static_state_in_equilibrium(eleven):
     ends = ~w.fixed & ((s == lo) | (s == hi))  # depth 1: the full sponge rate
     assert ends.any() and np.allclose(extra[ends], SPONGE_1PS * st.M.diagonal()[ends])
     assert not np.any((extra > 0) & (s >= poles[3]) & (s <= poles[9]))
+
+
+def test_a_windows_catenary_taken_from_the_lines_is_its_own(eleven):
+    """Each window takes its part of the line's catenary in nodal frames (restricted, the
+    sponge rotated block by block) instead of rotating its own: the same matrices to
+    round-off, at the line's ends (no sponge) and inside it; a state that frees DOFs the
+    line fixes is refused."""
+    st = eleven
+    line = model_catenary(st, nodal_frames(st.mesh))
+    for k in (0, 5, 10):
+        w, sponge = _window(st, *_span_bounds(st, k, 2, 3, 1))
+        own, taken = model_catenary(w, nodal_frames(w.mesh)), restricted_catenary(line, w, sponge)
+        assert np.array_equal(own.free, taken.free)
+        for a, b in ((own.M, taken.M), (own.K, taken.K), (own.C, taken.C)):
+            assert abs(a - b).max() <= 1e-13 * abs(a).max()
+        assert np.abs(own.f0 - taken.f0).max() <= 1e-13 * np.abs(own.f0).max()
+        assert np.array_equal(own.u, taken.u)
+    w, sponge = _window(st, *_span_bounds(st, 5, 2, 3, 1))
+    with pytest.raises(ValueError, match="superset"):
+        restricted_catenary(model_catenary(w, nodal_frames(w.mesh)), st, np.zeros(st.mesh.n_dofs))
 
 
 def test_a_window_over_the_whole_line_reproduces_the_whole_line_run(short):

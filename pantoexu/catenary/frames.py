@@ -140,10 +140,44 @@ def model_catenary(state: StaticState, frames: NodalFrames) -> ModelCatenary:
     rotated = frames.rotated()
     if np.abs(frames.R[hung, 2] - [0.0, 0.0, 1.0]).max(initial=0.0) > 0.0:
         raise ValueError("nodal frames: a dropper, clamp or steady-arm node must keep the vertical as its z axis")
-    fixed = state.fixed.reshape(-1, 6)[rotated]
-    if (fixed.any(axis=1) != fixed.all(axis=1)).any():
-        raise ValueError("nodal frames: a node in its own axes must have all six DOFs free or all fixed")
+    _check_whole_nodes(state, rotated)
     free = state.free
     T = frames.T[free][:, free]
     M, K, C = (prune((T @ A[free][:, free] @ T.T).tocsr()) for A in (state.M, state.K, state.C))
     return ModelCatenary(free, M, K, C, T @ state.f0[free], frames.to_nodal(state.u), frames, mesh.xyz)
+
+
+def restricted_catenary(line: ModelCatenary, state: StaticState, added_damping: np.ndarray) -> ModelCatenary:
+    """model_catenary(state, line.frames) from the line's, without rotating again: state is
+    the same mesh with more DOFs fixed (held at state.u, their load in state.f0) and
+    C = the line's C + diag(added_damping) (n_dofs,) in global axes (a catenary window's
+    sponge). The rotation is block-diagonal per node, so the line's rotated M, K and C
+    restricted to the free DOFs are the state's; the added damping is rotated block by
+    block. The same matrices to round-off, in a fifth of the time (a window is built at
+    every pole)."""
+    _check_whole_nodes(state, line.frames.rotated())
+    free = state.free
+    at = np.searchsorted(line.free, free)
+    if at.max(initial=-1) >= len(line.free) or not np.array_equal(line.free[at], free):
+        raise ValueError("restricted_catenary: the state must fix a superset of the line's fixed DOFs")
+    M, K, C = (A[at][:, at] for A in (line.M, line.K, line.C))
+    # diag(d) on node k's displacements (rotations) in its frame: R_k diag(d) R_k^T
+    nodes = np.unique(free[added_damping[free] != 0.0] // 6)
+    if len(nodes):
+        d = added_damping.reshape(-1, 2, 3)[nodes]  # (k, 2, 3)
+        R = np.repeat(line.frames.R[nodes], 2, axis=0)  # (2k, 3, 3)
+        blocks = np.einsum("bij,bj,bkj->bik", R, d.reshape(-1, 3), R)
+        base = (6 * np.repeat(nodes, 2) + np.tile([0, 3], len(nodes)))[:, None, None]
+        rows, cols = np.broadcast_arrays(base + np.arange(3)[None, :, None], base + np.arange(3)[None, None, :])
+        pos = np.full(len(line.u), -1)
+        pos[free] = np.arange(len(free))
+        added = sp.csr_matrix((blocks.ravel(), (pos[rows.ravel()], pos[cols.ravel()])), shape=C.shape)
+        C = prune((C + added).tocsr())
+    return ModelCatenary(free, M, K, C, line.frames.to_nodal(state.f0)[free], line.frames.to_nodal(state.u),
+                         line.frames, line.xyz)
+
+
+def _check_whole_nodes(state: StaticState, rotated: np.ndarray):
+    fixed = state.fixed.reshape(-1, 6)[rotated]
+    if (fixed.any(axis=1) != fixed.all(axis=1)).any():
+        raise ValueError("nodal frames: a node in its own axes must have all six DOFs free or all fixed")
