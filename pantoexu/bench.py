@@ -21,8 +21,10 @@ the limit on the window's DOFs (the same reduced model), and also
 ratio_to_whole_line_limit, against the whole line's limit loop.
 
 With --repeat N each row's figures are the medians of N measurements of the monolithic
-path and the limit taken alternately (these machines' speed wanders by 10–30 % within
-minutes; notes/performance.md, round 9).
+path and the limit taken alternately, and its ratio the median of the N pairs' ratios
+(each pair measured back to back: these machines' speed wanders by 10–50 % within
+minutes, notes/performance.md, rounds 9 and 11, which a ratio of medians taken minutes
+apart would carry).
 
     pantoexu bench [--spans 5 11 22 44] [--steps 300] [--json FILE] [--dynamic-spans B A] [--dt S] [--repeat N]
 """
@@ -156,23 +158,30 @@ def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None, dynamic_spans: tupl
                 monos.append(monolithic_steps_per_s(state, steps))
                 limits.append(limit_steps_per_s(state, steps))
             mono, limit, dofs = float(np.median([m for m, _ in monos])), float(np.median(limits)), monos[-1][1]
+            ratio = _paired_ratio(limits, [m for m, _ in monos])
             dt = state.case.run.dt_s
             row = {"case": name, "spans": n, "dofs": dofs, "dt_s": dt, "steps_per_s": mono,
-                   "realtime_factor": mono * dt, "limit_steps_per_s": limit, "ratio": limit / mono}
+                   "realtime_factor": mono * dt, "limit_steps_per_s": limit, "ratio": ratio}
             rows.append(row)
             print(f"{name:10s} {n:5d} {dofs:7d} {dt:8.1e} {mono:9.1f} {mono * dt:7.3f} {limit:9.1f} "
-                  f"{limit / mono:6.2f}", file=out, flush=True)
+                  f"{ratio:6.2f}", file=out, flush=True)
             if dynamic_spans is not None:
                 windows, w_limits = [], []
                 for _ in range(repeat):
                     windows.append(windowed_steps_per_s(state, dynamic_spans, steps))
                     w_limits.append(limit_steps_per_s(windows[-1][2], steps))
                 w_rate, w_limit = float(np.median([w[0] for w in windows])), float(np.median(w_limits))
+                w_ratio = _paired_ratio(w_limits, [w[0] for w in windows])
                 w_dofs = windows[-1][1]
                 label = f"{name} window {dynamic_spans[0]},{dynamic_spans[1]}"
                 rows.append({"case": label, "spans": n, "dofs": w_dofs, "dt_s": dt, "steps_per_s": w_rate,
-                             "realtime_factor": w_rate * dt, "limit_steps_per_s": w_limit, "ratio": w_limit / w_rate,
+                             "realtime_factor": w_rate * dt, "limit_steps_per_s": w_limit, "ratio": w_ratio,
                              "ratio_to_whole_line_limit": limit / w_rate})
                 print(f"{label:10s} {n:5d} {w_dofs:7d} {dt:8.1e} {w_rate:9.1f} {w_rate * dt:7.3f} {w_limit:9.1f} "
-                      f"{w_limit / w_rate:6.2f}  (whole-line limit / window: {limit / w_rate:.2f})", file=out, flush=True)
+                      f"{w_ratio:6.2f}  (whole-line limit / window: {limit / w_rate:.2f})", file=out, flush=True)
     return rows
+
+
+def _paired_ratio(limits: list[float], monos: list[float]) -> float:
+    """The median of limit / monolithic over the alternated pairs of measurements."""
+    return float(np.median(np.asarray(limits) / np.asarray(monos)))

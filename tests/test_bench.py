@@ -66,7 +66,9 @@ def test_bench_window_rows(tmp_path):
 
 
 def test_bench_repeat_takes_medians(monkeypatch, capsys):
-    """--repeat N reports the medians of N alternated measurements (here stand-ins)."""
+    """--repeat N reports the medians of N alternated measurements (here stand-ins), and
+    as the ratio the median of the pairs' ratios (9, 1.2 and 4 here), not the ratio of
+    the medians (3)."""
     from pantoexu import bench
 
     calls = []
@@ -77,7 +79,7 @@ def test_bench_repeat_takes_medians(monkeypatch, capsys):
     rows = bench.bench(spans=(3,), steps=10, repeat=3)
     assert calls == ["m", "l"] * 6  # alternated, three of each per row
     for r in rows:
-        assert (r["steps_per_s"], r["limit_steps_per_s"], r["ratio"], r["dofs"]) == (300.0, 900.0, 3.0, 42)
+        assert (r["steps_per_s"], r["limit_steps_per_s"], r["ratio"], r["dofs"]) == (300.0, 900.0, 4.0, 42)
     with pytest.raises(SystemExit) as e:
         main(["bench", "--spans", "3", "--repeat", "0"])
     assert e.value.code == 2

@@ -1,12 +1,13 @@
 """The moving catenary window against the whole line on the curve-insertion cases (issue 6).
 
-    python notes/scripts/window_validation.py [CASE ...] [--spans BEHIND AHEAD]
+    python notes/scripts/window_validation.py [CASE ...] [--spans BEHIND AHEAD] [--dt S]
 
 For each case (default: the four of cases/curve_insertion) runs the whole line with the
 monolithic model, once with the whole catenary dynamic and once with the moving window,
 and prints one markdown row per analysis window (the case's 660-770 m and 330-880 m):
 whole-line value -> window value (difference) for F_m, sigma, max, min, contact loss and
-the steady-arm uplift in the window, and both wall times. Results: notes/performance.md.
+the steady-arm uplift in the window, and both wall times; --dt: another time step than
+the cases' (both runs). Results: notes/performance.md.
 """
 import sys
 import time
@@ -32,7 +33,11 @@ def row(name, win, full, wind):
 
 
 def main(argv):
-    spans = (2, 3)
+    spans, dt = (2, 3), None
+    if "--dt" in argv:
+        i = argv.index("--dt")
+        dt = float(argv[i + 1])
+        argv = argv[:i] + argv[i + 2:]
     if "--spans" in argv:
         i = argv.index("--spans")
         spans = (int(argv[i + 1]), int(argv[i + 2]))
@@ -41,9 +46,9 @@ def main(argv):
     for name in names:
         state = initialise(load_case(CASES / f"{name}.toml"))
         t0 = time.perf_counter()
-        full = simulate(state)
+        full = simulate(state, dt_s=dt)
         t1 = time.perf_counter()
-        wind = simulate(state, dynamic_spans=spans)
+        wind = simulate(state, dt_s=dt, dynamic_spans=spans)
         t2 = time.perf_counter()
         for win in ((660.0, 770.0), (330.0, 880.0)):
             print(row(name, f"{win[0]:g}–{win[1]:g}", statistics(full, win), statistics(wind, win)), flush=True)
