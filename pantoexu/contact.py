@@ -15,6 +15,8 @@ from math import sqrt
 import numpy as np
 from numba import njit
 
+from .catenary.assemble import node_dofs
+
 
 class Dewirement(RuntimeError):
     """The contact wire left the strip."""
@@ -84,7 +86,7 @@ class WireDofs:
 def global_dofs(wire: WireGeometry) -> WireDofs:
     """The wire's nodes in a mesh-numbered vector in global axes (a displacement u)."""
     n = len(wire.nodes)
-    return WireDofs(6 * np.asarray(wire.nodes, np.int64)[:, None] + np.arange(6), np.zeros((n, 6)),
+    return WireDofs(node_dofs(np.asarray(wire.nodes, np.int64)), np.zeros((n, 6)),
                     np.tile(np.eye(3), (n, 1, 1)))
 
 

@@ -52,6 +52,7 @@ from exudyn.utilities import (LoadCoordinate, LoadForceVector, MarkerBodyPositio
                               MarkerNodeCoordinates, NodeGenericODE2, NodePointGround, ObjectConnectorCoordinate,
                               ObjectConnectorCoordinateVector, ObjectGenericODE2)
 
+from .catenary.assemble import node_dofs
 from .catenary.frames import ModelCatenary, element_to_nodal, model_catenary, nodal_frames
 from .catenary.statics import StaticState
 from .contact import Dewirement, WireDofs, check_strip, contact, nodal_load
@@ -455,7 +456,7 @@ class MonolithicModel:
         # marker (a contact there stops the run, _apply_contact)
         self.wire_markers = []
         for w in self.passage.wires:
-            dofs = 6 * w.nodes[:, None] + np.arange(6)
+            dofs = node_dofs(w.nodes)
             marks = np.where(self.local[dofs] >= 0, MISSING_MARKER, -1)
             near = self._passage_nodes(w)
             for idx in zip(*np.nonzero((self.local[dofs] >= 0) & near[:, None])):
@@ -495,9 +496,9 @@ class MonolithicModel:
         self.gidx = np.where(self.local >= 0, start[np.maximum(node, 0)] + self.local, -1)
         # what a DOF the model does not have stays at (zero at supports, static outside a window)
         u_model = self.cat.u
-        self.wire_dofs = [WireDofs(self.gidx[6 * w.nodes[:, None] + np.arange(6)],
-                                   u_model[6 * w.nodes[:, None] + np.arange(6)], self.cat.frames.R[w.nodes])
-                          for w in self.passage.wires]
+        wire_mesh_dofs = [node_dofs(w.nodes) for w in self.passage.wires]  # (n, 6) per wire
+        self.wire_dofs = [WireDofs(self.gidx[d], u_model[d], self.cat.frames.R[w.nodes])
+                          for w, d in zip(self.passage.wires, wire_mesh_dofs)]
         # per wire node: global -> nodal axes of its displacements and rotations (6, 6)
         self.wire_to_nodal = [self.cat.frames.blocks(w.nodes) for w in self.passage.wires]
         self.drop_cw, self.drop_mw = self.gidx[self.drop_dofs].T.copy()  # each dropper's CW z and MW z coordinate

@@ -50,11 +50,9 @@ class NodalFrames:
     def T(self) -> sp.csr_matrix:
         """x_nodal = T x_global, (6N, 6N), orthogonal."""
         blocks = np.repeat(self.R, 2, axis=0)  # (2N, 3, 3): displacements, rotations
-        b = np.arange(len(blocks))[:, None, None]
-        i, j = np.arange(3)[None, :, None], np.arange(3)[None, None, :]
-        rows, cols = np.broadcast_arrays(3 * b + i, 3 * b + j)
+        rows, cols = _block_entries(np.arange(len(blocks)))
         n = 3 * len(blocks)
-        return sp.csr_matrix((blocks.ravel(), (rows.ravel(), cols.ravel())), shape=(n, n))
+        return sp.csr_matrix((blocks.ravel(), (rows, cols)), shape=(n, n))
 
     def rotated(self) -> np.ndarray:
         """Indices of the nodes whose frame is not the global one."""
@@ -167,14 +165,22 @@ def restricted_catenary(line: ModelCatenary, state: StaticState, added_damping: 
         d = added_damping.reshape(-1, 2, 3)[nodes]  # (k, 2, 3)
         R = np.repeat(line.frames.R[nodes], 2, axis=0)  # (2k, 3, 3)
         blocks = np.einsum("bij,bj,bkj->bik", R, d.reshape(-1, 3), R)
-        base = (6 * np.repeat(nodes, 2) + np.tile([0, 3], len(nodes)))[:, None, None]
-        rows, cols = np.broadcast_arrays(base + np.arange(3)[None, :, None], base + np.arange(3)[None, None, :])
+        rows, cols = _block_entries(2 * np.repeat(nodes, 2) + np.tile([0, 1], len(nodes)))
         pos = np.full(len(line.u), -1)
         pos[free] = np.arange(len(free))
-        added = sp.csr_matrix((blocks.ravel(), (pos[rows.ravel()], pos[cols.ravel()])), shape=C.shape)
+        added = sp.csr_matrix((blocks.ravel(), (pos[rows], pos[cols])), shape=C.shape)
         C = prune((C + added).tocsr())
     return ModelCatenary(free, M, K, C, line.frames.to_nodal(state.f0)[free], line.frames.to_nodal(state.u),
                          line.frames, line.xyz)
+
+
+def _block_entries(b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Mesh-numbered (row, column) indices of the entries of 3 x 3 blocks on the diagonal
+    at block positions b (block b: DOFs 3b..3b+2, a node's displacements or rotations),
+    in the order of a (len(b), 3, 3) array of the blocks raveled."""
+    base = 3 * np.asarray(b)[:, None, None]
+    rows, cols = np.broadcast_arrays(base + np.arange(3)[None, :, None], base + np.arange(3)[None, None, :])
+    return rows.ravel(), cols.ravel()
 
 
 def _check_whole_nodes(state: StaticState, rotated: np.ndarray):
