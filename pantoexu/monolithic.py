@@ -11,7 +11,8 @@
   coordinate constraints, their offsets set before every step); three point masses on prismatic
   joints along the base normal zeta(t) (two coordinate constraints each, their rows
   held between Jacobian refreshes and kept on zeta(t) by offsets and turn loads set
-  every step); stage spring-dampers; the uplift on m1 along zeta; gravity. No
+  every step); stage spring-dampers along zeta(t) (linear Cartesian ones, their rest
+  offset turned with zeta: their Jacobian never goes stale); the uplift on m1 along zeta; gravity. No
   rotational coordinates: the masses only translate along zeta, so the joints' reaction
   moments do not enter the contact dynamics, and the mass matrix stays constant.
 - Droppers are taut in K; a slack dropper (N <= 0) gets the compensating load
@@ -49,7 +50,8 @@ import exudyn as exu
 import numpy as np
 from numba import njit
 from exudyn.utilities import (LoadCoordinate, LoadForceVector, MarkerBodyPosition, MarkerNodeCoordinate,
-                              MarkerNodeCoordinates, NodeGenericODE2, NodePointGround, ObjectConnectorCoordinate,
+                              MarkerNodeCoordinates, NodeGenericODE2, NodePointGround,
+                              ObjectConnectorCartesianSpringDamper, ObjectConnectorCoordinate,
                               ObjectConnectorCoordinateVector, ObjectGenericODE2)
 
 from .catenary.assemble import node_dofs
@@ -277,13 +279,13 @@ class MonolithicModel:
         # displacement; measured on Exudyn 1.13.6): S1 p_base - S0 p_mass = offset = 0 with
         # S0 = S1 = two rows normal to zeta (first [xi eta]^T) keeps the mass on the base's
         # normal line
-        self.line_constraints, self.turn_loads = [], []
+        self.line_constraints, self.mass_loads = [], []
         for k, b in enumerate(self.bodies):
             coords = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=mbs.GetObject(b)["nodeNumber"]))
             self.line_constraints.append(mbs.AddObject(ObjectConnectorCoordinateVector(
                 markerNumbers=[coords, base_coords], scalingMarker0=self._rows.tolist(),
                 scalingMarker1=self._rows.tolist(), offset=[0.0, 0.0])))
-            self.turn_loads.append(mbs.AddLoad(LoadForceVector(
+            self.mass_loads.append(mbs.AddLoad(LoadForceVector(
                 markerNumber=mbs.AddMarker(MarkerBodyPosition(bodyNumber=b, localPosition=[0, 0, 0])),
                 loadVector=[0.0, 0.0, 0.0])))
         # stage springs, preloaded for static equilibrium at F0 on level track
@@ -297,12 +299,26 @@ class MonolithicModel:
         if ho is not None:
             pre, lengths = ho.stage_pre, ho.stage_len
         self.stage_pre, self.stage_len = pre, lengths
+        # each stage: k (d - length zeta(t)) + c d' with d the upper point's position from the
+        # lower's, the offset turned with zeta(t) (_align_with_track). Along zeta this is the
+        # stage's spring-damper (method.md 7); across zeta the joints hold the masses.
+        # Exudyn's SpringDamper along the points' line would do the same, but its Jacobian
+        # turns with the line: kept between refreshes, it went stale in transitions and cost
+        # a second Newton solve there (notes/performance.md, round 12)
         self.springs = []
         for k in range(3):
-            self.springs.append(mbs.CreateSpringDamper(
-                itemNumbers=[chain[k], chain[k + 1]], referenceLength=float(lengths[k]),
-                stiffness=float(pant.k[k]), damping=float(pant.c[k]), force=-float(pre[k])))
-        self.uplift = mbs.CreateForce(itemNumber=self.bodies[0], loadVector=(pant.uplift_N * zeta).tolist())
+            ends = [mbs.AddMarker(MarkerBodyPosition(bodyNumber=b, localPosition=[0, 0, 0]))
+                    for b in (chain[k], chain[k + 1])]
+            self.springs.append(mbs.AddObject(ObjectConnectorCartesianSpringDamper(
+                markerNumbers=ends, stiffness=[float(pant.k[k])] * 3, damping=[float(pant.c[k])] * 3,
+                offset=(float(lengths[k]) * zeta).tolist())))
+        # the stages' preloads (compressive: each pushes its upper mass up, its lower one
+        # down) and the uplift on m1, constant forces along zeta(t) on m1, m2, m3 [N]; set
+        # with the turn loads, on the same load per mass
+        self.axial_N = np.asarray(pre, float) - np.append(np.asarray(pre[1:], float), 0.0)
+        self.axial_N[0] += pant.uplift_N
+        for ld, f in zip(self.mass_loads, np.outer(self.axial_N, zeta).tolist()):
+            mbs.SetLoadParameter(ld, "loadVector", f)
         self.head_marker = mbs.AddMarker(MarkerBodyPosition(bodyNumber=self.bodies[2], localPosition=[0, 0, 0]))
         self.head_force = mbs.AddLoad(LoadForceVector(markerNumber=self.head_marker, loadVector=[0, 0, 0]))
 
@@ -365,20 +381,19 @@ class MonolithicModel:
         instead of 100); 7e-3 N where a transition meets the circular curve (the roll
         rate's kink), on R = 6000 m, measured with refreshes every 25 steps."""
         A = self._frame_at(t)
-        turning = np.abs(A - self._aligned_frame).max() > FRAME_TOL
+        turning = _moved(A, self._aligned_frame, FRAME_TOL)
         if not turning and not self._holding:
             return  # straight, level track: nothing turns (and no allocations in Exudyn)
         self._aligned_frame = A
-        zeta, mbs = A[:, 2], self.mbs
+        zeta = A[:, 2]
         self._smooth_joint_accelerations()
         since = step - self._jacobian_step
         # where the track stops turning, the rows are aligned with it for good
         if not turning or since >= JACOBIAN_MAX_STEPS or (since >= JACOBIAN_MIN_STEPS and
-                                                          np.linalg.norm(self._rows @ zeta) > JACOBIAN_TURN_RAD):
+                                                          _turn_off(self._rows, zeta) > JACOBIAN_TURN_RAD):
             self._refresh_rows(zeta, step)
         self._holding = turning
         self._hold_joints(t, zeta)
-        mbs.SetLoadParameter(self.uplift, "loadVector", (self.pant.uplift_N * zeta).tolist())
 
     def _smooth_joint_accelerations(self):
         """Take the period-2 alternation out of the masses' accelerations across their joints.
@@ -397,20 +412,22 @@ class MonolithicModel:
         self._last_joint_acc = _smoothed_across(a, self.chain_xyz[1:], self._rows, self._last_joint_acc)
 
     def _hold_joints(self, t, zeta: np.ndarray):
-        """Set the held joints' offsets and turn loads for the step ending at t
+        """Set the held joints' offsets, the masses' loads (turn loads, and the preloads and
+        uplift along zeta) and the stage springs' offsets for the step ending at t
         (_align_with_track)."""
         mbs = self.mbs
         sd = mbs.systemData
         q, v, a = sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False), \
             sd.GetODE2Coordinates_tt(copy=False)
         lam = sd.GetAECoordinates(copy=False)  # the joints' multipliers of the last step: at line_ae_xy
-        self._offsets, self._turn_force = _joint_holds(q, v, a, lam, self.chain_xyz[1:], self.chain_ref[1:],
-                                                       self.line_ae_xy, self._base_end, zeta, self.passage.dt_s,
-                                                       self._rows, self._constraint_rows(zeta))
-        for c, ld, offset, force in zip(self.line_constraints, self.turn_loads, self._offsets.tolist(),
-                                        self._turn_force.tolist()):
+        self._offsets, self._turn_force, loads, springs = _joint_holds(
+            q, v, a, lam, self.chain_xyz[1:], self.chain_ref[1:], self.line_ae_xy, self._base_end, zeta,
+            self.passage.dt_s, self._rows, self.axial_N, self.stage_len)
+        for c, ld, spring, offset, force, rest in zip(self.line_constraints, self.mass_loads, self.springs,
+                                                      self._offsets.tolist(), loads.tolist(), springs.tolist()):
             mbs.SetObjectParameter(c, "offset", offset)
             mbs.SetLoadParameter(ld, "loadVector", force)
+            mbs.SetObjectParameter(spring, "offset", rest)
 
     def _refresh_rows(self, zeta: np.ndarray, step: int):
         """Re-align the held rows with zeta and ask Exudyn for a new Jacobian."""
@@ -766,15 +783,15 @@ class MonolithicModel:
     def _head_step(self, q, v, a, t, zeta) -> float:
         """The head's displacement along zeta [m] that Exudyn's Newton step from this
         iterate makes without a contact force: the three masses' residuals along their
-        joints' free direction (stage spring-dampers as Exudyn's SpringDamper, gravity,
-        uplift, inertia, turn loads) and the base's offset from where the step takes it,
+        joints' free direction (the stages' spring-dampers, preloads and the uplift along
+        zeta, gravity, inertia, turn loads) and the base's offset from where the step takes it,
         through the pantograph's step matrix, plus the head's move across the held rows
         onto its joint's line (_align_with_track)."""
         pant, h = self.pant, self.passage.dt_s
         base_k = pant.k[0] + NEWMARK_GAMMA / (NEWMARK_BETA * h) * pant.c[0]
-        return _head_step(q, v, a, self.chain_xyz, self.chain_ref, pant.k, pant.c, self.stage_len, self.stage_pre,
+        return _head_step(q, v, a, self.chain_xyz, self.chain_ref, pant.k, pant.c, self.stage_len, self.axial_N,
                           pant.m, self._held_zeta, self._turn_force, self._base_end, self._rows, self._offsets[2],
-                          zeta, self.head_step_inverse[2], pant.uplift_N, base_k)
+                          zeta, self.head_step_inverse[2], base_k)
 
     # ------------------------------------------------------------------ stepping
     def _settings(self) -> exu.SimulationSettings:
@@ -952,10 +969,11 @@ class MonolithicModel:
 # call overhead than in arithmetic.
 
 @njit(cache=True)
-def _head_step(q, v, a, g, ref, k, c, length0, pre, m, zj, turn, r_b, rows, offsets, zeta, inverse, uplift, base_k):
+def _head_step(q, v, a, g, ref, k, c, length0, axial, m, zj, turn, r_b, rows, offsets, zeta, inverse, base_k):
     """MonolithicModel._head_step's arithmetic: g (4, 3) the ODE2 indices and ref (4, 3)
-    the reference positions of base, m1, m2, m3; k, c, length0, pre (3,) the stages;
-    zj the joints' free direction, turn (3, 3) the turn loads, r_b the base's step end,
+    the reference positions of base, m1, m2, m3; k, c, length0 (3,) the stages, axial
+    (3,) the forces along zeta on m1, m2, m3 (preloads, uplift); zj the joints' free
+    direction, turn (3, 3) the turn loads, r_b the base's step end,
     rows (2, 3) and offsets (2,) the head's held joint, inverse (3,) the head's row of
     the pantograph's step matrix inverse, base_k the base stage's step stiffness."""
     P = np.empty((4, 3))
@@ -964,20 +982,22 @@ def _head_step(q, v, a, g, ref, k, c, length0, pre, m, zj, turn, r_b, rows, offs
         for j in range(3):
             P[i, j] = ref[i, j] + q[g[i, j]]
             V[i, j] = v[g[i, j]]
-    tension = np.zeros(4)  # none above the head
+    along = zeta[0] * zj[0] + zeta[1] * zj[1] + zeta[2] * zj[2]
+    tension = np.zeros(4)  # the stages' forces along zj (tension positive; none above the head)
     for s in range(3):
-        d0, d1, d2 = P[s + 1, 0] - P[s, 0], P[s + 1, 1] - P[s, 1], P[s + 1, 2] - P[s, 2]
-        length = sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-        rate = (V[s + 1, 0] - V[s, 0]) * d0 + (V[s + 1, 1] - V[s, 1]) * d1 + (V[s + 1, 2] - V[s, 2]) * d2
-        tension[s] = k[s] * (length - length0[s]) + c[s] * rate / length - pre[s]
+        stretch, rate = -length0[s] * along, 0.0
+        for j in range(3):
+            stretch += (P[s + 1, j] - P[s, j]) * zj[j]
+            rate += (V[s + 1, j] - V[s, j]) * zj[j]
+        tension[s] = k[s] * stretch + c[s] * rate
     step = 0.0
     for i in range(3):
         acc = a[g[i + 1, 0]] * zj[0] + a[g[i + 1, 1]] * zj[1] + a[g[i + 1, 2]] * zj[2]
-        R = tension[i + 1] - tension[i] - m[i] * (G * zj[2] + acc) \
+        R = tension[i + 1] - tension[i] + axial[i] * along - m[i] * (G * zj[2] + acc) \
             + turn[i, 0] * zj[0] + turn[i, 1] * zj[1] + turn[i, 2] * zj[2]
         if i == 0:
-            R += uplift + base_k * ((r_b[0] - P[0, 0]) * zeta[0] + (r_b[1] - P[0, 1]) * zeta[1]
-                                    + (r_b[2] - P[0, 2]) * zeta[2])
+            R += base_k * ((r_b[0] - P[0, 0]) * zeta[0] + (r_b[1] - P[0, 1]) * zeta[1]
+                           + (r_b[2] - P[0, 2]) * zeta[2])
         step += inverse[i] * R
     for r in range(rows.shape[0]):  # the head's move onto its joint's line, across the held rows
         off = rows[r, 0] * (r_b[0] - P[3, 0]) + rows[r, 1] * (r_b[1] - P[3, 1]) + rows[r, 2] * (r_b[2] - P[3, 2]) \
@@ -1056,11 +1076,15 @@ def _rows_normal_to(rows, zeta):
 
 
 @njit(cache=True)
-def _joint_holds(q, v, a, ae, g, ref, ae_xy, r_b, zeta, h, rows, rows_now):
-    """MonolithicModel._hold_joints' offsets (3, 2) and turn loads (3, 3) for m1, m2, m3
-    (ODE2 indices g (3, 3), reference positions ref (3, 3), multipliers at ae[ae_xy] (3, 2)):
-    the held rows' offsets put each mass's line through r_b + z* zeta, z* its predicted
-    height q + h v + h^2/2 a along zeta; the loads (R(t) - R_J)^T lambda."""
+def _joint_holds(q, v, a, ae, g, ref, ae_xy, r_b, zeta, h, rows, axial, lengths):
+    """MonolithicModel._hold_joints' offsets (3, 2), turn loads (3, 3), the masses' loads
+    (3, 3) and the stage springs' offsets (3, 3) for m1, m2, m3 (ODE2 indices g (3, 3),
+    reference positions ref (3, 3), multipliers at ae[ae_xy] (3, 2)): the held rows'
+    offsets put each mass's line through r_b + z* zeta, z* its predicted height
+    q + h v + h^2/2 a along zeta; the turn loads (R(t) - R_J)^T lambda, R(t) the rows
+    normal to zeta; the loads are the turn loads plus axial (3,) along zeta, the springs'
+    offsets lengths (3,) along zeta."""
+    rows_now = _rows_normal_to(rows, zeta)
     offsets = np.empty((3, 2))
     turn = np.zeros((3, 3))
     for i in range(3):
@@ -1073,7 +1097,33 @@ def _joint_holds(q, v, a, ae, g, ref, ae_xy, r_b, zeta, h, rows, rows_now):
             lam = ae[ae_xy[i, r]]
             for j in range(3):
                 turn[i, j] += lam * (rows_now[r, j] - rows[r, j])
-    return offsets, turn
+    loads = np.empty((3, 3))
+    springs = np.empty((3, 3))
+    for i in range(3):
+        for j in range(3):
+            loads[i, j] = turn[i, j] + axial[i] * zeta[j]
+            springs[i, j] = lengths[i] * zeta[j]
+    return offsets, turn, loads, springs
+
+
+@njit(cache=True)
+def _moved(A, B, tol):
+    """Whether some entry of A differs from B's by more than tol."""
+    for i in range(A.shape[0]):
+        for j in range(A.shape[1]):
+            if abs(A[i, j] - B[i, j]) > tol:
+                return True
+    return False
+
+
+@njit(cache=True)
+def _turn_off(rows, zeta):
+    """|rows zeta|: how far the held rows (2, 3) are from normal to zeta [rad, small]."""
+    s = 0.0
+    for r in range(rows.shape[0]):
+        d = rows[r, 0] * zeta[0] + rows[r, 1] * zeta[1] + rows[r, 2] * zeta[2]
+        s += d * d
+    return sqrt(s)
 
 
 @njit(cache=True)

@@ -71,7 +71,9 @@ def test_held_joint_rows_give_the_joint_along_the_turning_zeta(monkeypatch):
     with a refresh every 100 steps, 3.0e-5 N every 25), and the held run keeps one solve
     per step. Without the turn loads the difference is 0.065 N, without the
     smoothed joint accelerations (the multipliers then alternate) 0.0033 N, without the
-    offsets 17.7 N."""
+    offsets 17.7 N. The kept Jacobian stays right between refreshes: 2.003 residuals per
+    step (2.033 with stage springs along the points' line, Exudyn's SpringDamper, whose
+    Jacobian turns with zeta)."""
     from pantoexu import monolithic
     from pantoexu.case import Segment
 
@@ -85,7 +87,7 @@ def test_held_joint_rows_give_the_joint_along_the_turning_zeta(monkeypatch):
     steps = len(run.t) - 1
     assert every.jacobian_refreshes == steps and held.jacobian_refreshes < steps / 20
     assert np.abs(run.force - ref.force).max() < 3e-4
-    assert held.residual_calls / steps < 2.2
+    assert held.residual_calls / steps < 2.02
 
 
 def test_joint_multipliers_do_not_alternate_along_a_curve():
@@ -94,7 +96,8 @@ def test_joint_multipliers_do_not_alternate_along_a_curve():
     within 100 m here) and made the kept Jacobian's single solve leave a residual:
     2.48 residuals per step and 61 refused predictions. With the joints' accelerations
     smoothed it dies out after the spike at the transition's end (roll-rate kink):
-    under 5 N, one solve per step, no refused prediction."""
+    under 5 N, one solve per step (2.0025 residuals per step; 2.059 with Exudyn's
+    SpringDamper for the stages, its Jacobian stale as zeta turns), no refused prediction."""
     from pantoexu.case import Segment
 
     st = _curve_state(Segment("clothoid", 60.0, 1500.0, 150.0), Segment("circular", 160.0, 1500.0, 150.0))
@@ -115,7 +118,7 @@ def test_joint_multipliers_do_not_alternate_along_a_curve():
     circle = int(20.0 / (st.case.run.speed_kmh / 3.6 * run.dt_s))  # 10 m past the curve's start
     assert alternation[:circle].max() > 100.0  # the kink really excites it
     assert alternation[circle:].max() < 5.0
-    assert m.residual_calls / steps < 2.2 and m.predictions_refused == 0
+    assert m.residual_calls / steps < 2.02 and m.predictions_refused == 0
 
 
 def test_held_rows_are_released_where_the_track_stops_turning():
