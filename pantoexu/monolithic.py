@@ -50,7 +50,7 @@ import exudyn as exu
 import numpy as np
 from numba import njit
 from exudyn.utilities import (LoadCoordinate, LoadForceVector, MarkerBodyPosition, MarkerNodeCoordinate,
-                              MarkerNodeCoordinates, NodeGenericODE2, NodePointGround,
+                              MarkerNodeCoordinates, NodePointGround,
                               ObjectConnectorCartesianSpringDamper, ObjectConnectorCoordinate,
                               ObjectConnectorCoordinateVector, ObjectGenericODE2)
 
@@ -205,12 +205,14 @@ class MonolithicModel:
         self.cat_nodes = []  # Exudyn node of every FE node with free DOFs
         self.cat_node_of = np.full(self.state.mesh.n_nodes, -1)  # position in cat_nodes (-1: none)
         start = 0
+        # Exudyn items as plain dicts (what NodeGenericODE2(...) turns into): the item classes
+        # cost as much again in Python per item, ~6 ms for a window's nodes and markers
         for k in np.flatnonzero(counts):
             c = int(counts[k])
             self.cat_node_of[k] = len(self.cat_nodes)
-            self.cat_nodes.append(mbs.AddNode(NodeGenericODE2(
-                numberOfODE2Coordinates=c, referenceCoordinates=[0.0] * c,
-                initialCoordinates=u0[start:start + c].tolist(), initialCoordinates_t=v0[start:start + c].tolist())))
+            self.cat_nodes.append(mbs.AddNode({
+                "nodeType": "GenericODE2", "numberOfODE2Coordinates": c, "referenceCoordinates": [0.0] * c,
+                "initialCoordinates": u0[start:start + c].tolist(), "initialCoordinates_t": v0[start:start + c].tolist()}))
             start += c
         # position of every FE DOF inside its node (-1: fixed)
         self.local = np.full(cat.n_dofs, -1)
@@ -228,7 +230,7 @@ class MonolithicModel:
 
     def _marker(self, dof: int):
         node = self.cat_nodes[self.cat_node_of[dof // 6]]
-        return self.mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=int(self.local[dof])))
+        return self.mbs.AddMarker({"markerType": "NodeCoordinate", "nodeNumber": node, "coordinate": int(self.local[dof])})
 
     # ---------------------------------------------------------------- pantograph
     def _build_pantograph(self):
@@ -859,7 +861,8 @@ class MonolithicModel:
         active = [p for p in on if p.force_N > 0] or on
         lateral = sum(p.lateral_m * p.force_N for p in active) / force if force > 0 else active[0].lateral_m
         arm, largest = _arm_uplift(q, self.arm_gidx, self.arm_static)
-        head_dz = float((r3 - self._base_at(t)[0]) @ zeta) - self.z0[2]
+        b = self._base_at(t)[0]
+        head_dz = (r3[0] - b[0]) * zeta[0] + (r3[1] - b[1]) * zeta[1] + (r3[2] - b[2]) * zeta[2] - self.z0[2]
         if not (math.isfinite(force) and math.isfinite(largest)):
             raise SimulationError(f"the solution is no longer finite at t = {t:.4f} s "
                                   f"(s = {float(self.passage.s_at(t)):.2f} m)")
@@ -873,7 +876,7 @@ class MonolithicModel:
             u = self._in_mesh(q, self.cat.u).reshape(-1, 6)[:, :3]
             self.snapshots.add(t, float(self.passage.s_at(t)), u, r3)
         self.recorder.add(t, wire_force, lateral, arm)
-        self.max_slack = max(self.max_slack, int(self.slack.sum()))
+        self.max_slack = max(self.max_slack, np.count_nonzero(self.slack))
 
     def simulate(self) -> Run:
         """Integrate the passage; returns the time series. Raises SimulationError if the

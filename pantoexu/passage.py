@@ -199,7 +199,7 @@ class Recorder:
         k = self.k
         self.t[k], self.lateral[k] = t, lateral
         self.wire_force[k] = wire_force
-        self.force[k] = self.wire_force[k].sum()
+        self.force[k] = sum(wire_force)
         self.arm_dz[k] = arm_dz
         self.k += 1
 
