@@ -36,8 +36,11 @@ to a point load decays to 1e-12 of its peak within ~25 m of the load at dt = 1 m
 every influence is solved on a patch of the catenary around its load (grown until the
 response at the patch edge is below PATCH_TOL of its peak), and y^T r needs r only on
 the patch. The loads' values are then right to about PATCH_TOL; Exudyn's residual check
-decides convergence on the whole system, so this changes iteration counts, never the
-converged state.
+decides convergence on the whole system, so this changes iteration counts, not the
+converged state beyond Newton's tolerance. PATCH_TOL 1e-6 (reach ~15 m for a contact
+element at 1.25 ms) takes the same residuals per step as 1e-9 (~30 m) on the four
+curve-insertion cases, every statistic the same to four decimals, the force within
+3.1e-4 N, at two-thirds of the influences' cost (notes/performance.md, round 12).
 
 Units: N, m; vectors in the catenary's free-DOF numbering and nodal frames (catenary.frames:
 the monolithic model's coordinates).
@@ -57,9 +60,9 @@ from .catenary.frames import ModelCatenary, element_to_nodal
 from .contact import WireGeometry, nodal_load_basis, shape_basis
 from .pantograph import PantographModel
 
-PATCH_REACH_M = 30.0  # first guess of how far a response must be kept; grown until PATCH_TOL holds
+PATCH_REACH_M = 15.0  # first guess of how far a response must be kept; grown until PATCH_TOL holds
 PATCH_MARGIN_M = 15.0  # loads this far from a patch's centre share its factorisation
-PATCH_TOL = 1e-9  # largest response at the patch edge relative to its peak
+PATCH_TOL = 1e-6  # largest response at the patch edge relative to its peak (the loads' relative error)
 PATCH_EDGE_M = 6.0  # the patch edge: its outer band, where the response must be below PATCH_TOL
 PATCHES_KEPT = 8
 ELEMENTS_KEPT = 16  # influences of the last contact elements

@@ -4,7 +4,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from pantoexu import initialise, load_case, monolithic
+from pantoexu import initialise, load_case, monolithic, step_compliance
 from pantoexu.catenary.beam import local_axes
 from pantoexu.catenary.frames import NodalFrames, model_catenary, nodal_frames
 from pantoexu.monolithic import MonolithicModel
@@ -66,7 +66,11 @@ def test_monolithic_model_in_nodal_frames_matches_it_in_global_axes(state, monke
     the global axes (identity frames): contact force and steady-arm uplift agree to the
     Newton tolerance. A rotation applied wrongly to the wire's positions or to the
     contact loads would move them by far more (the frames turn by up to 0.01 rad, the
-    contact's nodal loads have moments)."""
+    contact's nodal loads have moments). The step solve's influences are kept to 1e-9
+    here: at the model's PATCH_TOL (1e-6) the two runs' predictions differ by that much and
+    their converged states by up to 1.1e-4 N, within Newton's tolerance but not this test's."""
+    monkeypatch.setattr(step_compliance, "PATCH_TOL", 1e-9)
+    monkeypatch.setattr(step_compliance, "PATCH_REACH_M", 30.0)
     runs = {}
     for label, frames in (("nodal", nodal_frames),
                           ("global", lambda mesh: NodalFrames(np.tile(np.eye(3), (mesh.n_nodes, 1, 1))))):

@@ -48,18 +48,19 @@ def test_local_influences_equal_the_whole_catenarys(state, monkeypatch, reach_m)
     W[el.dofs[keep]] = el.W[keep]
     Y = lu.solve(W)
     G = W.T @ Y
-    assert np.abs(el.influence.own - G).max() < 1e-9 * np.abs(G).max()
+    tol = step_compliance.PATCH_TOL  # the patch's promise: the response is cut where below it
+    assert np.abs(el.influence.own - G).max() < tol * np.abs(G).max()
     probe = np.arange(0, sc.n, 7)
     for col in range(6):
         x = np.eye(6)[col]
-        assert np.abs(el.influence.values(x, probe) - Y[probe, col]).max() < 1e-9 * np.abs(Y).max()
+        assert np.abs(el.influence.values(x, probe) - Y[probe, col]).max() < tol * np.abs(Y).max()
     d = len(state.mesh.dropper_nodes) // 2
     dofs = 6 * state.mesh.dropper_nodes[d] + 2
     infl = sc.dropper(d, dofs)
     e_d = np.zeros(sc.n)
     e_d[sc.pos[dofs]] = [-1.0, 1.0]
     x_d = lu.solve(e_d)
-    assert np.abs(infl.values(np.ones(1), probe) - x_d[probe]).max() < 1e-9 * np.abs(x_d).max()
+    assert np.abs(infl.values(np.ones(1), probe) - x_d[probe]).max() < tol * np.abs(x_d).max()
     if reach_m < 10:
         assert sc.reach["dropper"] > 10.0  # each kind of load grows its own patches
 
