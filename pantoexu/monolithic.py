@@ -409,7 +409,9 @@ class MonolithicModel:
         rows by its mean with the last step's changes neither, only the multipliers that
         follow (rows that turn would leak it along zeta, and so did the turn loads). Left in,
         it made the kept Jacobian's one solve leave mN of residual across the joints, and
-        Newton take extra solves on curves (notes/performance.md, round 5)."""
+        Newton take extra solves on curves (notes/performance.md, round 5). An alternation
+        carried by the velocities across the rows it cannot reach: one of ~30 N stays
+        through the R = 4000 m case's transition (round 12)."""
         a = self.mbs.systemData.GetODE2Coordinates_tt(copy=False)  # a view: written in place
         self._last_joint_acc = _smoothed_across(a, self.chain_xyz[1:], self._rows, self._last_joint_acc)
 
