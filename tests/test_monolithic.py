@@ -67,13 +67,14 @@ def test_held_joint_rows_give_the_joint_along_the_turning_zeta(monkeypatch):
     """On a transition zeta turns by 3.8e-5 rad per step. The joints' rows are held
     between Jacobian refreshes (every ~1e-3 rad, at most every JACOBIAN_MIN_STEPS), with
     offsets and turn loads that keep the joint along zeta(t): the contact force matches a
-    run whose rows (and Jacobian) are re-aligned every step to 3e-4 N (measured: 1.2e-4 N
-    with a refresh every 100 steps, 3.0e-5 N every 25), and the held run keeps one solve
-    per step. Without the turn loads the difference is 0.065 N, without the
-    smoothed joint accelerations (the multipliers then alternate) 0.0033 N, without the
-    offsets 17.7 N. The kept Jacobian stays right between refreshes: 2.003 residuals per
-    step (2.033 with stage springs along the points' line, Exudyn's SpringDamper, whose
-    Jacobian turns with zeta)."""
+    run whose rows (and Jacobian) are re-aligned every step to 3e-4 N (measured: 1.1e-4 N
+    with a refresh every 100 steps, 3.4e-5 N every 25), and the held run keeps one solve
+    per step. Without the turn loads the difference is 0.28 N, without the smoothed joint
+    accelerations (the multipliers then alternate) 0.0039 N, without the offsets 320 N
+    (the stage springs' rest offsets turn with zeta(t), the masses' lines would not). The
+    kept Jacobian stays right between refreshes: 2.003 residuals per step (2.033 with
+    stage springs along the points' line, Exudyn's SpringDamper, whose Jacobian turns with
+    zeta)."""
     from pantoexu import monolithic
     from pantoexu.case import Segment
 
