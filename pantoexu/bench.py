@@ -39,6 +39,7 @@ import numpy as np
 from scipy.sparse.linalg import splu
 
 from .case import Case, Segment, load_case
+from .catenary.assemble import node_dofs
 from .catenary.frames import element_to_nodal, model_catenary, nodal_frames
 from .contact import WireDofs, contact
 from .model import initialise
@@ -111,7 +112,7 @@ def limit_steps_per_s(state, steps: int) -> float:
     wire = pas.wires[0]
     pos = np.full(state.mesh.n_dofs, -1)
     pos[free] = np.arange(len(free))
-    idx = pos[6 * wire.nodes[:, None] + np.arange(6)]
+    idx = pos[node_dofs(wire.nodes)]
     to_nodal = cat.frames.blocks(wire.nodes)
     dofs = WireDofs(idx, np.zeros(idx.shape), cat.frames.R[wire.nodes])
     u, v, acc = cat.u[free].copy(), np.zeros(len(free)), np.zeros(len(free))

@@ -31,6 +31,7 @@ from scipy.integrate import BDF
 from scipy.interpolate import CubicSpline
 from scipy.sparse.linalg import splu
 
+from .catenary.assemble import node_dofs
 from .catenary.beam import local_axes
 from .catenary.statics import StaticState
 from .pantograph import G
@@ -53,7 +54,7 @@ class _Wire:
         self.e = 0
 
     def dofs(self, e):
-        return (6 * self.nodes[e:e + 2, None] + np.arange(6)).ravel()
+        return node_dofs(self.nodes[e:e + 2]).ravel()
 
     def shape(self, e, xi):
         """N (3, 12): global displacement of the point xi of element e from its 12 global DOFs."""

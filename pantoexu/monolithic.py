@@ -476,8 +476,8 @@ class MonolithicModel:
         # -1 a coordinate the model does not have, MISSING_MARKER one it has but without a
         # marker (a contact there stops the run, _apply_contact)
         self.wire_markers = []
-        for w in self.passage.wires:
-            dofs = node_dofs(w.nodes)
+        self.wire_mesh_dofs = [node_dofs(w.nodes) for w in self.passage.wires]  # (n, 6) per wire
+        for w, dofs in zip(self.passage.wires, self.wire_mesh_dofs):
             marks = np.where(self.local[dofs] >= 0, MISSING_MARKER, -1)
             near = self._passage_nodes(w)
             for idx in zip(*np.nonzero((self.local[dofs] >= 0) & near[:, None])):
@@ -517,9 +517,8 @@ class MonolithicModel:
         self.gidx = np.where(self.local >= 0, start[np.maximum(node, 0)] + self.local, -1)
         # what a DOF the model does not have stays at (zero at supports, static outside a window)
         u_model = self.cat.u
-        wire_mesh_dofs = [node_dofs(w.nodes) for w in self.passage.wires]  # (n, 6) per wire
         self.wire_dofs = [WireDofs(self.gidx[d], u_model[d], self.cat.frames.R[w.nodes])
-                          for w, d in zip(self.passage.wires, wire_mesh_dofs)]
+                          for w, d in zip(self.passage.wires, self.wire_mesh_dofs)]
         # per wire node: global -> nodal axes of its displacements and rotations (6, 6)
         self.wire_to_nodal = [self.cat.frames.blocks(w.nodes) for w in self.passage.wires]
         self.drop_cw, self.drop_mw = self.gidx[self.drop_dofs].T.copy()  # each dropper's CW z and MW z coordinate

@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .catenary.assemble import node_dofs
 from .catenary.statics import StaticState
 from .catenary.statics import solve_static
 from .contact import WireGeometry, contact, global_dofs, nodal_load, wire_geometry
@@ -116,7 +117,7 @@ def quasi_static_contact(state: StaticState, pant: PantographModel, passage: Pas
                          iterations: int = 8) -> QuasiStaticContact:
     """Static equilibrium of pantograph and catenary at s (droppers may slacken)."""
     z3_rigid, wire, cp, zeta = rigid_wire_head_height(state, pant, passage, s)
-    dofs = 6 * wire.nodes[cp.element:cp.element + 2, None] + np.arange(6)
+    dofs = node_dofs(wire.nodes[cp.element:cp.element + 2])
     b = np.zeros(len(state.u))
     b[dofs.ravel()] = nodal_load(wire, cp.element, cp.xi, zeta)
     drop = state.droppers

@@ -56,6 +56,7 @@ import scipy.sparse as sp
 from numba import njit
 from scipy.sparse.linalg import splu
 
+from .catenary.assemble import node_dofs
 from .catenary.frames import ModelCatenary, element_to_nodal
 from .contact import WireGeometry, nodal_load_basis, shape_basis
 from .pantograph import PantographModel
@@ -237,7 +238,7 @@ class StepCompliance:
         the last ELEMENTS_KEPT are kept). zeta: the strip normal, which turns only slowly
         along the track."""
         def make() -> ElementLoad:
-            dofs = self.pos[(6 * wire.nodes[e:e + 2, None] + np.arange(6)).ravel()]
+            dofs = self.pos[node_dofs(wire.nodes[e:e + 2]).ravel()]
             keep = dofs >= 0
             W = element_to_nodal(self.frames.blocks(wire.nodes[e:e + 2]), nodal_load_basis(wire, e, zeta))
             return ElementLoad(dofs, W, self._influence(dofs[keep], W[keep], 0.5 * (wire.x0[e] + wire.x0[e + 1]),
