@@ -65,6 +65,10 @@ from .step_compliance import ContactLoad, DropperLoads, StepCompliance
 
 NEWMARK_BETA, NEWMARK_GAMMA = 0.25, 0.5
 DROPPER_SLOTS = 96  # droppers that may be slack at the same time
+# FE nodes per Exudyn node of the catenary: Exudyn gathers each node's coordinates in every
+# residual (1: ~10 us more per residual of a window), and each coordinate load costs in
+# proportion to its node's size (one node for all: 5.9 ms per step; notes/performance.md, round 13)
+CAT_NODE_GROUP = 4
 BASE_VELOCITY_DS_M = 1e-3  # central-difference spacing of the base's velocity along the track
 JACOBIAN_TURN_RAD = 1e-3  # the joints' rows and the kept LU are refreshed when zeta has turned this much ...
 JACOBIAN_MIN_STEPS = 100  # ... but not more often: a refresh costs ~11 ms, nine window steps, and in
@@ -202,21 +206,24 @@ class MonolithicModel:
         counts = np.bincount(node_of_dof, minlength=self.state.mesh.n_nodes)
         u0 = cat.frames.to_nodal(self.start.u)[free]
         v0 = cat.frames.to_nodal(self.handover.v)[free] if self.handover is not None else np.zeros(len(free))
-        self.cat_nodes = []  # Exudyn node of every FE node with free DOFs
-        self.cat_node_of = np.full(self.state.mesh.n_nodes, -1)  # position in cat_nodes (-1: none)
+        # one Exudyn node per CAT_NODE_GROUP consecutive FE nodes with free DOFs
+        nodes = np.flatnonzero(counts)
+        group = np.arange(len(nodes)) // CAT_NODE_GROUP
+        sizes = np.bincount(group, weights=counts[nodes]).astype(int)  # coordinates per Exudyn node
+        self.cat_node_of = np.full(self.state.mesh.n_nodes, -1)  # each FE node's position in cat_nodes (-1: none)
+        self.cat_node_of[nodes] = group
+        self.cat_nodes = []
         start = 0
         # Exudyn items as plain dicts (what NodeGenericODE2(...) turns into): the item classes
-        # cost as much again in Python per item, ~6 ms for a window's nodes and markers
-        for k in np.flatnonzero(counts):
-            c = int(counts[k])
-            self.cat_node_of[k] = len(self.cat_nodes)
+        # cost as much again in Python per item
+        for c in sizes.tolist():
             self.cat_nodes.append(mbs.AddNode({
                 "nodeType": "GenericODE2", "numberOfODE2Coordinates": c, "referenceCoordinates": [0.0] * c,
                 "initialCoordinates": u0[start:start + c].tolist(), "initialCoordinates_t": v0[start:start + c].tolist()}))
             start += c
-        # position of every FE DOF inside its node (-1: fixed)
+        # position of every FE DOF inside its Exudyn node (-1: fixed)
         self.local = np.full(cat.n_dofs, -1)
-        self.local[free] = np.arange(len(free)) - np.repeat(np.cumsum(counts) - counts, counts)
+        self.local[free] = np.arange(len(free)) - np.repeat(np.cumsum(sizes) - sizes, sizes)
         n = len(free)
 
         def jacobian(mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
@@ -502,7 +509,7 @@ class MonolithicModel:
                              for pair, live in zip(self.drop_dofs, self.drop_live)]
         # a pool of load pairs re-targeted to the droppers that are slack: Exudyn evaluates
         # every load in every residual, and one pair per dropper cost ~20 % of it
-        n_slots = min(len(self.drop_dofs), DROPPER_SLOTS)
+        n_slots = min(int(self.drop_live.sum()), DROPPER_SLOTS)  # a window: only its own droppers can slacken
         first = self.drop_markers[int(np.argmax(self.drop_live))]
         self.slot_loads = [[self.mbs.AddLoad(LoadCoordinate(markerNumber=mk, load=0.0)) for mk in first]
                            for _ in range(n_slots)]

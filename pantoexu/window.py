@@ -65,7 +65,7 @@ def _window(state: StaticState, lo_m: float, hi_m: float, sponge_lo_m: float, sp
     n = state.mesh.n_dofs
     s = state.mesh.node_s_m[np.arange(n) // 6]
     held = ((s < lo_m) | (s > hi_m)) & ~state.fixed
-    f0 = state.f0 - state.K[:, np.flatnonzero(held)] @ state.u[held]
+    f0 = state.f0 - state.K @ np.where(held, state.u, 0.0)  # the held DOFs' load (a column slice costs 4x)
     depth = np.zeros(n)
     if sponge_lo_m > 0:
         depth = np.maximum(depth, (lo_m + sponge_lo_m - s) / sponge_lo_m)
