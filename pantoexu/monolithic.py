@@ -104,7 +104,11 @@ class Handover:
     prismatic joints' constraint rows; slack (D,), drop_applied: the slack set and the
     loads it had; applied_force, elements: per contact wire, the last contact force [N]
     and element; patch_reach: how far the step solve's influences were found to reach
-    [m] per kind of load (step_compliance.StepCompliance.reach; None: not known)."""
+    [m] per kind of load (step_compliance.StepCompliance.reach; None: not known);
+    a (n_dofs,), chain_a (4, 3) [m/s^2] and ae: the catenary's accelerations (mesh
+    numbering, global axes; zero where a model did not have the DOF), the pantograph's,
+    and the constraints' multipliers the integration goes on from (None: the next model
+    has Exudyn compute its own from the equations)."""
 
     u: np.ndarray
     v: np.ndarray
@@ -120,6 +124,9 @@ class Handover:
     elements: list
     start_force_N: float
     patch_reach: dict | None = None
+    a: np.ndarray | None = None
+    chain_a: np.ndarray | None = None
+    ae: np.ndarray | None = None
 
 
 def _sparse(csr) -> exu.MatrixContainer:
@@ -192,6 +199,7 @@ class MonolithicModel:
         self._build_contact_loads()
         self.mbs.Assemble()
         self._index_coordinates()
+        self._continue_integration()
         self.settings = self._settings()
         # the loads' step solve in the Newton iteration (not with a rigid wire or a head load)
         self.compliance = (StepCompliance(self.cat, self.pant, self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA,
@@ -813,7 +821,9 @@ class MonolithicModel:
         ti.generalizedAlpha.newmarkBeta = NEWMARK_BETA
         ti.generalizedAlpha.newmarkGamma = NEWMARK_GAMMA
         ti.generalizedAlpha.useIndex2Constraints = False  # index 3: the rheonomic base joint needs it
-        ti.generalizedAlpha.computeInitialAccelerations = True
+        # a handed-over state goes on with its accelerations (_continue_integration)
+        ti.generalizedAlpha.computeInitialAccelerations = not self._continued
+        ti.generalizedAlpha.resetAccelerations = False
         ti.newton.useModifiedNewton = True
         ti.newton.modifiedNewtonJacUpdatePerStep = False
         # 1e-3 let a pantograph against a rigid wire on R = 1500 m gain energy and run away
@@ -949,13 +959,32 @@ class MonolithicModel:
     def handover_state(self) -> Handover:
         """The current state, for a next model to go on from (after simulate())."""
         sd = self.mbs.systemData
-        q, v = sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t()
-        u_all, v_all = self._in_mesh(q, self.cat.u), self._in_mesh(v, np.zeros_like(self.cat.u))
+        q, v, a = sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt()
+        zero = np.zeros_like(self.cat.u)
+        u_all, v_all, a_all = self._in_mesh(q, self.cat.u), self._in_mesh(v, zero), self._in_mesh(a, zero)
         chain_r, chain_v = self.chain_ref + q[self.chain_xyz], v[self.chain_xyz]
         return Handover(u_all, v_all, chain_r, chain_v, self.z0.copy(), np.array(self.stage_len, float),
                         np.array(self.stage_pre, float), self._rows.copy(), self.slack.copy(), dict(self.drop_applied),
                         list(self.applied_force), list(self.elements), self.start.force_N,
-                        dict(self.compliance.reach) if self.compliance is not None else None)
+                        dict(self.compliance.reach) if self.compliance is not None else None,
+                        a_all, a[self.chain_xyz], np.array(sd.GetAECoordinates()))
+
+    def _continue_integration(self):
+        """Start the integration from the handed-over accelerations and multipliers, as the
+        last model's steps left them, instead of Exudyn's initial accelerations from the
+        equations (a factorisation of the system's mass matrix and constraints: 10-14 ms
+        per catenary window, notes/performance.md round 13). The DOFs the last model held
+        start at rest (a = 0), as they are in the static state. Without a handover, or one
+        without accelerations, Exudyn computes them (_settings)."""
+        ho, sd = self.handover, self.mbs.systemData
+        self._continued = ho is not None and ho.a is not None and len(ho.ae) == sd.GetAECoordinates().size
+        if not self._continued:
+            return
+        a = np.zeros(len(sd.GetODE2Coordinates()))
+        a[:self.n_cat] = self.cat.frames.to_nodal(ho.a)[self.cat.free]
+        a[self.chain_xyz] = ho.chain_a
+        sd.SetODE2Coordinates_tt(a, configuration=exu.ConfigurationType.Initial)
+        sd.SetAECoordinates(np.asarray(ho.ae, float), configuration=exu.ConfigurationType.Initial)
 
     def _in_mesh(self, x: np.ndarray, held: np.ndarray) -> np.ndarray:
         """A catenary vector (n_dofs,) in mesh numbering and global axes from Exudyn's

@@ -66,15 +66,18 @@ def test_a_windows_catenary_taken_from_the_lines_is_its_own(eleven):
 
 def test_a_window_over_the_whole_line_reproduces_the_whole_line_run(short):
     """Rebuilt at every pole and going on from the handed-over state, a window that
-    covers everything gives the whole-line run: the handover carries the full state."""
+    covers everything gives the whole-line run: the handover carries the full state.
+    With the accelerations and multipliers handed over (round 13) the two agree to
+    2.1e-9 N and 2.6e-14 m; with Exudyn's initial accelerations computed again in each
+    window instead they differed by 2.4e-5 N and 1.8e-10 m."""
     poles = short.layout.pole_s_m
     a, b = poles[0] + 2.0, poles[2] + 20.0
     full = MonolithicModel(short, start_m=a, end_m=b).simulate()
     win = simulate(short, start_m=a, end_m=b, dynamic_spans=(10, 10))
     assert win.info["dynamic_spans"]["windows"] == 3
     assert len(win.t) == len(full.t) and np.allclose(win.s, full.s, atol=1e-9)
-    assert np.abs(win.force - full.force).max() < 1e-3  # N (Newton tolerance)
-    assert np.abs(win.arm_dz - full.arm_dz).max() < 1e-8  # m
+    assert np.abs(win.force - full.force).max() < 1e-7  # N
+    assert np.abs(win.arm_dz - full.arm_dz).max() < 1e-12  # m
 
 
 def test_a_window_of_two_behind_three_ahead_keeps_the_statistics(eleven):
