@@ -10,8 +10,8 @@ the window reaches an end of the line, the line's own anchors bound it (no spong
 
 At every pole the window moves: the monolithic model is built for the new window and
 goes on from the state the last one ended in (monolithic.Handover): DOFs kept keep their
-displacement and velocity, new ones start static; the pantograph, the slack set and the
-loads carry over. A window that covers the whole line therefore reproduces the whole-line
+displacement, velocity and acceleration, new ones start static and at rest; the
+pantograph, the joints' multipliers, the slack set and the loads carry over. A window that covers the whole line therefore reproduces the whole-line
 run (tests/test_window.py), and the cost per step depends on the window, not on the
 line's length.
 
