@@ -92,6 +92,10 @@ SLACK_CANDIDATE_N = 20.0  # ... whose force is below this (10 N already caught e
 PREDICTED_LOAD_TOL_N = 1e-3
 
 
+class DropperSlotsFull(SimulationError):
+    """More droppers slack at once than the model has load slots for (dropper_slots)."""
+
+
 @dataclasses.dataclass
 class Handover:
     """The state a model ends its passage in, for a next model to go on from (the moving
@@ -148,7 +152,7 @@ class MonolithicModel:
                  rigid_wire: bool = False, head_load=None, preload_force_N: float | None = None,
                  snapshot_every_s: float = 0.0, contact_solve: bool = True,
                  start: QuasiStaticContact | None = None, handover: Handover | None = None,
-                 catenary: ModelCatenary | None = None):
+                 catenary: ModelCatenary | None = None, dropper_slots: int = DROPPER_SLOTS):
         """snapshot_every_s: keep the deformed shape this often for images (0: never);
         rigid_wire: contact with the static wire held rigid (no load on the catenary);
         head_load(t) -> N: a force on the head along zeta instead of the contact (for
@@ -161,11 +165,16 @@ class MonolithicModel:
         whole line's); handover: go on from the state another model ended in (then the
         passage must start where that one ended); catenary: the state's catenary in nodal
         frames if the caller has it (model_catenary(state, nodal_frames(state.mesh)); a
-        window takes its part of the line's: catenary.frames.restricted_catenary).
+        window takes its part of the line's: catenary.frames.restricted_catenary);
+        dropper_slots: how many droppers may be slack at once (more stop the run with
+        DropperSlotsFull; each slot is two loads Exudyn evaluates in every residual).
 
         The state's fixed DOFs are held at state.u (zero at supports; a catenary window
         holds the DOFs outside it at their static displacement)."""
         self.state = state
+        if int(dropper_slots) != dropper_slots or dropper_slots < 1:
+            raise ValueError(f"dropper_slots = {dropper_slots!r}; allowed: a whole number >= 1")
+        self.dropper_slots = int(dropper_slots)
         self.pant, self.passage = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
         self.progress = progress
         self.snapshot_every_s = snapshot_every_s
@@ -517,7 +526,7 @@ class MonolithicModel:
                              for pair, live in zip(self.drop_dofs, self.drop_live)]
         # a pool of load pairs re-targeted to the droppers that are slack: Exudyn evaluates
         # every load in every residual, and one pair per dropper cost ~20 % of it
-        n_slots = min(int(self.drop_live.sum()), DROPPER_SLOTS)  # a window: only its own droppers can slacken
+        n_slots = min(int(self.drop_live.sum()), self.dropper_slots)  # a window: only its own droppers can slacken
         first = self.drop_markers[int(np.argmax(self.drop_live))]
         self.slot_loads = [[self.mbs.AddLoad(LoadCoordinate(markerNumber=mk, load=0.0)) for mk in first]
                            for _ in range(n_slots)]
@@ -679,8 +688,9 @@ class MonolithicModel:
             j = self.slot_of.get(d)
             if j is None:
                 if not self.free_slots:
-                    raise SimulationError(f"more than {len(self.slot_loads)} droppers slack at once "
-                                          f"(monolithic.DROPPER_SLOTS)")
+                    self._slots_full = True  # Exudyn re-raises a user function's error as its own
+                    raise DropperSlotsFull(f"more than {len(self.slot_loads)} droppers slack at once "
+                                           f"(monolithic.DROPPER_SLOTS)")
                 j = self.free_slots.pop()
                 self.slot_of[d] = j
                 for ld, mk in zip(self.slot_loads[j], self.drop_markers[d]):
@@ -903,6 +913,7 @@ class MonolithicModel:
         self.recorder = Recorder(pas.n_steps + 1, len(self.arm_gidx), len(pas.wires))
         self.snapshots = SnapshotRecorder(self.snapshot_every_s, pas.dt_s)
         self._failure = None
+        self._slots_full = False
         self.max_slack = int(self.slack.sum())
         dt = pas.dt_s
         t_wall = time.perf_counter()
@@ -934,11 +945,20 @@ class MonolithicModel:
         # loads at t = 0 enter the initial accelerations; a handed-over state has responded
         # to its loads (not a predictor)
         self._pre_newton(mbs, 0.0, 0 if self.handover is None else 1, 0)
+        # a failed solve makes Exudyn print a banner without the cause; the error raised
+        # below names it (and a window that ran out of dropper slots is run again)
+        console = exu.config.printToConsole
+        exu.config.printToConsole = console and self.settings.timeIntegration.verboseMode > 0
         try:
             ok = mbs.SolveDynamic(self.settings, solverType=exu.DynamicSolverType.GeneralizedAlpha)
         except Exception as e:  # Exudyn raises on Newton failure or a user-function error
+            if self._slots_full:
+                raise DropperSlotsFull(f"more than {len(self.slot_loads)} droppers slack at once near t = "
+                                       f"{self.recorder.k * dt:.4f} s (monolithic.DROPPER_SLOTS)") from None
             raise SimulationError(f"the Exudyn solver failed near t = {self.recorder.k * dt:.4f} s "
                                   f"(s = {float(pas.s_at(self.recorder.k * dt)):.2f} m): {e}") from None
+        finally:
+            exu.config.printToConsole = console
         if self._failure:
             raise SimulationError(self._failure)
         if not ok:

@@ -41,11 +41,17 @@ import scipy.sparse as sp
 
 from .catenary.frames import model_catenary, nodal_frames, restricted_catenary
 from .catenary.statics import StaticState
-from .monolithic import MonolithicModel
+from .monolithic import DropperSlotsFull, MonolithicModel
 from .passage import Run, SimulationError, quasi_static_contact, solver_inputs
 
 SPONGE_1PS = 30.0  # peak damping rate of the sponge layer [1/s]
 SPONGE_SPANS = 1  # sponge layer at each cut end of the window [spans]
+# droppers that may be slack at once in a window's first model: each slot is two loads
+# that Exudyn evaluates in every residual (~0.1 us each; 72 slots cost ~11 us of a
+# window's ~170 us residual); the curve-insertion cases have at most 5 slack at once. A
+# window that needs more is run again from the same handover with twice as many
+# (the results do not depend on the number of slots)
+WINDOW_DROPPER_SLOTS = 16
 
 
 def window_state(state: StaticState, lo_m: float, hi_m: float, sponge_lo_m: float = 0.0,
@@ -113,17 +119,25 @@ def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float |
     moves = {int(math.ceil((p - pas.start_m) / step - 1e-9)) for p in poles if pas.start_m < p < pas.end_m}
     cuts = sorted({0, pas.n_steps} | {m for m in moves if 0 < m < pas.n_steps})
     runs, handover, max_dofs, shown = [], None, 0, time.perf_counter()
+    slots = WINDOW_DROPPER_SLOTS
     for j, (a, b) in enumerate(zip(cuts[:-1], cuts[1:])):
         s_a, s_b = float(pas.s_at(a * pas.dt_s)), float(pas.s_at(b * pas.dt_s))
         k = int(np.searchsorted(poles, s_a + 0.5 * step)) - 1
         window, sponge = _window(state, *_span_bounds(state, k, int(behind), int(ahead), SPONGE_SPANS))
-        model = MonolithicModel(window, pas.dt_s, uplift_N, s_a, s_b, start=start if handover is None else None,
-                                handover=handover, catenary=restricted_catenary(line, window, sponge))
-        try:
-            runs.append(model.simulate())
-        except SimulationError as e:  # its times count from the window's start
-            raise SimulationError(f"{e} [moving catenary window {j + 1} of {len(cuts) - 1}: its t = 0 is "
-                                  f"t = {a * pas.dt_s:.4f} s of the passage]") from None
+        catenary = restricted_catenary(line, window, sponge)
+        while True:
+            model = MonolithicModel(window, pas.dt_s, uplift_N, s_a, s_b, start=start if handover is None else None,
+                                    handover=handover, catenary=catenary, dropper_slots=slots)
+            try:
+                runs.append(model.simulate())
+                break
+            except DropperSlotsFull:
+                if len(model.slot_loads) < slots:  # every dropper of the window already had one
+                    raise
+                slots *= 2  # the same window again, from the same handover
+            except SimulationError as e:  # its times count from the window's start
+                raise SimulationError(f"{e} [moving catenary window {j + 1} of {len(cuts) - 1}: its t = 0 is "
+                                      f"t = {a * pas.dt_s:.4f} s of the passage]") from None
         handover = model.handover_state()
         max_dofs = max(max_dofs, runs[-1].dofs)
         now = time.perf_counter()

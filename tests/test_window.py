@@ -5,8 +5,9 @@ import pytest
 from pantoexu import initialise, load_case, simulate, statistics
 from pantoexu.bench import CASES, case_with_spans
 from pantoexu.cli import main
-from pantoexu.monolithic import MonolithicModel
+from pantoexu.monolithic import DropperSlotsFull, MonolithicModel
 from pantoexu.catenary.frames import model_catenary, nodal_frames, restricted_catenary
+import pantoexu.window as window_module
 from pantoexu.window import SPONGE_1PS, _span_bounds, _window, span_window, window_state
 from conftest import ROOT
 
@@ -153,3 +154,30 @@ def test_a_section_wholly_outside_the_window_carries_no_load():
     assert model.wire_loads[1] == [] and len(model.wire_loads[0]) == 12
     run = model.simulate()
     assert np.all(run.wire_force[:, 1] == 0.0) and run.wire_force[:, 0].min() > 0.0
+
+
+def test_a_window_out_of_dropper_slots_is_run_again_with_more(short, monkeypatch):
+    """A window's model has WINDOW_DROPPER_SLOTS load slots for slack droppers (each costs
+    Exudyn two loads in every residual); one that needs more is run again from the same
+    handover with twice as many, and the passage is the same as with enough from the start."""
+    ref = simulate(short, dynamic_spans=(1, 1))
+    assert ref.info["max_slack_droppers"] >= 3  # so that one slot is not enough
+    made = []
+
+    class Counted(MonolithicModel):
+        def __init__(self, *args, **kwargs):
+            made.append(kwargs["dropper_slots"])
+            super().__init__(*args, **kwargs)
+
+    monkeypatch.setattr(window_module, "WINDOW_DROPPER_SLOTS", 1)
+    monkeypatch.setattr(window_module, "MonolithicModel", Counted)
+    run = simulate(short, dynamic_spans=(1, 1))
+    assert made[0] == 1 and max(made) >= 4 and len(made) > run.info["dynamic_spans"]["windows"]
+    assert np.array_equal(run.force, ref.force) and np.array_equal(run.arm_dz, ref.arm_dz)
+
+
+def test_a_model_out_of_dropper_slots_stops_with_a_message(short):
+    with pytest.raises(DropperSlotsFull, match=r"more than 1 droppers slack at once near t = \d"):
+        MonolithicModel(short, dropper_slots=1).simulate()
+    with pytest.raises(ValueError, match=r"dropper_slots = 0; allowed: a whole number >= 1"):
+        MonolithicModel(short, dropper_slots=0)
