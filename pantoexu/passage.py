@@ -126,15 +126,16 @@ def quasi_static_contact(state: StaticState, pant: PantographModel, passage: Pas
     f_wires = state.f0 - drop.load(state.l0_m, all_taut)
     K_pen = passage.contact_stiffness
     F, taut = pant.F0, state.taut
+    factors = {}  # the stiffness' LU per taut set: only the load changes between iterations
     for _ in range(iterations):
-        sol = solve_static(K_wires, f_wires + F * b, state.fixed, drop, state.l0_m, taut)
+        sol = solve_static(K_wires, f_wires + F * b, state.fixed, drop, state.l0_m, taut, factors=factors)
         rise = float(b @ (sol.u - state.u)) + (pant.F0 - F) / K_pen
         F_new = pant.F0 - pant.k[0] * rise
         done = abs(F_new - F) < 1e-9 * pant.F0
         F, taut = F_new, sol.taut
         if done:
             break
-    sol = solve_static(K_wires, f_wires + F * b, state.fixed, drop, state.l0_m, taut)
+    sol = solve_static(K_wires, f_wires + F * b, state.fixed, drop, state.l0_m, taut, factors=factors)
     rise = float(b @ (sol.u - state.u)) + (pant.F0 - F) / K_pen
     return QuasiStaticContact(F, rise, sol.u, z3_rigid + rise, sol.taut)
 

@@ -92,17 +92,23 @@ class _Solution:
 
 
 def solve_static(K: sp.csr_matrix, f: np.ndarray, fixed: np.ndarray, drop: Droppers,
-                 l0: np.ndarray, taut: np.ndarray | None = None, max_iter: int = 100) -> _Solution:
+                 l0: np.ndarray, taut: np.ndarray | None = None, max_iter: int = 100,
+                 factors: dict | None = None) -> _Solution:
     """Static solution with tension-only droppers (active-set iteration).
 
     K, f: everything but the droppers. A dropper is slack when its axial force N <= 0;
-    the iteration stops when the set of taut droppers no longer changes.
+    the iteration stops when the set of taut droppers no longer changes. factors: LU
+    factors by taut set, kept between calls with the same K, fixed, drop and l0 (a caller
+    that solves for several loads f).
     """
     free = np.flatnonzero(~fixed)
     taut = np.ones(len(l0), bool) if taut is None else taut.copy()
     for it in range(1, max_iter + 1):
-        Kt = (K + drop.stiffness(l0, taut))[free][:, free].tocsc()
-        lu = splu(Kt)
+        lu = factors.get(taut.tobytes()) if factors is not None else None
+        if lu is None:
+            lu = splu((K + drop.stiffness(l0, taut))[free][:, free].tocsc())
+            if factors is not None:
+                factors[taut.tobytes()] = lu
         u = np.zeros(len(f))
         u[free] = lu.solve((f + drop.load(l0, taut))[free])
         new = drop.axial_force(u, l0) > 0
