@@ -1,12 +1,13 @@
 """The monolithic model: catenary, pantograph and contact in one Exudyn system (method.md 9).
 
-- Catenary: one ObjectGenericODE2 over one NodeGenericODE2 per FE node (its free DOFs),
-  with the sparse M, K (droppers taut, stress stiffening included) and C of the static
+- Catenary: one ObjectGenericODE2 over NodeGenericODE2s of CAT_NODE_GROUP consecutive
+  FE nodes each (their free DOFs), with the sparse M, K (droppers taut, stress stiffening included) and C of the static
   state, and the constant load f0; it starts at the static displacement. Its
   coordinates are in nodal frames (catenary.frames: each wire node's DOFs along its
   wire; the same equations with 2.4x fewer non-zeros); the pantograph's are global.
   (One node for all the catenary's DOFs makes each coordinate load cost O(n) per
-  residual: 5.6 ms per window step instead of 1.4.)
+  residual: 5.6 ms per window step instead of 1.4; one per FE node costs ~10 us more
+  per residual of a window than four per node.)
 - Pantograph: a base point whose motion is prescribed along the track (velocity-level
   coordinate constraints, their offsets set before every step); three point masses on prismatic
   joints along the base normal zeta(t) (two coordinate constraints each, their rows
@@ -26,7 +27,8 @@
   state's and repeats the step if they differ by more than PREDICTED_LOAD_TOL_N.
 - Fixed DOFs are held at the state's displacement (zero at supports): a catenary window
   (pantoexu.window) is a state with the DOFs outside it fixed, and a model can go on
-  from the state another one ended in (Handover) when the window moves.
+  from the state another one ended in (Handover) when the window moves: its
+  displacements, velocities, accelerations and multipliers.
 - Time integration: Exudyn's implicit Newmark (beta 1/4, gamma 1/2) with modified
   Newton and a sparse LU factorisation kept for the run.
 
@@ -690,7 +692,7 @@ class MonolithicModel:
                 if not self.free_slots:
                     self._slots_full = True  # Exudyn re-raises a user function's error as its own
                     raise DropperSlotsFull(f"more than {len(self.slot_loads)} droppers slack at once "
-                                           f"(monolithic.DROPPER_SLOTS)")
+                                           f"(MonolithicModel's dropper_slots, default monolithic.DROPPER_SLOTS)")
                 j = self.free_slots.pop()
                 self.slot_of[d] = j
                 for ld, mk in zip(self.slot_loads[j], self.drop_markers[d]):
@@ -954,7 +956,8 @@ class MonolithicModel:
         except Exception as e:  # Exudyn raises on Newton failure or a user-function error
             if self._slots_full:
                 raise DropperSlotsFull(f"more than {len(self.slot_loads)} droppers slack at once near t = "
-                                       f"{self.recorder.k * dt:.4f} s (monolithic.DROPPER_SLOTS)") from None
+                                       f"{self.recorder.k * dt:.4f} s (MonolithicModel's dropper_slots, default "
+                                       f"monolithic.DROPPER_SLOTS)") from None
             raise SimulationError(f"the Exudyn solver failed near t = {self.recorder.k * dt:.4f} s "
                                   f"(s = {float(pas.s_at(self.recorder.k * dt)):.2f} m): {e}") from None
         finally:

@@ -11,9 +11,9 @@ the window reaches an end of the line, the line's own anchors bound it (no spong
 At every pole the window moves: the monolithic model is built for the new window and
 goes on from the state the last one ended in (monolithic.Handover): DOFs kept keep their
 displacement, velocity and acceleration, new ones start static and at rest; the
-pantograph, the joints' multipliers, the slack set and the loads carry over. A window that covers the whole line therefore reproduces the whole-line
-run (tests/test_window.py), and the cost per step depends on the window, not on the
-line's length.
+pantograph, the joints' multipliers, the slack set and the loads carry over. A window
+that covers the whole line therefore reproduces the whole-line run (tests/test_window.py),
+and the cost per step depends on the window, not on the line's length.
 
 What it changes: waves that leave the window are gone, so their reflections at the
 line's anchors and far droppers never come back. The window (2 behind, 3 ahead, 1 sponge)
