@@ -691,14 +691,18 @@ class MonolithicModel:
             if j is None:
                 if not self.free_slots:
                     self._slots_full = True  # Exudyn re-raises a user function's error as its own
-                    raise DropperSlotsFull(f"more than {len(self.slot_loads)} droppers slack at once "
-                                           f"(MonolithicModel's dropper_slots, default monolithic.DROPPER_SLOTS)")
+                    raise self._slots_full_error()
                 j = self.free_slots.pop()
                 self.slot_of[d] = j
                 for ld, mk in zip(self.slot_loads[j], self.drop_markers[d]):
                     mbs.SetLoadParameter(ld, 'markerNumber', mk)
             mbs.SetLoadParameter(self.slot_loads[j][0], 'load', -c)
             mbs.SetLoadParameter(self.slot_loads[j][1], 'load', c)
+
+    def _slots_full_error(self) -> DropperSlotsFull:
+        return DropperSlotsFull(f"more than {len(self.slot_loads)} droppers slack at once near t = "
+                                f"{self.recorder.k * self.passage.dt_s:.4f} s (MonolithicModel's dropper_slots, "
+                                f"default monolithic.DROPPER_SLOTS)")
 
     def _post_newton(self, mbs, t):
         """Update the slack set from the converged step; a change repeats the step
@@ -955,9 +959,7 @@ class MonolithicModel:
             ok = mbs.SolveDynamic(self.settings, solverType=exu.DynamicSolverType.GeneralizedAlpha)
         except Exception as e:  # Exudyn raises on Newton failure or a user-function error
             if self._slots_full:
-                raise DropperSlotsFull(f"more than {len(self.slot_loads)} droppers slack at once near t = "
-                                       f"{self.recorder.k * dt:.4f} s (MonolithicModel's dropper_slots, default "
-                                       f"monolithic.DROPPER_SLOTS)") from None
+                raise self._slots_full_error() from None
             raise SimulationError(f"the Exudyn solver failed near t = {self.recorder.k * dt:.4f} s "
                                   f"(s = {float(pas.s_at(self.recorder.k * dt)):.2f} m): {e}") from None
         finally:

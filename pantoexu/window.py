@@ -131,11 +131,11 @@ def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float |
             try:
                 runs.append(model.simulate())
                 break
-            except DropperSlotsFull:
-                if len(model.slot_loads) < slots:  # every dropper of the window already had one
-                    raise
-                slots *= 2  # the same window again, from the same handover
-            except SimulationError as e:  # its times count from the window's start
+            except SimulationError as e:
+                if isinstance(e, DropperSlotsFull) and len(model.slot_loads) == slots:
+                    slots *= 2  # the same window again, from the same handover
+                    continue
+                # its times count from the window's start
                 raise SimulationError(f"{e} [moving catenary window {j + 1} of {len(cuts) - 1}: its t = 0 is "
                                       f"t = {a * pas.dt_s:.4f} s of the passage]") from None
         handover = model.handover_state()
