@@ -964,6 +964,12 @@ class MonolithicModel:
                                   f"(s = {float(pas.s_at(self.recorder.k * dt)):.2f} m): {e}") from None
         finally:
             exu.config.printToConsole = console
+            # the user functions hold the model and the model holds mbs: a cycle that only
+            # Python's cyclic collector frees. A window run leaves 22 models so; the memory
+            # they keep made each next window's first factorisation 3x slower (round 14)
+            for unset in (mbs.SetPreNewtonResidualUserFunction, mbs.SetPreStepUserFunction,
+                          mbs.SetPostNewtonUserFunction):
+                unset(0)
         if self._failure:
             raise SimulationError(self._failure)
         if not ok:

@@ -56,6 +56,7 @@ import scipy.sparse as sp
 from numba import njit
 from scipy.sparse.linalg import splu
 
+from .banded import BandCholesky, NotBanded
 from .catenary.assemble import node_dofs
 from .catenary.frames import ModelCatenary, element_to_nodal
 from .contact import WireGeometry, nodal_load_basis, shape_basis
@@ -99,9 +100,21 @@ class Patch:
         self.rows = np.flatnonzero(dist <= radius)
         self.whole = len(self.rows) == sc.n
         self.edge = dist[self.rows] > radius - PATCH_EDGE_M
-        # S is symmetric positive definite: its diagonal pivots are stable, and keeping
-        # them leaves a third less fill than partial pivoting (solves ~40 % cheaper)
-        self.lu = splu(sc.S[self.rows][:, self.rows].tocsc(), diag_pivot_thresh=0.0)
+        # S is symmetric positive definite and, with the rows taken along the line, narrow
+        # banded: a band Cholesky takes a tenth of SuperLU's time at this size
+        try:
+            self.factor = BandCholesky.of_block(sc.S, self.rows, _along_line(sc.dof_xyz[self.rows], centre))
+        except NotBanded:  # diagonal pivots are stable for S, with a third less fill than partial pivoting
+            self.factor = splu(sc.S[self.rows][:, self.rows].tocsc(), diag_pivot_thresh=0.0)
+
+
+def _along_line(xyz: np.ndarray, centre: np.ndarray) -> np.ndarray:
+    """The order of points xyz (n, 3) [m] along the patch's main axis in plan (the
+    principal axis of their spread about centre): along the catenary, which keeps the
+    step matrix's band narrow. Points at one place (a node's DOFs) keep their order."""
+    d = xyz[:, :2] - centre[:2]
+    axis = np.linalg.eigh(d.T @ d)[1][:, -1]
+    return np.argsort(d @ axis, kind="stable")
 
 
 @dataclass
@@ -223,7 +236,7 @@ class StepCompliance:
             at = np.searchsorted(patch.rows, load_rows)
             B = np.zeros((len(patch.rows), loads.shape[1]))
             B[at] = loads
-            X = patch.lu.solve(B)
+            X = patch.factor.solve(B)
             keep, at_edge = _kept_rows(X, patch.edge, PATCH_TOL)
             if patch.whole or not at_edge:
                 rows = patch.rows[keep]

@@ -176,6 +176,30 @@ def test_a_window_out_of_dropper_slots_is_run_again_with_more(short, monkeypatch
     assert np.array_equal(run.force, ref.force) and np.array_equal(run.arm_dz, ref.arm_dz)
 
 
+def test_a_windows_model_is_freed_when_the_next_one_takes_over(short, monkeypatch):
+    """A window's model lets go of its Exudyn user functions after its run, so that it is
+    freed as soon as the next window's model replaces it (not kept until Python's cyclic
+    collector runs: the memory the old systems held slowed every next factorisation)."""
+    import gc
+    import weakref
+    made = []
+
+    class Tracked(MonolithicModel):
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            made.append(weakref.ref(self))
+
+    monkeypatch.setattr(window_module, "MonolithicModel", Tracked)
+    gc.disable()
+    try:
+        run = simulate(short, dynamic_spans=(1, 1))
+        alive = sum(ref() is not None for ref in made)
+    finally:
+        gc.enable()
+    assert run.info["dynamic_spans"]["windows"] == len(made) > 2
+    assert alive == 0
+
+
 def test_a_model_out_of_dropper_slots_stops_with_a_message(short):
     with pytest.raises(DropperSlotsFull, match=r"more than 1 droppers slack at once near t = \d"):
         MonolithicModel(short, dropper_slots=1).simulate()
