@@ -77,6 +77,10 @@ JACOBIAN_MIN_STEPS = 100  # ... but not more often: a refresh costs ~11 ms, nine
 # transitions (where zeta turns 1e-3 rad in fewer steps than this) every 25 steps cost a fifth of the time
 # for 3e-5 N less error than every 100 (notes/performance.md, round 10)
 JACOBIAN_MAX_STEPS = 1000  # and at least this often
+# near a model's end (a window's: the next model starts with its rows aligned) a due refresh
+# is skipped if the turn, growing as it has since the rows were aligned, stays below this at
+# the end: on a circular curve a window then needs none (~11 ms, 2-3 % of its run; round 14)
+JACOBIAN_END_TURN_RAD = 2e-3
 FRAME_TOL = 1e-12  # a frame that moved less than this since the joints were aligned has not turned
 STAGE_GAP_M = 0.15  # geometric spacing of m1, m2 below the head along zeta (no physical effect)
 MARKER_MARGIN_M = 10.0  # contact-wire coordinates get load markers this far beyond the passage's ends ...
@@ -418,10 +422,19 @@ class MonolithicModel:
         since = step - self._jacobian_step
         # where the track stops turning, the rows are aligned with it for good
         if not turning or since >= JACOBIAN_MAX_STEPS or (since >= JACOBIAN_MIN_STEPS and
-                                                          _turn_off(self._rows, zeta) > JACOBIAN_TURN_RAD):
+                                                          self._refresh_due(zeta, step, since)):
             self._refresh_rows(zeta, step)
         self._holding = turning
         self._hold_joints(t, zeta)
+
+    def _refresh_due(self, zeta: np.ndarray, step: int, since: int) -> bool:
+        """Whether the held rows have turned off zeta by more than JACOBIAN_TURN_RAD, and
+        would turn beyond JACOBIAN_END_TURN_RAD by the model's end at their rate since the
+        last alignment `since` steps ago."""
+        turn = _turn_off(self._rows, zeta)
+        if turn <= JACOBIAN_TURN_RAD:
+            return False
+        return turn * (self.passage.n_steps - step + since) / since > JACOBIAN_END_TURN_RAD
 
     def _smooth_joint_accelerations(self):
         """Take the period-2 alternation out of the masses' accelerations across their joints.

@@ -83,12 +83,37 @@ def test_held_joint_rows_give_the_joint_along_the_turning_zeta(monkeypatch):
     run = held.simulate()
     monkeypatch.setattr(monolithic, "JACOBIAN_MIN_STEPS", 1)
     monkeypatch.setattr(monolithic, "JACOBIAN_TURN_RAD", 0.0)
+    monkeypatch.setattr(monolithic, "JACOBIAN_END_TURN_RAD", 0.0)
     every = MonolithicModel(st, start_m=80.0, end_m=110.0)
     ref = every.simulate()
     steps = len(run.t) - 1
     assert every.jacobian_refreshes == steps and held.jacobian_refreshes < steps / 20
     assert np.abs(run.force - ref.force).max() < 3e-4
     assert held.residual_calls / steps < 2.02
+
+
+def test_a_refresh_due_shortly_before_the_models_end_is_skipped(monkeypatch):
+    """On the circular curve (R = 1500 m, 150 mm cant) zeta turns 1e-3 rad in ~180 steps.
+    A model over 300 steps would refresh its rows once; it skips that refresh (a window's
+    model ends so, and the next starts aligned) because the rows stay within
+    JACOBIAN_END_TURN_RAD of zeta to its end. The contact force stays within 5e-5 N of a
+    run whose rows are re-aligned every step (measured: 7.1e-6 N skipped, 5.2e-6 N with
+    the refresh), at the same residuals per step."""
+    from pantoexu import monolithic
+
+    st = initialise(load_case(CURVE))
+    skipped = MonolithicModel(st, start_m=60.0, end_m=85.0)
+    run = skipped.simulate()
+    monkeypatch.setattr(monolithic, "JACOBIAN_END_TURN_RAD", monolithic.JACOBIAN_TURN_RAD)
+    refreshed = MonolithicModel(st, start_m=60.0, end_m=85.0)
+    refreshed.simulate()
+    monkeypatch.setattr(monolithic, "JACOBIAN_MIN_STEPS", 1)
+    monkeypatch.setattr(monolithic, "JACOBIAN_TURN_RAD", 0.0)
+    monkeypatch.setattr(monolithic, "JACOBIAN_END_TURN_RAD", 0.0)
+    ref = MonolithicModel(st, start_m=60.0, end_m=85.0).simulate()
+    assert skipped.jacobian_refreshes == 0 and refreshed.jacobian_refreshes == 1
+    assert np.abs(run.force - ref.force).max() < 5e-5
+    assert skipped.residual_calls <= refreshed.residual_calls
 
 
 def test_joint_multipliers_do_not_alternate_along_a_curve():
