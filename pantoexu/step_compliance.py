@@ -207,7 +207,7 @@ class StepCompliance:
         self.frames = cat.frames
         K, C, M = cat.K, cat.C, cat.M
         self.S = (K + gamma / (beta * h) * C + M / (beta * h * h)).tocsr()
-        self.KCM = sp.hstack([K, C, M]).tocsr()
+        self._KCM = [A.tocsr() for A in (K, C, M)]  # the rows of [K C M] are taken per influence
         self.f0 = cat.f0
         self.n = len(free)
         self.pos = np.full(cat.n_dofs, -1)
@@ -241,8 +241,10 @@ class StepCompliance:
             if patch.whole or not at_edge:
                 rows = patch.rows[keep]
                 own = loads.T @ X[at]
-                KCM = self.KCM
-                return Influence(rows, X[keep], own, _csr_rows(KCM.indptr, KCM.indices, KCM.data, rows), self.f0[rows])
+                K, C, M = self._KCM
+                KCM = _kcm_rows(K.indptr, K.indices, K.data, C.indptr, C.indices, C.data, M.indptr, M.indices,
+                                M.data, rows)
+                return Influence(rows, X[keep], own, KCM, self.f0[rows])
             self.reach[kind] *= 1.5
             patches.clear()
 
@@ -472,15 +474,30 @@ def _kept_rows(X, edge, tol):
 
 
 @njit(cache=True)
-def _csr_rows(indptr, indices, data, rows):
-    """The CSR arrays (indptr, indices, data) of the rows `rows` of a CSR matrix."""
+def _kcm_rows(k_ptr, k_ix, k_x, c_ptr, c_ix, c_x, m_ptr, m_ix, m_x, rows):
+    """The CSR arrays (indptr, indices, data) of the rows `rows` of [K C M] (n, 3n), from
+    the CSR arrays of K, C and M (n, n): each row K's entries, then C's (columns + n), then
+    M's (columns + 2n), as scipy's hstack orders them (without forming [K C M] whole)."""
+    n = len(k_ptr) - 1
     ip = np.zeros(len(rows) + 1, np.int64)
     for i in range(len(rows)):
-        ip[i + 1] = ip[i] + indptr[rows[i] + 1] - indptr[rows[i]]
-    ix = np.empty(ip[-1], indices.dtype)
+        r = rows[i]
+        ip[i + 1] = ip[i] + (k_ptr[r + 1] - k_ptr[r]) + (c_ptr[r + 1] - c_ptr[r]) + (m_ptr[r + 1] - m_ptr[r])
+    ix = np.empty(ip[-1], np.int64)
     dx = np.empty(ip[-1])
     for i in range(len(rows)):
-        lo, hi = indptr[rows[i]], indptr[rows[i] + 1]
-        ix[ip[i]:ip[i + 1]] = indices[lo:hi]
-        dx[ip[i]:ip[i + 1]] = data[lo:hi]
+        at = _copy_row(k_ptr, k_ix, k_x, rows[i], 0, ix, dx, ip[i])
+        at = _copy_row(c_ptr, c_ix, c_x, rows[i], n, ix, dx, at)
+        _copy_row(m_ptr, m_ix, m_x, rows[i], 2 * n, ix, dx, at)
     return ip, ix, dx
+
+
+@njit(cache=True)
+def _copy_row(ptr, idx, x, r, shift, ix, dx, at):
+    """Row r of a CSR matrix into ix, dx from position `at`, its columns shifted by `shift`;
+    returns the position after it."""
+    for k in range(ptr[r], ptr[r + 1]):
+        ix[at] = idx[k] + shift
+        dx[at] = x[k]
+        at += 1
+    return at

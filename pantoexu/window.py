@@ -65,9 +65,13 @@ def window_state(state: StaticState, lo_m: float, hi_m: float, sponge_lo_m: floa
     return _window(state, lo_m, hi_m, sponge_lo_m, sponge_hi_m)[0]
 
 
-def _window(state: StaticState, lo_m: float, hi_m: float, sponge_lo_m: float, sponge_hi_m: float
-            ) -> tuple[StaticState, np.ndarray]:
-    """window_state and the sponge's damping added to C's diagonal (n_dofs,), global axes."""
+def _window(state: StaticState, lo_m: float, hi_m: float, sponge_lo_m: float, sponge_hi_m: float,
+            with_damping: bool = True) -> tuple[StaticState, np.ndarray]:
+    """window_state and the sponge's damping added to C's diagonal (n_dofs,), global axes.
+
+    with_damping False leaves the state's C None: simulate_windowed's models take their
+    matrices from restricted_catenary, which adds the sponge itself, and adding it to the
+    whole line's C here would cost ~2.5 ms per window for nothing."""
     n = state.mesh.n_dofs
     s = state.mesh.node_s_m[np.arange(n) // 6]
     held = ((s < lo_m) | (s > hi_m)) & ~state.fixed
@@ -79,7 +83,7 @@ def _window(state: StaticState, lo_m: float, hi_m: float, sponge_lo_m: float, sp
         depth = np.maximum(depth, (s - (hi_m - sponge_hi_m)) / sponge_hi_m)
     depth = np.where(held | state.fixed, 0.0, np.clip(depth, 0.0, 1.0))
     sponge = SPONGE_1PS * depth**2 * state.M.diagonal()
-    C = (state.C + sp.diags(sponge)).tocsr()
+    C = (state.C + sp.diags(sponge)).tocsr() if with_damping else None
     return dataclasses.replace(state, fixed=state.fixed | held, f0=f0, C=C), sponge
 
 
@@ -123,7 +127,8 @@ def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float |
     for j, (a, b) in enumerate(zip(cuts[:-1], cuts[1:])):
         s_a, s_b = float(pas.s_at(a * pas.dt_s)), float(pas.s_at(b * pas.dt_s))
         k = int(np.searchsorted(poles, s_a + 0.5 * step)) - 1
-        window, sponge = _window(state, *_span_bounds(state, k, int(behind), int(ahead), SPONGE_SPANS))
+        window, sponge = _window(state, *_span_bounds(state, k, int(behind), int(ahead), SPONGE_SPANS),
+                                 with_damping=False)
         catenary = restricted_catenary(line, window, sponge)
         while True:
             model = MonolithicModel(window, pas.dt_s, uplift_N, s_a, s_b, start=start if handover is None else None,

@@ -77,7 +77,8 @@ def test_projections_are_the_whole_residual_seen_by_the_response(state):
     assert drop.G is not None and el.influence.G is None  # droppers condensed, elements not
     rng = np.random.default_rng(1)
     qva = rng.normal(size=3 * sc.n) * np.repeat([1e-2, 1e-1, 1.0], sc.n)
-    r = sc.f0 - sc.KCM @ qva
+    cat = model_catenary(state, nodal_frames(state.mesh))
+    r = sc.f0 - cat.K @ qva[:sc.n] - cat.C @ qva[sc.n:2 * sc.n] - cat.M @ qva[2 * sc.n:]
     for infl, x in ((el.influence, rng.normal(size=6)), (drop, np.ones(1))):
         y = np.zeros(sc.n)
         y[infl.rows] = infl.X @ x
@@ -202,14 +203,17 @@ def test_small_solve_matches_lapack():
     assert np.allclose(step_compliance._small_solve(A, np.array([1.0, 2.0])), np.linalg.solve(A, [1.0, 2.0]))
 
 
-def test_csr_rows_and_kept_rows():
+def test_kcm_rows_and_kept_rows():
     import scipy.sparse as sp
 
     rng = np.random.default_rng(5)
-    A = sp.random(40, 90, density=0.1, format="csr", random_state=6)
+    K, C, M = (sp.random(40, 40, density=0.1, format="csr", random_state=s) for s in (6, 7, 8))
     rows = np.array([0, 3, 4, 17, 39])
-    ip, ix, dx = step_compliance._csr_rows(A.indptr, A.indices, A.data, rows)
-    assert (sp.csr_matrix((dx, ix, ip), shape=(5, 90)) != A[rows]).nnz == 0
+    args = [a for A in (K, C, M) for a in (A.indptr, A.indices, A.data)]
+    ip, ix, dx = step_compliance._kcm_rows(*args, rows)
+    KCM = sp.hstack([K, C, M]).tocsr()[rows]
+    got = sp.csr_matrix((dx, ix, ip), shape=(5, 120))
+    assert (got != KCM).nnz == 0 and np.array_equal(ix, KCM.indices)  # hstack's order, row by row
     X = rng.normal(size=(6, 2)) * np.array([1, 1e-14, 1, 1e-13, 1e-15, 1])[:, None]
     edge = np.array([False, False, False, True, True, True])
     keep, at_edge = step_compliance._kept_rows(X, edge, 1e-11)

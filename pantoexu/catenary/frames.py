@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
+from numba import njit
 
 from .assemble import prune
 from .beam import local_axes
@@ -158,7 +159,7 @@ def restricted_catenary(line: ModelCatenary, state: StaticState, added_damping: 
     at = np.searchsorted(line.free, free)
     if at.max(initial=-1) >= len(line.free) or not np.array_equal(line.free[at], free):
         raise ValueError("restricted_catenary: the state must fix a superset of the line's fixed DOFs")
-    M, K, C = (A[at][:, at] for A in (line.M, line.K, line.C))
+    M, K, C = (_principal_block(A, at) for A in (line.M, line.K, line.C))
     # diag(d) on node k's displacements (rotations) in its frame: R_k diag(d) R_k^T
     nodes = np.unique(free[added_damping[free] != 0.0] // 6)
     if len(nodes):
@@ -172,6 +173,40 @@ def restricted_catenary(line: ModelCatenary, state: StaticState, added_damping: 
         C = prune((C + added).tocsr())
     return ModelCatenary(free, M, K, C, line.frames.to_nodal(state.f0)[free], line.frames.to_nodal(state.u),
                          line.frames, line.xyz)
+
+
+def _principal_block(A: sp.csr_matrix, at: np.ndarray) -> sp.csr_matrix:
+    """A[at][:, at] for sorted positions `at` (the same entries as scipy's indexing, read in
+    one pass over only those rows: a window is built at every pole, and slicing the whole
+    line's three matrices took ~3 ms of it)."""
+    indptr, indices, data = _csr_block(A.indptr, A.indices, A.data, np.asarray(at, np.int64), A.shape[1])
+    return sp.csr_matrix((data, indices, indptr), shape=(len(at), len(at)))
+
+
+@njit(cache=True)
+def _csr_block(indptr, indices, data, at, n_cols):
+    """CSR arrays of the block (at, at) of a CSR matrix with sorted column indices (at sorted)."""
+    new = np.full(n_cols, -1, np.int64)
+    for i in range(len(at)):
+        new[at[i]] = i
+    ip = np.zeros(len(at) + 1, np.int64)
+    for i in range(len(at)):
+        c = 0
+        for k in range(indptr[at[i]], indptr[at[i] + 1]):
+            if new[indices[k]] >= 0:
+                c += 1
+        ip[i + 1] = ip[i] + c
+    ix = np.empty(ip[-1], np.int32)
+    dx = np.empty(ip[-1])
+    for i in range(len(at)):
+        j = ip[i]
+        for k in range(indptr[at[i]], indptr[at[i] + 1]):
+            col = new[indices[k]]
+            if col >= 0:
+                ix[j] = col
+                dx[j] = data[k]
+                j += 1
+    return ip.astype(np.int32), ix, dx
 
 
 def _block_entries(b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
