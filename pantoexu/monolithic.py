@@ -390,8 +390,8 @@ class MonolithicModel:
         the step ending at t takes the base (for the loads predicted in the step)."""
         k = self._step_at(t)
         vel = self._pose_v[k] if k is not None else self._base_velocity(float(self.passage.s_at(t)))
-        sd, g = self.mbs.systemData, self.chain_xyz[0]
-        q, v = sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False)  # at t - h
+        g = self.chain_xyz[0]
+        q, v = self._q, self._v  # at t - h
         self._base_end = self.chain_ref[0] + q[g] + 0.5 * self.passage.dt_s * (v[g] + vel)
         for j, c in enumerate(self.base_constraints):
             self.mbs.SetObjectParameter(c, "offset", float(vel[j]))
@@ -451,7 +451,7 @@ class MonolithicModel:
         Newton take extra solves on curves (notes/performance.md, round 5). An alternation
         carried by the velocities across the rows it cannot reach: one of ~30 N stays
         through the R = 4000 m case's transition (round 12)."""
-        a = self.mbs.systemData.GetODE2Coordinates_tt(copy=False)  # a view: written in place
+        a = self._a  # a view of Exudyn's: written in place
         self._last_joint_acc = _smoothed_across(a, self.chain_xyz[1:], self._rows, self._last_joint_acc)
 
     def _hold_joints(self, t, zeta: np.ndarray):
@@ -459,10 +459,8 @@ class MonolithicModel:
         uplift along zeta) and the stage springs' offsets for the step ending at t
         (_align_with_track)."""
         mbs = self.mbs
-        sd = mbs.systemData
-        q, v, a = sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False), \
-            sd.GetODE2Coordinates_tt(copy=False)
-        lam = sd.GetAECoordinates(copy=False)  # the joints' multipliers of the last step: at line_ae_xy
+        q, v, a = self._q, self._v, self._a
+        lam = self._lam  # the joints' multipliers of the last step: at line_ae_xy
         self._offsets, self._turn_force, loads, springs = _joint_holds(
             q, v, a, lam, self.chain_xyz[1:], self.chain_ref[1:], self.line_ae_xy, self._base_end, zeta,
             self.passage.dt_s, self._rows, self.axial_N, self.stage_len)
@@ -720,8 +718,7 @@ class MonolithicModel:
     def _post_newton(self, mbs, t):
         """Update the slack set from the converged step; a change repeats the step
         (Exudyn's discontinuous iteration), as the published scheme iterates f^d."""
-        sd = mbs.systemData
-        q, v = sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False)
+        q, v = self._q, self._v
         # total (elastic + beta K viscous) force: with damping, the elastic part alone is
         # not monotone in the state and the slack set can chatter (notes/dynamics.md)
         N = self._dropper_forces(q, v)
@@ -760,9 +757,7 @@ class MonolithicModel:
             self._kept_prediction, self._predicted = True, False
             return
         self._kept_prediction = False
-        sd = mbs.systemData
-        q = sd.GetODE2Coordinates(copy=False)
-        v = sd.GetODE2Coordinates_t(copy=False)
+        q, v = self._q, self._v
         idx, comp = self._dropper_loads(q, v)
         if self.head_load is not None:
             self._apply_droppers(idx, comp)
@@ -776,7 +771,7 @@ class MonolithicModel:
         self._predicted = self.compliance is not None and newton_it == 0
         if self.compliance is not None:
             # first iteration: the predictor has not responded to any load yet
-            a = sd.GetODE2Coordinates_tt(copy=False) if newton_it == 0 else None
+            a = self._a if newton_it == 0 else None
             pts, idx, comp = self._solve_step_loads(pts, zeta, idx, comp, q, v, a, t)
         self._apply_droppers(idx, comp)
         self._apply_contact(pts, r3, zeta)
@@ -897,7 +892,7 @@ class MonolithicModel:
         return self.evaluate_contact(q, t, converged=True)
 
     def _record(self, t):
-        q = self.mbs.systemData.GetODE2Coordinates(copy=False)
+        q = self._q
         pts, r3, zeta = self._converged_contact(q, t)
         try:
             on = check_strip(pts, self.pant.strip_length_m / 2)
@@ -937,12 +932,15 @@ class MonolithicModel:
         dt = pas.dt_s
         t_wall = time.perf_counter()
         last_report = [t_wall]
+        self._bind_state_views()
         self._record(0.0)
 
         def pre_step(mbs, t):
             # t is the end of the step about to be taken: the stored state is at t - dt
             if self._failure:
                 return False
+            if mbs.systemData.GetODE2Coordinates(copy=False).__array_interface__["data"][0] != self._q_address:
+                self._bind_state_views()  # Exudyn moved its state (it does not, in 1.13.6)
             if t > dt * 0.5 and self.recorder.k * dt < t - 0.5 * dt:
                 try:
                     self._record(t - dt)
@@ -999,6 +997,16 @@ class MonolithicModel:
                    {"integrator": "Newmark beta=1/4 gamma=1/2, modified Newton",
                     "max_slack_droppers": self.max_slack, "start_force_N": self.start.force_N},
                    self.snapshots.result())
+
+    def _bind_state_views(self):
+        """Views of Exudyn's current coordinates, velocities, accelerations and multipliers
+        for the user functions: Exudyn updates them in place during the solve, and each
+        Get...(copy=False) costs ~2 us (~13 per step). pre_step checks every step that the
+        coordinates' view is still Exudyn's."""
+        sd = self.mbs.systemData
+        self._q, self._v = sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False)
+        self._a, self._lam = sd.GetODE2Coordinates_tt(copy=False), sd.GetAECoordinates(copy=False)
+        self._q_address = self._q.__array_interface__["data"][0]
 
     def handover_state(self) -> Handover:
         """The current state, for a next model to go on from (after simulate())."""
