@@ -1001,8 +1001,8 @@ class MonolithicModel:
     def _bind_state_views(self):
         """Views of Exudyn's current coordinates, velocities, accelerations and multipliers
         for the user functions: Exudyn updates them in place during the solve, and each
-        Get...(copy=False) costs ~2 us (~13 per step). pre_step checks every step that the
-        coordinates' view is still Exudyn's."""
+        Get...(copy=False) costs 0.6-2 us (13 per curved step). pre_step checks every step
+        that the coordinates' view is still Exudyn's."""
         sd = self.mbs.systemData
         self._q, self._v = sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False)
         self._a, self._lam = sd.GetODE2Coordinates_tt(copy=False), sd.GetAECoordinates(copy=False)

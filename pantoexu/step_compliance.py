@@ -91,8 +91,9 @@ class Recent(OrderedDict):
 
 
 class Patch:
-    """The catenary's DOFs within `radius` [m] of `centre` and the LU of their block of S
-    (the rest held fixed)."""
+    """The catenary's DOFs within `radius` [m] of `centre` and the factorisation of their
+    block of S (the rest held fixed): a band Cholesky (banded.BandCholesky), or SuperLU's LU
+    where the block is not narrow-banded; both have solve(B)."""
 
     def __init__(self, sc: "StepCompliance", centre: np.ndarray, radius: float):
         dist = np.sqrt(((sc.dof_xyz - centre) ** 2).sum(axis=1))
