@@ -92,6 +92,19 @@ def test_held_joint_rows_give_the_joint_along_the_turning_zeta(monkeypatch):
     assert held.residual_calls / steps < 2.02
 
 
+def test_the_user_functions_views_are_exudyns_state_after_a_run():
+    """The user functions read Exudyn's state through views bound once per run
+    (MonolithicModel._bind_state_views): Exudyn 1.13.6 updates its state in place, so after
+    the run the views still are its coordinates, velocities, accelerations and multipliers."""
+    st = initialise(load_case(CURVE))
+    model = MonolithicModel(st, start_m=60.0, end_m=62.0)
+    model.simulate()
+    sd = model.mbs.systemData
+    for view, now in ((model._q, sd.GetODE2Coordinates(copy=False)), (model._v, sd.GetODE2Coordinates_t(copy=False)),
+                      (model._a, sd.GetODE2Coordinates_tt(copy=False)), (model._lam, sd.GetAECoordinates(copy=False))):
+        assert np.shares_memory(view, now) and np.array_equal(view, now)
+
+
 def test_a_refresh_due_shortly_before_the_models_end_is_skipped(monkeypatch):
     """On the circular curve (R = 1500 m, 150 mm cant) zeta turns 1e-3 rad in ~180 steps.
     A model over 300 steps would refresh its rows once; it skips that refresh (a window's
