@@ -54,6 +54,6 @@ for _ in range(PASSES):
     steps = dt[~switch]
     median = np.median(steps)
     index = np.flatnonzero(~switch)
-    big = [(int(index[i]), round(1e3 * (steps[i] - median), 1)) for i in np.flatnonzero(steps - median > 2e-3)]
+    big = [(int(index[i]), round(float(1e3 * (steps[i] - median)), 1)) for i in np.flatnonzero(steps - median > 2e-3)]
     print(f"{CASE}: {rate:.1f} steps/s; step median {1e3 * median:.3f} ms, mean {1e3 * steps.mean():.3f} ms; "
           f"switch {np.round(1e3 * dt[switch], 1).tolist()} ms; big steps {big}")
