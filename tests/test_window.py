@@ -1,4 +1,7 @@
 """The moving catenary window (pantoexu/window.py, issue 6)."""
+import gc
+import weakref
+
 import numpy as np
 import pytest
 
@@ -180,8 +183,6 @@ def test_a_windows_model_is_freed_when_the_next_one_takes_over(short, monkeypatc
     """A window's model lets go of its Exudyn user functions after its run, so that it is
     freed as soon as the next window's model replaces it (not kept until Python's cyclic
     collector runs: the memory the old systems held slowed every next factorisation)."""
-    import gc
-    import weakref
     made = []
 
     class Tracked(MonolithicModel):
