@@ -7,11 +7,12 @@ The flow is one-way: case file -> Track -> Layout -> Mesh -> StaticState -> dyna
 >>> case = pantoexu.load_case("cases/curve_insertion/straight.toml")  # doctest: +SKIP
 >>> state = pantoexu.initialise(case)                                 # doctest: +SKIP
 """
-from .case import Case, CaseError, load_case
+from .case import Case, CaseError, load_case, vary
+from .errors import Interrupted, SimulationError
 from .model import initialise, statics_summary
 from .results import statistics, write_run
 from .simulate import simulate, tune_uplift
 
-__all__ = ["Case", "CaseError", "load_case", "initialise", "statics_summary", "simulate", "tune_uplift",
+__all__ = ["Case", "CaseError", "SimulationError", "Interrupted", "load_case", "vary", "initialise", "statics_summary", "simulate", "tune_uplift",
            "statistics", "write_run"]
 __version__ = "0.1.0"

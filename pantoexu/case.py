@@ -13,21 +13,53 @@ Example
 """
 from __future__ import annotations
 
+import copy
+import difflib
 import math
 import tomllib
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 from .rules import rule_names
 
 
+# the largest compression of a pantograph stage under its static force [m]
+MAX_STAGE_STROKE_M = 0.1
+# EN 50119: the speed should not exceed 70 % of the contact wire's wave speed
+WAVE_SPEED_WARNING_FRACTION = 0.7
+
+
 class CaseError(ValueError):
-    """A fault in a case file: file, field, value and what is allowed."""
+    """A fault in a case file: file, field, value and what is allowed (one line; long
+    values are shortened, numbers shown to six significant digits)."""
 
     def __init__(self, file: str, field_name: str, value: Any, allowed: str):
         self.file, self.field, self.value, self.allowed = file, field_name, value, allowed
-        super().__init__(f"{file}: field '{field_name}' = {value!r}: {allowed}")
+        super().__init__(f"{file}: field '{field_name}' = {short(value)}: {allowed}")
+
+
+def short(value: Any, limit: int = 60) -> str:
+    """A value as a message shows it: numbers to six significant digits, strings and
+    lists cut after `limit` characters or 8 entries.
+
+    >>> short(1e300), short(10**301), short(0.1 + 0.2), short("x" * 100)[-18:]
+    ('1e+300', '1e+301', '0.3', "'... (100 characters)")
+    """
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    if isinstance(value, int):
+        return str(value) if abs(value) < 10**9 else format(value, ".6g")
+    if isinstance(value, str):
+        return repr(value) if len(value) <= limit else repr(value[:limit]) + f"... ({len(value)} characters)"
+    if isinstance(value, (list, tuple)):
+        items = [short(x, 20) for x in value[:8]] + (["..."] if len(value) > 8 else [])
+        return "[" + ", ".join(items) + "]"
+    if isinstance(value, dict):
+        return "a table"
+    return short(repr(value), limit)
 
 
 # ----------------------------------------------------------------------------- data
@@ -204,6 +236,9 @@ class RunSpec:
     # (behind, ahead) [spans]: the monolithic model with the moving catenary window
     # (pantoexu.window); None: the whole catenary dynamic
     dynamic_spans: tuple[int, int] | None = None
+    # at or above the contact wire's wave speed the model's results are not meaningful;
+    # true runs such a case anyway (a study of the limit itself)
+    allow_speed_above_wave_speed: bool = False
 
 
 @dataclass(frozen=True)
@@ -216,6 +251,10 @@ class Case:
     pantograph: PantographSpec
     contact: ContactSpec
     run: RunSpec
+    # the TOML document the case was read from (what `vary` changes and re-validates)
+    data: dict | None = field(default=None, repr=False, compare=False)
+    # what is allowed but questionable (the command line prints them): one line each
+    warnings: tuple[str, ...] = field(default=(), compare=False)
 
     def with_uplift(self, static_force_N: float) -> "Case":
         return replace(self, pantograph=replace(self.pantograph, static_force_N=static_force_N))
@@ -246,6 +285,9 @@ class _Reader:
         self.used.add(key)
         if key not in self.table:
             if default is ...:
+                typo = _misspelling_of(key, set(self.table) - self.used)
+                if typo is not None:
+                    raise self.fail(typo, self.table[typo], f"unknown field; did you mean '{key}'?")
                 raise self.fail(key, "<missing>", "this field is required")
             return default
         return self.table[key]
@@ -254,21 +296,32 @@ class _Reader:
         return _Reader(self.file, self.raw(key, default), self._name(key))
 
     def number(self, key: str, default: Any = ..., *, min: float | None = None,
-               max: float | None = None, positive: bool = False, integer: bool = False) -> float:
+               max: float | None = None, positive: bool = False, integer: bool = False,
+               why: str = "") -> float:
+        """A number; `why` gives the reason for a plausibility bound (what real hardware has)."""
         v = self.raw(key, default)
+        if v is None and default is None:
+            return None
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise self.fail(key, v, "expected a number")
+        if isinstance(v, float) and not math.isfinite(v):
+            raise self.fail(key, v, "expected a finite number")
         if integer and int(v) != v:
             raise self.fail(key, v, "expected a whole number")
-        if not math.isfinite(v):
-            raise self.fail(key, v, "expected a finite number")
+        reason = f" ({why})" if why else ""
         if positive and not v > 0:
-            raise self.fail(key, v, "must be > 0")
+            raise self.fail(key, v, "must be > 0" + reason)
         if min is not None and v < min:
-            raise self.fail(key, v, f"must be >= {min:g}")
+            raise self.fail(key, v, f"must be >= {min:g}" + reason)
         if max is not None and v > max:
-            raise self.fail(key, v, f"must be <= {max:g}")
+            raise self.fail(key, v, f"must be <= {max:g}" + reason)
         return int(v) if integer else float(v)
+
+    def boolean(self, key: str, default: bool) -> bool:
+        v = self.raw(key, default)
+        if not isinstance(v, bool):
+            raise self.fail(key, v, "expected true or false")
+        return v
 
     def numbers(self, key: str, default: Any = ..., *, length: int | None = None,
                 min_length: int = 1) -> tuple[float, ...]:
@@ -305,7 +358,25 @@ class _Reader:
         """Unknown keys are faults too: a misspelt field must not be silently ignored."""
         unknown = sorted(set(self.table) - self.used)
         if unknown:
-            raise self.fail(unknown[0], self.table[unknown[0]], "unknown field (misspelt?)")
+            key = unknown[0]
+            near = difflib.get_close_matches(key, sorted(self.used), n=1, cutoff=0.6)
+            hint = f"; did you mean '{near[0]}'?" if near else f"; known here: {', '.join(sorted(self.used))}"
+            raise self.fail(key, self.table[key], "unknown field" + hint)
+
+
+def _misspelling_of(key: str, candidates: set[str]) -> str | None:
+    """The one of `candidates` (keys of a table that nothing has read) that looks like a
+    misspelling of the required `key`: the same but for case and separators, or a close
+    match with the same digits (so that m2_kg is never taken for a misspelt m1_kg)."""
+    def norm(k):
+        return k.lower().replace("_", "").replace("-", "")
+
+    for c in sorted(candidates):
+        if norm(c) == norm(key):
+            return c
+    digits = [c for c in sorted(candidates) if [d for d in c if d.isdigit()] == [d for d in key if d.isdigit()]]
+    near = difflib.get_close_matches(key, digits, n=1, cutoff=0.8)
+    return near[0] if near else None
 
 
 def _read_segment(r: _Reader) -> Segment:
@@ -360,12 +431,12 @@ def _read_track(r: _Reader) -> TrackSpec:
 
 def _read_wire(r: _Reader) -> Wire:
     w = Wire(
-        tension_N=r.number("tension_N", positive=True),
-        mass_kg_per_m=r.number("mass_kg_per_m", positive=True),
-        EA_N=r.number("EA_N", positive=True),
-        EI_Nm2=r.number("EI_Nm2", positive=True),
-        GJ_Nm2=r.number("GJ_Nm2", 10.0, positive=True),
-        radius_m=r.number("radius_m", 0.006, positive=True, max=0.05),
+        tension_N=r.number("tension_N", min=2e3, max=6e4, why="contact and messenger wires are tensioned to 5-40 kN"),
+        mass_kg_per_m=r.number("mass_kg_per_m", min=0.2, max=5.0, why="railway contact and messenger wires weigh 0.4-2 kg/m"),
+        EA_N=r.number("EA_N", min=1e6, max=1e8, why="50-200 mm^2 of copper or bronze: 3e6-3e7 N"),
+        EI_Nm2=r.number("EI_Nm2", min=1.0, max=1e4, why="contact and messenger wires: 10-1000 N m^2"),
+        GJ_Nm2=r.number("GJ_Nm2", 10.0, min=1e-3, max=1e4, why="a wire's torsional stiffness is small, 1-1000 N m^2"),
+        radius_m=r.number("radius_m", 0.006, min=0.002, max=0.05, why="wire radii are 4-10 mm"),
     )
     r.finish()
     return w
@@ -380,10 +451,10 @@ def _read_droppers(r: _Reader) -> Droppers:
         positions_m=pos, reference_span_m=ref,
         presag_mid_m=r.number("presag_mid_m", 0.0, min=0.0, max=0.5),
         presag_shape=r.text("presag_shape", "end_droppers", choices=("end_droppers", "span")),
-        mass_kg_per_m=r.number("mass_kg_per_m", positive=True),
-        EA_N=r.number("EA_N", positive=True),
-        cw_clamp_kg=r.number("cw_clamp_kg", 0.0, min=0.0),
-        mw_clamp_kg=r.number("mw_clamp_kg", 0.0, min=0.0),
+        mass_kg_per_m=r.number("mass_kg_per_m", min=0.01, max=2.0, why="droppers weigh 0.05-0.5 kg/m"),
+        EA_N=r.number("EA_N", min=1e3, max=1e8, why="dropper wires of 10-25 mm^2: 1e5-3e6 N"),
+        cw_clamp_kg=r.number("cw_clamp_kg", 0.0, min=0.0, max=5.0, why="dropper clamps weigh 0.1-1 kg"),
+        mw_clamp_kg=r.number("mw_clamp_kg", 0.0, min=0.0, max=5.0, why="dropper clamps weigh 0.1-1 kg"),
     )
     r.finish()
     return d
@@ -394,12 +465,15 @@ def _read_catenary(r: _Reader, n_line_m: float) -> CatenarySpec:
     mw = _read_wire(r.sub("messenger_wire"))
     drop = _read_droppers(r.sub("droppers"))
     sa_r = r.sub("steady_arm")
-    sa = SteadyArm(sa_r.number("length_m", 1.0, positive=True), sa_r.number("mass_kg", 1.0, min=0.0),
-                   sa_r.number("EA_N", 1e7, positive=True), sa_r.number("clamp_kg", 0.2, min=0.0))
+    sa = SteadyArm(sa_r.number("length_m", 1.0, min=0.2, max=5.0, why="steady arms are 0.5-2 m long"),
+                   sa_r.number("mass_kg", 1.0, min=0.0, max=20.0, why="steady arms weigh 0.3-3 kg"),
+                   sa_r.number("EA_N", 1e7, min=1e3, max=1e10, why="a steady arm and its support: 1e4-1e8 N"),
+                   sa_r.number("clamp_kg", 0.2, min=0.0, max=5.0, why="steady-arm clamps weigh 0.1-1 kg"))
     sa_r.finish()
     ms_r = r.sub("messenger_support")
-    ms = MessengerSupport(ms_r.number("stiffness_N_per_m", positive=True),
-                          ms_r.number("damping_Ns_per_m", 0.0, min=0.0))
+    ms = MessengerSupport(ms_r.number("stiffness_N_per_m", min=1e3, max=1e9,
+                                      why="messenger supports: 1e4-1e7 N/m"),
+                          ms_r.number("damping_Ns_per_m", 0.0, min=0.0, max=1e5))
     ms_r.finish()
 
     spans = r.numbers("span_lengths_m", None)
@@ -411,6 +485,9 @@ def _read_catenary(r: _Reader, n_line_m: float) -> CatenarySpec:
         for i, l in enumerate(spans):
             if not l > 0:
                 raise r.fail("span_lengths_m", list(spans), f"span {i} is {l:g} m; every span must be > 0")
+            if not 5.0 <= l <= 150.0:
+                raise r.fail("span_lengths_m", list(spans), f"span {i} is {l:g} m; spans must lie in "
+                                                            f"[5, 150] m (real spans are 20-80 m)")
         if span_rule is not None:
             raise r.fail("span_rule", span_rule, "give either span lengths or span_rule, not both")
     elif span_rule is None:
@@ -457,8 +534,9 @@ def _read_catenary(r: _Reader, n_line_m: float) -> CatenarySpec:
         contact_wire=cw, messenger_wire=mw, droppers=drop, steady_arm=sa, messenger_support=ms,
         contact_wire_height_m=r.number("contact_wire_height_m", min=3.0, max=8.0),
         encumbrance_m=r.number("encumbrance_m", min=0.3, max=4.0),
-        rayleigh_alpha_1ps=r.number("rayleigh_alpha_1ps", 0.0, min=0.0),
-        rayleigh_beta_s=r.number("rayleigh_beta_s", 0.0, min=0.0),
+        rayleigh_alpha_1ps=r.number("rayleigh_alpha_1ps", 0.0, min=0.0, max=10.0,
+                                    why="catenaries: about 0.01-0.1 1/s"),
+        rayleigh_beta_s=r.number("rayleigh_beta_s", 0.0, min=0.0, max=0.01, why="catenaries: about 1e-5-1e-3 s"),
         start_s_m=r.number("start_s_m", 0.0, min=0.0),
         span_lengths_m=spans, span_rule=span_rule,
         staggers=tuple(staggers), stagger_rule=stagger_rule,
@@ -474,17 +552,26 @@ def _read_catenary(r: _Reader, n_line_m: float) -> CatenarySpec:
 
 
 def _read_pantograph(r: _Reader) -> PantographSpec:
+    mass = dict(min=0.1, max=200.0, why="the masses of a lumped pantograph model are 1-30 kg")
+    stage = dict(min=10.0, max=1e7, why="the stage springs of a lumped pantograph model: 1e2-1e6 N/m")
+    damper = dict(min=0.0, max=1e4, why="the stage dampers of a lumped pantograph model: 0-500 N s/m")
     p = PantographSpec(
-        m1_kg=r.number("m1_kg", positive=True), m2_kg=r.number("m2_kg", positive=True),
-        m3_kg=r.number("m3_kg", positive=True),
-        k1_N_per_m=r.number("k1_N_per_m", min=0.0), k2_N_per_m=r.number("k2_N_per_m", positive=True),
-        k3_N_per_m=r.number("k3_N_per_m", positive=True),
-        c1_Ns_per_m=r.number("c1_Ns_per_m", min=0.0), c2_Ns_per_m=r.number("c2_Ns_per_m", min=0.0),
-        c3_Ns_per_m=r.number("c3_Ns_per_m", min=0.0),
-        static_force_N=r.number("static_force_N", positive=True),
-        strip_length_m=r.number("strip_length_m", 1.2, positive=True, max=3.0),
-        roof_height_m=r.number("roof_height_m", positive=True),
+        m1_kg=r.number("m1_kg", **mass), m2_kg=r.number("m2_kg", **mass), m3_kg=r.number("m3_kg", **mass),
+        k1_N_per_m=r.number("k1_N_per_m", min=0.0, max=1e5, why="the frame's spring: 0-1e4 N/m"),
+        k2_N_per_m=r.number("k2_N_per_m", **stage), k3_N_per_m=r.number("k3_N_per_m", **stage),
+        c1_Ns_per_m=r.number("c1_Ns_per_m", **damper), c2_Ns_per_m=r.number("c2_Ns_per_m", **damper),
+        c3_Ns_per_m=r.number("c3_Ns_per_m", **damper),
+        static_force_N=r.number("static_force_N", min=10.0, max=500.0,
+                                why="pantographs press on the wire with 50-250 N"),
+        strip_length_m=r.number("strip_length_m", 1.2, min=0.2, max=3.0, why="strips are 0.8-1.6 m long"),
+        roof_height_m=r.number("roof_height_m", min=0.5, max=8.0, why="the pantograph's base above the rails"),
     )
+    for k in ("k2_N_per_m", "k3_N_per_m"):
+        stroke = p.static_force_N / getattr(p, k)
+        if stroke > MAX_STAGE_STROKE_M:
+            raise r.fail("static_force_N", p.static_force_N,
+                         f"compresses {k} = {getattr(p, k):g} N/m by {stroke:.3g} m; a pantograph's stages "
+                         f"hold the static force within {MAX_STAGE_STROKE_M:g} m")
     r.finish()
     return p
 
@@ -498,11 +585,16 @@ def _read_run(r: _Reader, line_m: float) -> RunSpec:
         dt_s=r.number("dt_s", positive=True, max=0.01),
         window_m=(window[0], window[1]),
         filter_hz=r.number("filter_hz", 20.0, positive=True),
-        start_m=r.number("start_m", None) if r.has("start_m") else None,
-        uplift_allowance_m=r.number("uplift_allowance_m", 0.16, positive=True),
+        start_m=r.number("start_m", None),
+        uplift_allowance_m=r.number("uplift_allowance_m", 0.16, positive=True, max=1.0),
         windows=_read_windows(r.sub("windows", {})),
         dynamic_spans=_read_dynamic_spans(r),
+        allow_speed_above_wave_speed=r.boolean("allow_speed_above_wave_speed", False),
     )
+    nyquist = 0.5 / run.dt_s
+    if not run.filter_hz < nyquist:
+        raise r.fail("filter_hz", run.filter_hz, f"must be below the Nyquist frequency {nyquist:.4g} Hz of the "
+                                                 f"time step dt_s = {run.dt_s:g} s")
     r.finish()
     return run
 
@@ -529,8 +621,8 @@ def _read_windows(r: _Reader) -> tuple[tuple[str, tuple[float, float]], ...]:
     return tuple(out)
 
 
-def _check_consistency(case: Case) -> None:
-    """Faults that involve more than one field."""
+def _check_consistency(case: Case) -> tuple[str, ...]:
+    """Faults that involve more than one field; returns the warnings."""
     f, cat, run = case.file, case.catenary, case.run
     if cat.span_lengths_m is not None:
         end = cat.start_s_m + sum(cat.span_lengths_m)
@@ -555,6 +647,9 @@ def _check_consistency(case: Case) -> None:
                                 f"|stagger| must stay below half the strip length ({half * 1000:g} mm)")
     if run.start_m is not None and run.start_m >= run.window_m[0]:
         raise CaseError(f, "run.start_m", run.start_m, "the pantograph must start before the window")
+    if cat.span_lengths_m is not None:
+        check_start(case, cat.start_s_m, cat.start_s_m + sum(cat.span_lengths_m))
+    return _check_wave_speed(case)
     if cat.sections:
         secs = sorted(cat.sections, key=lambda s: s.first_pole)
         for a, b in zip(secs, secs[1:]):
@@ -563,32 +658,120 @@ def _check_consistency(case: Case) -> None:
                                 f"sections leave a gap after pole {a.last_pole}")
 
 
+def check_start(case: Case, first_pole_m: float, last_pole_m: float) -> None:
+    """run.start_m must put the pantograph on the wire: past the first pole, before the last."""
+    start = case.run.start_m
+    if start is not None and not first_pole_m < start < last_pole_m - 2.0:
+        raise CaseError(case.file, "run.start_m", start, f"the pantograph must start on the catenary, after its "
+                                                         f"first pole at {first_pole_m:g} m and before the window")
+
+
+def wave_speed_mps(case: Case) -> float:
+    """The contact wire's transverse wave speed c = sqrt(T / rho) [m/s]."""
+    cw = case.catenary.contact_wire
+    return math.sqrt(cw.tension_N / cw.mass_kg_per_m)
+
+
+def _check_wave_speed(case: Case) -> tuple[str, ...]:
+    """At or above the wave speed the wire cannot carry the pantograph's wave ahead of it:
+    an error unless the case asks for it; above 70 % (EN 50119) a warning."""
+    c, v = wave_speed_mps(case), case.run.speed_kmh / 3.6
+    what = (f"{case.run.speed_kmh:g} km/h is {100 * v / c:.0f} % of the contact wire's wave speed "
+            f"sqrt(T/rho) = {3.6 * c:.0f} km/h")
+    if v >= c and not case.run.allow_speed_above_wave_speed:
+        raise CaseError(case.file, "run.speed_kmh", case.run.speed_kmh,
+                        f"{what}; at or above it the results are not meaningful (set "
+                        f"run.allow_speed_above_wave_speed = true to run it anyway)")
+    if v > WAVE_SPEED_WARNING_FRACTION * c:
+        return (f"{case.file}: run.speed_kmh: {what}; EN 50119 asks for at most "
+                f"{100 * WAVE_SPEED_WARNING_FRACTION:.0f} %",)
+    return ()
+
+
 def parse_case(data: dict, file: str = "<case>") -> Case:
     """Turn a parsed TOML document into a validated :class:`Case`."""
     r = _Reader(file, data)
     name = r.text("name", Path(file).stem)
+    if not 0 < len(name) <= 200:
+        raise r.fail("name", name, f"a case's name has 1-200 characters, not {len(name)}")
     description = r.text("description", "")
     track = _read_track(r.sub("track"))
     catenary = _read_catenary(r.sub("catenary"), track.length_m)
     case = Case(name, file, description, track, catenary, _read_pantograph(r.sub("pantograph")),
                 ContactSpec(0.0), _read_run(r.sub("run"), track.length_m))
     c = r.sub("contact")
-    case = replace(case, contact=ContactSpec(c.number("stiffness_N_per_m", 2e5, positive=True)))
+    case = replace(case, contact=ContactSpec(c.number("stiffness_N_per_m", 2e5, min=1e4, max=2e6,
+                                                      why="the strip-wire penalty stiffness: 50-200 kN/m "
+                                                          "in EN 50318 practice")))
     c.finish()
     r.finish()
-    _check_consistency(case)
-    return case
+    case = replace(case, data=copy.deepcopy(data))
+    return replace(case, warnings=_check_consistency(case))
 
 
 def read_case_data(path: str | Path) -> dict:
     """The parsed TOML document of a case file, not yet validated (see parse_case)."""
     file = str(path)
     try:
-        return tomllib.loads(Path(path).read_text())
+        text = Path(path).read_bytes().decode("utf-8")
+        return tomllib.loads(text)
     except FileNotFoundError:
         raise CaseError(file, "<file>", file, "file not found") from None
+    except IsADirectoryError:
+        raise CaseError(file, "<file>", file, "is a folder; give a case file (.toml)") from None
+    except UnicodeDecodeError as e:
+        raise CaseError(file, "<file>", f"byte 0x{e.object[e.start]:02x} at offset {e.start}",
+                        "a case file is TOML text in UTF-8 (save it as UTF-8)") from None
+    except OSError as e:
+        raise CaseError(file, "<file>", file, f"cannot be read: {e.strerror or e}") from None
     except tomllib.TOMLDecodeError as e:
         raise CaseError(file, "<syntax>", str(e), "valid TOML") from None
+
+
+def set_field(data: dict, path: str, value: Any, file: str) -> None:
+    """Set the field at dotted `path` of a case's TOML document (tables are made where
+    missing; an index into an array of tables must exist). The value itself is checked
+    by parse_case afterwards."""
+    keys = path.split(".")
+    if not all(keys):
+        raise CaseError(file, path, value, "a field's dotted path, e.g. run.speed_kmh")
+    node: Any = data
+    for depth, key in enumerate(keys[:-1]):
+        where = ".".join(keys[:depth + 1])
+        if isinstance(node, list):
+            if not key.isdigit() or int(key) >= len(node):
+                n = len(node)
+                raise CaseError(file, path, value, f"'{where}': {'.'.join(keys[:depth])} has {n} table"
+                                                   f"{'' if n == 1 else 's'}; an index 0..{n - 1}")
+            node = node[int(key)]
+        else:
+            node = node.setdefault(key, {})
+        if not isinstance(node, (dict, list)):
+            raise CaseError(file, path, value, f"'{where}' is a value, not a table")
+    if not isinstance(node, dict):
+        raise CaseError(file, path, value, f"'{path}' is a table of an array: give one of its fields"
+                        if keys[-1].isdigit() else f"'{'.'.join(keys[:-1])}' is an array of tables: give an index")
+    node[keys[-1]] = value
+
+
+def vary(case: Case, overrides: dict[str, Any]) -> Case:
+    """The case with fields changed by their dotted paths in the case file, validated as
+    the file would be (CaseError, one line, names the field).
+
+    >>> case = load_case("tests/data/short_straight.toml")
+    >>> vary(case, {"run.speed_kmh": 250, "catenary.droppers.EA_N": 1e5}).run.speed_kmh
+    250.0
+    >>> vary(case, {"run.speed_kmh": -5})
+    Traceback (most recent call last):
+    ...
+    pantoexu.case.CaseError: tests/data/short_straight.toml: field 'run.speed_kmh' = -5: must be > 0
+    """
+    if case.data is None:
+        raise TypeError("vary needs a case read by load_case or parse_case (it changes the case's TOML document)")
+    data = copy.deepcopy(case.data)
+    for path, value in overrides.items():
+        set_field(data, path, value, case.file)
+    return parse_case(data, case.file)
 
 
 def load_case(path: str | Path) -> Case:

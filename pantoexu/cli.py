@@ -1,7 +1,10 @@
 """The `pantoexu` command line.
 
-Exit codes: 0 success, 2 bad input (one line on stderr naming file, field, value and
-what is allowed), 3 a simulation that failed (diverged, dewired), 1 anything else.
+Exit codes: 0 success; 2 bad input — a case file, a field, an option or an output folder
+(one line on stderr naming it, the value and what is allowed), always before any
+simulation; 3 a run that failed (went unstable, left the wire, the solver did not
+converge: one line saying when and where); 130 / 143 a run stopped by SIGINT (Ctrl-C) /
+SIGTERM ("interrupted at t = ... s"); 1 anything else.
 """
 from __future__ import annotations
 
@@ -9,14 +12,32 @@ import argparse
 import sys
 from pathlib import Path
 
-from .case import CaseError, load_case
-from .passage import SimulationError
+from . import interrupt
+from .case import Case, CaseError, load_case, vary
+from .errors import Interrupted, SimulationError
+from .output import OutputError, output_file, output_folder
+
+
+def _load(path: str, args=None) -> Case:
+    """The case, with the options that change it (--dt, --uplift) applied and validated as
+    its fields would be; its warnings printed."""
+    case = load_case(path)
+    for option, field, value in (("--dt", "run.dt_s", getattr(args, "dt", None)),
+                                 ("--uplift", "pantograph.static_force_N", getattr(args, "uplift", None))):
+        if value is not None:
+            try:
+                case = vary(case, {field: value})
+            except CaseError as e:
+                raise UsageError(f"{option} {value:g}: {e}") from None
+    for warning in case.warnings:
+        print(f"warning: {warning}", file=sys.stderr)
+    return case
 
 
 def _cmd_check(args) -> int:
     from .model import describe
 
-    case = load_case(args.case)
+    case = _load(args.case)
     d = describe(case)
     print(f"{args.case}: valid case '{d['case']}'")
     print(f"  track      {d['track_length_m']:.1f} m")
@@ -32,8 +53,8 @@ def _cmd_statics(args) -> int:
     from .output import atomic_write_json
     from .plots import plot_statics
 
-    case = load_case(args.case)
-    out = Path(args.out)
+    case = _load(args.case)
+    out = output_folder(args.out)
     print(f"initialising {case.name} ...", file=sys.stderr)
     state = initialise(case)
     summary = statics_summary(state)
@@ -75,14 +96,15 @@ def _cmd_run(args) -> int:
     from .results import statistics
     from .runner import run_case
 
-    case = load_case(args.case)
+    case = _load(args.case, args)
+    output_folder(args.out)
     t0 = time.perf_counter()
     spans = _dynamic_spans(args, case)
     snapshots = args.snapshots if args.snapshots is not None else (0.0 if spans else 0.1)
     if spans:
         print(f"  moving catenary window: {spans[0]} spans behind, {spans[1]} ahead (no snapshots)",
               file=sys.stderr)
-    run, summary = run_case(case, args.out, solver=args.solver, dt_s=args.dt, uplift_N=args.uplift,
+    run, summary = run_case(case, args.out, solver=args.solver,
                             snapshot_every_s=snapshots, dynamic_spans=spans,  # resolved from the options and the case
                             progress=True)
     _print_window(f"{case.name} [{args.solver}]", summary)
@@ -136,9 +158,23 @@ def _cmd_sweep(args) -> int:
             raise UsageError(f"{option} and --vary {field}: give {what} either for all jobs or as a variation")
     spans = None if args.whole_line else (tuple(args.dynamic_spans) if args.dynamic_spans else "case")
     jobs = plan_sweep(args.cases, variations)
+    if args.dt is not None:
+        for job in jobs:
+            try:
+                vary(job.case, {"run.dt_s": args.dt})
+            except CaseError as e:
+                raise UsageError(f"--dt {args.dt:g}: {e}") from None
+    output_folder(args.out)
+    for warning in dict.fromkeys(w for job in jobs for w in job.case.warnings):
+        print(f"warning: {warning}", file=sys.stderr)
     print(f"sweep: {len(jobs)} run(s) in {worker_count(args.jobs, len(jobs))} process(es) "
           f"into {args.out}", file=sys.stderr)
-    res = run_sweep(jobs, args.out, args.jobs, RunOptions(args.solver, args.dt, spans), progress=True)
+    try:
+        res = run_sweep(jobs, args.out, args.jobs, RunOptions(args.solver, args.dt, spans), progress=True)
+    except KeyboardInterrupt as e:
+        print(f"interrupted: the sweep stopped; {args.out}/sweep_results.json lists the jobs that finished, "
+              f"that were interrupted and that did not run", file=sys.stderr)
+        return 128 + getattr(e, "signum", 2)
     rows = res["rows"]
     ok = [r for r in rows if r["status"] == "ok"]
     print(f"{len(ok)} of {len(rows)} run(s) finished: {res['simulated_time_s']:.1f} s simulated in "
@@ -153,9 +189,9 @@ def _cmd_tune(args) -> int:
     from .model import initialise
     from .simulate import tune_uplift
 
-    case = load_case(args.case)
+    case = _load(args.case, args)
     state = initialise(case)
-    F0, stats = tune_uplift(state, args.mean_force, args.solver, dt_s=args.dt, progress=True)
+    F0, stats = tune_uplift(state, args.mean_force, args.solver, progress=True)
     print(f"{F0:.2f}")
     print(f"static uplift {F0:.2f} N gives mean contact force {stats['contact_force_N']['mean']:.2f} N "
           f"in {stats['window_m'][0]:g}-{stats['window_m'][1]:g} m", file=sys.stderr)
@@ -165,6 +201,7 @@ def _cmd_tune(args) -> int:
 def _cmd_report(args) -> int:
     from .report import ReportError, write_report
 
+    output_folder(args.out)
     try:
         path = write_report(args.dirs, args.out)
     except ReportError as e:
@@ -180,7 +217,9 @@ def _cmd_bench(args) -> int:
 
     for n in args.spans:
         if n < 3:
-            raise CaseError("<bench>", "--spans", n, "at least 3 spans")
+            raise UsageError(f"--spans {n}: a bench catenary has at least 3 spans")
+    if args.json:
+        output_file(args.json, "--json")
     rows = bench(tuple(args.spans), args.steps, dynamic_spans=tuple(args.dynamic_spans) if args.dynamic_spans else None,
                  dt_s=args.dt, repeat=args.repeat)
     if args.json:
@@ -192,13 +231,14 @@ def _cmd_render(args) -> int:
     from .render import RenderError, render_case, render_run
 
     src = Path(args.source)
+    output_file(args.out)
     try:
         if src.is_dir():
             paths = render_run(src, args.out, args.time, args.frames, args.scale)
         else:
             from .model import initialise
 
-            paths = render_case(initialise(load_case(src)), args.out, args.time, args.frames, args.scale)
+            paths = render_case(initialise(_load(str(src))), args.out, args.time, args.frames, args.scale)
     except RenderError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
@@ -233,8 +273,15 @@ def _add_dynamic_spans(parser, help_text: str) -> None:
                         metavar=("BEHIND", "AHEAD"), help=help_text)
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with its usage errors in one line (exit code 2)."""
+
+    def error(self, message):
+        self.exit(2, f"error: {self.prog}: {_one_line(message, 300)} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="pantoexu", description="3D pantograph-catenary interaction")
+    p = _Parser(prog="pantoexu", description="3D pantograph-catenary interaction")
     sub = p.add_subparsers(dest="command", required=True)
     c = sub.add_parser("check", help="validate a case and describe it")
     c.add_argument("case")
@@ -300,16 +347,25 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _one_line(text: str, limit: int = 600) -> str:
+    text = " ".join(str(text).split())
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        return args.func(args)
-    except (CaseError, UsageError) as e:
-        print(f"error: {e}", file=sys.stderr)
+        with interrupt.handled():
+            return args.func(args)
+    except (CaseError, UsageError, OutputError) as e:
+        print(f"error: {_one_line(e)}", file=sys.stderr)
         return 2
     except SimulationError as e:
-        print(f"error: simulation failed: {e}", file=sys.stderr)
+        print(f"error: simulation failed: {_one_line(e)}", file=sys.stderr)
         return 3
+    except Interrupted as e:
+        print(e.message, file=sys.stderr)
+        return e.exit_code
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130

@@ -16,9 +16,10 @@ import numpy as np
 from numba import njit
 
 from .catenary.assemble import node_dofs
+from .errors import SimulationError
 
 
-class Dewirement(RuntimeError):
+class Dewirement(SimulationError):
     """The contact wire left the strip."""
 
 

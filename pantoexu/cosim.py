@@ -35,6 +35,7 @@ from .catenary.assemble import node_dofs
 from .catenary.beam import local_axes
 from .catenary.statics import StaticState
 from .pantograph import G
+from . import interrupt
 from .passage import (Recorder, Run, SimulationError, SnapshotRecorder, base_pose, quasi_static_contact, solver_inputs,
                       strip_ends)
 
@@ -345,6 +346,7 @@ class CoSimulation:
         dense = advance(h)
         for k in range(n):
             t1 = (k + 1) * h
+            interrupt.check(k * h, float(pas.s_at(k * h)))
             if dense.t_max < t1 - 1e-14 or dense.t_min > t1 + 1e-14:
                 dense = ode.dense_output()
             z3 = float(dense(t1)[2]) if dense.t_min <= t1 <= dense.t_max + 1e-14 else float(ode.y[2])

@@ -293,7 +293,9 @@ def build_layout(case: Case, track: Track) -> Layout:
     if np.any(lengths <= 0.05):
         k = int(np.argmin(lengths))
         raise CaseError(case.file, "catenary.encumbrance_m", cat.encumbrance_m,
-                        f"dropper {k} would be {lengths[k]:.3f} m long; increase the encumbrance")
+                        f"dropper {k} would be {lengths[k]:.3g} m long: the messenger wire, tensioned to "
+                        f"{cat.messenger_wire.tension_N:g} N, sags below the contact wire; increase the "
+                        f"encumbrance or the messenger's tension")
     return Layout(pole_s, stagger, r_cw, r_mw, _pole_directions(case, track, pole_s),
                   np.concatenate(secs), np.concatenate(spans), np.concatenate(ts), np.concatenate(ss),
                   np.vstack(dcw), np.vstack(dmw), np.concatenate(sags), lengths, sections)

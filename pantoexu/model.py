@@ -11,20 +11,26 @@ from __future__ import annotations
 
 from dataclasses import asdict
 
-from .case import Case
-from .catenary.mesh import build_mesh
+from .case import Case, check_start
+from .catenary.mesh import Mesh, build_mesh
 from .catenary.statics import StaticState
 from .catenary.statics import initialise as _initialise
-from .layout import build_layout
+from .layout import Layout, build_layout
 from .track import Track
 
 
 def initialise(case: Case) -> StaticState:
     """Track, layout, mesh and static initialisation of `case`."""
+    track, layout, mesh = _geometry(case)
+    return _initialise(case, track, layout, mesh)
+
+
+def _geometry(case: Case) -> tuple[Track, Layout, Mesh]:
+    """Track, layout (with the start position checked against its poles) and mesh."""
     track = Track.from_spec(case.track)
     layout = build_layout(case, track)
-    mesh = build_mesh(case, layout)
-    return _initialise(case, track, layout, mesh)
+    check_start(case, float(layout.pole_s_m[0]), float(layout.pole_s_m[-1]))
+    return track, layout, build_mesh(case, layout)
 
 
 def statics_summary(state: StaticState) -> dict:
@@ -44,9 +50,7 @@ def statics_summary(state: StaticState) -> dict:
 
 def describe(case: Case) -> dict:
     """What a case describes, for `pantoexu check` (builds the mesh, no statics)."""
-    track = Track.from_spec(case.track)
-    layout = build_layout(case, track)
-    mesh = build_mesh(case, layout)
+    track, layout, mesh = _geometry(case)
     return {
         "case": case.name, "track_length_m": track.length_m, "poles": layout.n_poles,
         "spans": layout.n_spans, "sections": [asdict(s) for s in layout.sections],

@@ -59,6 +59,7 @@ from exudyn.utilities import (LoadCoordinate, LoadForceVector, MarkerBodyPositio
 from .catenary.assemble import node_dofs
 from .catenary.frames import ModelCatenary, element_to_nodal, model_catenary, nodal_frames
 from .catenary.statics import StaticState
+from . import interrupt
 from .contact import Dewirement, WireDofs, check_strip, contact, nodal_load
 from .pantograph import G
 from .passage import (QuasiStaticContact, Recorder, Run, SimulationError, SnapshotRecorder, base_pose,
@@ -937,7 +938,7 @@ class MonolithicModel:
 
         def pre_step(mbs, t):
             # t is the end of the step about to be taken: the stored state is at t - dt
-            if self._failure:
+            if self._failure or interrupt.pending() is not None:
                 return False
             if mbs.systemData.GetODE2Coordinates(copy=False).__array_interface__["data"][0] != self._q_address:
                 self._bind_state_views()  # Exudyn moved its state (it does not, in 1.13.6)
@@ -969,10 +970,11 @@ class MonolithicModel:
         try:
             ok = mbs.SolveDynamic(self.settings, solverType=exu.DynamicSolverType.GeneralizedAlpha)
         except Exception as e:  # Exudyn raises on Newton failure or a user-function error
+            interrupt.check(self.recorder.k * dt, float(pas.s_at(self.recorder.k * dt)))
             if self._slots_full:
                 raise self._slots_full_error() from None
             raise SimulationError(f"the Exudyn solver failed near t = {self.recorder.k * dt:.4f} s "
-                                  f"(s = {float(pas.s_at(self.recorder.k * dt)):.2f} m): {e}") from None
+                                  f"(s = {float(pas.s_at(self.recorder.k * dt)):.2f} m): {_exudyn_cause(e)}") from None
         finally:
             exu.config.printToConsole = console
             # the user functions hold the model and the model holds mbs: a cycle that only
@@ -981,6 +983,7 @@ class MonolithicModel:
             for unset in (mbs.SetPreNewtonResidualUserFunction, mbs.SetPreStepUserFunction,
                           mbs.SetPostNewtonUserFunction):
                 unset(0)
+        interrupt.check(self.recorder.k * dt, float(pas.s_at(self.recorder.k * dt)))
         if self._failure:
             raise SimulationError(self._failure)
         if not ok:
@@ -1259,3 +1262,10 @@ def _slack_candidates(s_sorted, order, slack, live, lo, hi, N0, k, cw, mw, beta,
             out[n], forces[n] = d, f
             n += 1
     return out[:n], forces[:n]
+
+
+def _exudyn_cause(error: Exception) -> str:
+    """An Exudyn solver error in one line: its first line and, for an error in a Python
+    user function, the exception's own line (the rest is a stack dump)."""
+    lines = [ln.strip() for ln in str(error).splitlines() if ln.strip() and ln.strip() != "At:"]
+    return " ".join(lines[:2]) if lines else type(error).__name__

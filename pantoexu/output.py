@@ -15,6 +15,42 @@ _UMASK = os.umask(0)
 os.umask(_UMASK)
 
 
+class OutputError(ValueError):
+    """An output folder that cannot be used: one line naming it and why (exit code 2)."""
+
+
+def output_folder(path: str | Path, option: str = "--out") -> Path:
+    """`path` as a folder that exists and can be written to, made if missing; else
+    OutputError naming the option, the path and what is wrong with it, before any work."""
+    return _writable_folder(Path(path), option, Path(path))
+
+
+def output_file(path: str | Path, option: str = "--out") -> Path:
+    """`path` as a file whose folder exists (made if missing) and can be written to."""
+    path = Path(path)
+    if path.is_dir():
+        raise OutputError(f"{option} {path}: is a folder; give a file name")
+    _writable_folder(path.parent, option, path)
+    return path
+
+
+def _writable_folder(folder: Path, option: str, given: Path) -> Path:
+    if folder.exists() and not folder.is_dir():
+        raise OutputError(f"{option} {given}: is a file, not a folder; give a folder to write the results in"
+                          if folder == given else f"{option} {given}: {folder} is a file, not a folder")
+    for parent in folder.parents:
+        if parent.exists() and not parent.is_dir():
+            raise OutputError(f"{option} {given}: {parent} is a file, so no folder can be made under it")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(dir=folder, prefix=".pantoexu-write-test.")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as e:
+        raise OutputError(f"{option} {given}: cannot be written to ({e.strerror or e})") from None
+    return folder
+
+
 def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -14,11 +14,8 @@ from .catenary.assemble import node_dofs
 from .catenary.statics import StaticState
 from .catenary.statics import solve_static
 from .contact import WireGeometry, contact, global_dofs, nodal_load, wire_geometry
+from .errors import SimulationError
 from .pantograph import PantographModel
-
-
-class SimulationError(RuntimeError):
-    """A run that went unstable or off the wire: the message says what, when and where."""
 
 
 @dataclass(frozen=True)

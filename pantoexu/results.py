@@ -106,12 +106,17 @@ def write_run(run: Run, out: str | Path, windows=()) -> dict:
     return summary
 
 
+# every file a run writes into its folder (runner.run_case, write_run), summary.json first
+RUN_FILES = ("summary.json", "statics.json", "case.toml", "contact_force.csv", "contact_force.png",
+             "windows.json", "snapshots.npz")
+
+
 def clear_run(out: str | Path) -> None:
-    """Remove a previous summary.json so an interrupted new run cannot look complete."""
-    for name in ("summary.json", "windows.json", "snapshots.npz"):
-        p = Path(out) / name
-        if p.exists():
-            p.unlink()
+    """Remove every file an earlier run wrote into `out` (summary.json first), so that the
+    folder never mixes two runs and an interrupted new run cannot look complete. Other
+    files in the folder are left alone."""
+    for name in RUN_FILES:
+        (Path(out) / name).unlink(missing_ok=True)
 
 
 def snapshots_npz(snaps: Snapshots) -> bytes:

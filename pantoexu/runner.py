@@ -2,9 +2,9 @@
 `pantoexu sweep` do.
 
 The directory gets statics.json and case.toml (the case as run, for `pantoexu render`)
-first, then the run's files with summary.json last (results.write_run); a summary.json
-from an earlier run is removed before anything else, so an interrupted run never leaves
-a directory that looks finished.
+first, then the run's files with summary.json last (results.write_run). Every file an
+earlier run wrote there is removed before anything else (results.RUN_FILES), so a folder
+never mixes two runs and an interrupted run never leaves one that looks finished.
 
 >>> from pantoexu.case import load_case                                  # doctest: +SKIP
 >>> case = load_case("cases/curve_insertion/straight.toml")              # doctest: +SKIP
@@ -24,23 +24,35 @@ def run_case(case: Case, out: str | Path, *, case_toml: str | None = None, solve
              dynamic_spans: tuple[int, int] | None | str = "case", progress: bool = False) -> tuple[Run, dict]:
     """Initialise `case`, simulate it (pantoexu.simulate's options) and write the run to `out`.
 
-    case_toml: the case file's text to keep as out/case.toml (default: the case's file).
+    case_toml: the case file's text to keep as out/case.toml (default: the case's file;
+    for a case changed by case.vary, its changed TOML document).
     Returns the run and its summary (results.statistics in the case's window)."""
     from .model import initialise, statics_summary
-    from .output import atomic_write_json, atomic_write_text
+    from .output import atomic_write_json, atomic_write_text, output_folder
     from .results import clear_run, write_run
     from .simulate import simulate
 
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(out)
     clear_run(out)
     if progress:
         print(f"initialising {case.name} ...", file=sys.stderr)
     state = initialise(case)
     atomic_write_json(out / "statics.json", statics_summary(state))
-    atomic_write_text(out / "case.toml", case_toml if case_toml is not None else Path(case.file).read_text())
+    atomic_write_text(out / "case.toml", case_toml if case_toml is not None else _case_text(case))
     if progress:
         print(f"simulating with {solver} ...", file=sys.stderr)
     run = simulate(state, solver, dt_s, uplift_N, progress=progress, snapshot_every_s=snapshot_every_s,
                    dynamic_spans=dynamic_spans)
     return run, write_run(run, out, case.run.windows)
+
+
+def _case_text(case: Case) -> str:
+    """The case file's own text (its comments kept), or the TOML document of a case that
+    was changed in code."""
+    from .case import read_case_data
+    from .output import toml_text
+
+    path = Path(case.file)
+    if case.data is not None and (not path.is_file() or read_case_data(path) != case.data):
+        return toml_text(case.data)
+    return path.read_text(encoding="utf-8")

@@ -13,7 +13,9 @@ import sys
 
 import numpy as np
 
+from . import interrupt
 from .catenary.statics import StaticState
+from .errors import SimulationError
 from .passage import Run
 
 SOLVERS = ("exudyn", "cosim")
@@ -29,7 +31,15 @@ def simulate(state: StaticState, solver: str = "exudyn", dt_s: float | None = No
     dynamic_spans (behind, ahead): the monolithic model with only those spans around the
     pantograph dynamic (pantoexu.window); None: the whole catenary; "case": the case's
     [run] dynamic_spans for the Exudyn solver (the reference always runs the whole line).
+
+    Raises SimulationError if the run fails, errors.Interrupted (a KeyboardInterrupt) if
+    SIGINT, or SIGTERM where a handler is installed, stops it (pantoexu.interrupt).
     """
+    with interrupt.deferred():
+        return _simulate(state, solver, dt_s, uplift_N, start_m, end_m, progress, snapshot_every_s, dynamic_spans)
+
+
+def _simulate(state, solver, dt_s, uplift_N, start_m, end_m, progress, snapshot_every_s, dynamic_spans) -> Run:
     if isinstance(dynamic_spans, str):
         if dynamic_spans != "case":
             raise ValueError(f"dynamic_spans {dynamic_spans!r}; allowed: (behind, ahead), None or 'case'")
@@ -87,4 +97,6 @@ def tune_uplift(state: StaticState, mean_force_N: float, solver: str = "exudyn",
         else:
             slope = 1.0
         F0 = F0 + (mean_force_N - mean) / slope
-    raise RuntimeError(f"uplift tuning did not reach {mean_force_N} +/- {tol_N} N in {max_runs} runs: {history}")
+    tried = ", ".join(f"{f:.2f} N -> {m:.2f} N" for f, m in history)
+    raise SimulationError(f"uplift tuning did not reach a mean force of {mean_force_N:g} +/- {tol_N:g} N in "
+                          f"{max_runs} runs (uplift -> mean: {tried})")

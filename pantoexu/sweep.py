@@ -19,8 +19,10 @@ so N processes on N cores give about N times the throughput of one run at a time
 (the planned jobs) and again after every finished job, with "complete": false until the
 last one; at the end come DIR/sweep_results.csv (one row per job) and, over the finished
 runs, DIR/report.md and its figures (pantoexu report). A job that fails (a run that went
-unstable, or any error) is recorded with its message and the others go on. Ctrl-C stops
-every job at once (a stopped job's directory has no summary.json).
+unstable, or any error) is recorded with its message and the others go on. Ctrl-C
+(or SIGTERM) stops every job at once: each job that ran is recorded as "interrupted"
+(not failed), the jobs not started have no row, and a stopped job's directory has no
+summary.json.
 
 >>> from pantoexu.sweep import Variation, plan_sweep, run_sweep          # doctest: +SKIP
 >>> jobs = plan_sweep(["cases/curve_insertion/straight.toml"],          # doctest: +SKIP
@@ -42,7 +44,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .case import Case, CaseError, parse_case, read_case_data
+from .case import Case, parse_case, read_case_data, set_field
 
 RESULTS_JSON = "sweep_results.json"
 RESULTS_CSV = "sweep_results.csv"
@@ -86,32 +88,6 @@ def parse_value(text: str) -> Any:
         return text
 
 
-def set_field(data: dict, path: str, value: Any, file: str) -> None:
-    """Set the field at dotted `path` of a case's TOML document (tables are made where
-    missing; an index into an array of tables must exist). The value itself is checked
-    by parse_case afterwards."""
-    keys = path.split(".")
-    if not all(keys):
-        raise CaseError(file, path, value, "a field's dotted path, e.g. run.speed_kmh")
-    node: Any = data
-    for depth, key in enumerate(keys[:-1]):
-        where = ".".join(keys[:depth + 1])
-        if isinstance(node, list):
-            if not key.isdigit() or int(key) >= len(node):
-                n = len(node)
-                raise CaseError(file, path, value, f"'{where}': {'.'.join(keys[:depth])} has {n} table"
-                                                   f"{'' if n == 1 else 's'}; an index 0..{n - 1}")
-            node = node[int(key)]
-        else:
-            node = node.setdefault(key, {})
-        if not isinstance(node, (dict, list)):
-            raise CaseError(file, path, value, f"'{where}' is a value, not a table")
-    if not isinstance(node, dict):
-        raise CaseError(file, path, value, f"'{path}' is a table of an array: give one of its fields"
-                        if keys[-1].isdigit() else f"'{'.'.join(keys[:-1])}' is an array of tables: give an index")
-    node[keys[-1]] = value
-
-
 def _label(overrides) -> str:
     """The job name's part for the overrides: _<leaf field><value>..., safe as a file name."""
     text = "".join(f"_{f.split('.')[-1]}{v:g}" if isinstance(v, (int, float)) and not isinstance(v, bool)
@@ -142,9 +118,10 @@ def plan_sweep(case_files: list[str | Path], variations: list[Variation]) -> lis
 
 def run_job(job: SweepJob, out: str, options: RunOptions) -> dict:
     """Run one job into out/job.name (in a worker process) and return its row: status
-    "ok", "failed" (the simulation went unstable or off the wire) or "error"."""
+    "ok", "failed" (the simulation went unstable or off the wire), "interrupted" (by a
+    signal: not a failure, the job can run again) or "error"."""
+    from .errors import Interrupted, SimulationError
     from .output import toml_text
-    from .passage import SimulationError
     from .runner import run_case
 
     row = _row(job, out)
@@ -155,6 +132,8 @@ def run_job(job: SweepJob, out: str, options: RunOptions) -> dict:
         row.update(status="ok", message="", summary=summary)
     except SimulationError as e:
         row.update(status="failed", message=str(e))
+    except Interrupted as e:
+        row.update(status="interrupted", message=e.message)
     except Exception as e:  # a job's error must not stop the other jobs; it is reported with the rest
         row.update(status="error", message=f"{type(e).__name__}: {e}")
     row["job_wall_s"] = time.perf_counter() - t0
@@ -212,6 +191,10 @@ def run_sweep(jobs: list[SweepJob], out: str | Path, workers: int | None = None,
         _stop([proc for _, proc in live.values()])
         for conn in live:
             conn.close()
+        for job, _ in live.values():
+            rows[job.name] = _row(job, out) | {"status": "interrupted", "job_wall_s": 0.0,
+                                               "message": "the sweep was interrupted while this job ran"}
+        atomic_write_json(out / RESULTS_JSON, _results(jobs, rows, workers, time.perf_counter() - t0))
         raise
     results = _results(jobs, rows, workers, time.perf_counter() - t0)
     _finish(out, results["rows"])
@@ -237,9 +220,13 @@ def _start(job: SweepJob, out: Path, options: RunOptions):
 
 def _job_process(job: SweepJob, out: str, options: RunOptions, send) -> None:
     """A job's process: run it and send back its row. Ctrl-C is ignored here: the parent
-    stops every job at once, instead of each abandoning its own."""
+    stops every job at once (SIGTERM, which ends the run as an interrupt), instead of
+    each abandoning its own."""
+    from . import interrupt
+
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    send.send(run_job(job, out, options))
+    with interrupt.handled():
+        send.send(run_job(job, out, options))
     send.close()
 
 
@@ -273,7 +260,8 @@ def _stop(procs, grace_s: float = 5.0) -> None:
 def _results(jobs, rows, workers, wall_s) -> dict:
     done = [r for r in rows.values() if r["status"] == "ok"]
     simulated = sum(r["summary"]["simulated_time_s"] for r in done)
-    return {"complete": len(rows) == len(jobs), "jobs": len(jobs), "finished": len(rows), "workers": workers,
+    finished = sum(r["status"] != "interrupted" for r in rows.values())
+    return {"complete": finished == len(jobs), "jobs": len(jobs), "finished": finished, "workers": workers,
             "planned": [j.name for j in jobs],
             "wall_time_s": wall_s, "simulated_time_s": simulated,
             "throughput": simulated / wall_s if wall_s > 0 else 0.0,  # simulated s per wall s, all runs together

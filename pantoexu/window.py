@@ -41,6 +41,8 @@ import scipy.sparse as sp
 
 from .catenary.frames import model_catenary, nodal_frames, restricted_catenary
 from .catenary.statics import StaticState
+from . import interrupt
+from .errors import Interrupted
 from .monolithic import DropperSlotsFull, MonolithicModel
 from .passage import Run, SimulationError, quasi_static_contact, solver_inputs
 
@@ -130,12 +132,15 @@ def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float |
         window, sponge = _window(state, *_span_bounds(state, k, int(behind), int(ahead), SPONGE_SPANS),
                                  with_damping=False)
         catenary = restricted_catenary(line, window, sponge)
+        interrupt.check(a * pas.dt_s, s_a)
         while True:
             model = MonolithicModel(window, pas.dt_s, uplift_N, s_a, s_b, start=start if handover is None else None,
                                     handover=handover, catenary=catenary, dropper_slots=slots)
             try:
                 runs.append(model.simulate())
                 break
+            except Interrupted as e:  # its times count from the window's start
+                raise e.at(a * pas.dt_s + e.t_s, e.s_m) from None
             except SimulationError as e:
                 if isinstance(e, DropperSlotsFull) and len(model.slot_loads) == slots:
                     slots *= 2  # the same window again, from the same handover

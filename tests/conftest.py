@@ -26,6 +26,16 @@ def edited_case(tmp_path: Path, replacements: list[tuple[str, str]], base: Path 
     return p
 
 
+def horn_case(tmp_path: Path, name: str = "horn.toml") -> Path:
+    """A valid case whose run dewires: the short overlap with the out-of-running wire only
+    20 mm up where it runs beyond the strip's end (allowed: above the uplift allowance,
+    10 mm here). The pantograph pushes the wires up and the strip's end strikes it
+    near s = 102 m."""
+    return edited_case(tmp_path, [(r"^pole = 2\nlateral_mm = 100.0", "pole = 2\nlateral_mm = 700.0\nraise_m = 0.02"),
+                                  (r"^uplift_allowance_m = 0.16", "uplift_allowance_m = 0.01")],
+                       base=ROOT / "tests" / "data" / "short_overlap.toml", name=name)
+
+
 def beam_chain(p0, p1, n_el, EA, EI, GJ, rho_A, r2=1e-5, tension=0.0):
     """Global K, M (dense) of a straight chain of n_el beams from p0 to p1."""
     from pantoexu.catenary.assemble import node_dofs, scatter

@@ -50,7 +50,7 @@ def test_bench_rejects_a_bad_time_step(capsys):
 
 def test_bench_rejects_too_few_spans(capsys):
     assert main(["bench", "--spans", "2"]) == 2
-    assert "'--spans'" in capsys.readouterr().err
+    assert "--spans 2: a bench catenary has at least 3 spans" in capsys.readouterr().err
 
 
 def test_bench_window_rows(tmp_path):

@@ -52,6 +52,51 @@ FAULTS = {
     "negative dynamic spans": ([(r"^uplift_allowance_m = 0.16", "uplift_allowance_m = 0.16\ndynamic_spans = [-1, 3]")],
                                "run.dynamic_spans"),
     "bad TOML": ([(r"^speed_kmh = 300.0", "speed_kmh = = 300")], "<syntax>"),
+    # plausibility: what no real catenary or pantograph has
+    "tension of 100 N": ([(r"^tension_N = 22000.0", "tension_N = 100.0")], "catenary.contact_wire.tension_N"),
+    "tension of 1e300 N written out": ([(r"^tension_N = 22000.0", "tension_N = 1" + "0" * 300)],
+                                       "catenary.contact_wire.tension_N"),
+    "tension not a number": ([(r"^tension_N = 16000.0", "tension_N = nan")], "catenary.messenger_wire.tension_N"),
+    "EI of 1e-300": ([(r"^EI_Nm2 = 195.0", "EI_Nm2 = 1e-300")], "catenary.contact_wire.EI_Nm2"),
+    "wire EA far too low": ([(r"^EA_N = 1.5e7", "EA_N = 1.0e3")], "catenary.contact_wire.EA_N"),
+    "wire of 50 kg/m": ([(r"^mass_kg_per_m = 1.07", "mass_kg_per_m = 50.0")], "catenary.messenger_wire.mass_kg_per_m"),
+    "dropper EA of 1 N": ([(r"^EA_N = 2.0e5", "EA_N = 1.0")], "catenary.droppers.EA_N"),
+    "steady arm 50 m long": ([(r"^length_m = 1.0", "length_m = 50.0")], "catenary.steady_arm.length_m"),
+    "messenger support of 1 N/m": ([(r"^stiffness_N_per_m = 5.0e5", "stiffness_N_per_m = 1.0")],
+                                   "catenary.messenger_support.stiffness_N_per_m"),
+    "Rayleigh beta of 1 s": ([(r"^rayleigh_beta_s = 0.0001", "rayleigh_beta_s = 1.0")], "catenary.rayleigh_beta_s"),
+    "a span of 500 m": ([(r"^n_spans = 22\nspan_m = 55.0", "span_lengths_m = [55.0, 500.0]")], "catenary.span_lengths_m"),
+    "pantograph mass of 10 t": ([(r"^m1_kg = 6.0", "m1_kg = 1.0e4")], "pantograph.m1_kg"),
+    "stage spring of 1e9 N/m": ([(r"^k2_N_per_m = 15500.0", "k2_N_per_m = 1.0e9")], "pantograph.k2_N_per_m"),
+    "static force of 1e7 N": ([(r"^static_force_N = 162.84", "static_force_N = 1.0e7")], "pantograph.static_force_N"),
+    "static force beyond the head's stroke": ([(r"^k3_N_per_m = 7000.0", "k3_N_per_m = 1000.0")],
+                                              "pantograph.static_force_N"),
+    "contact stiffness of 1e15 N/m": ([(r"^stiffness_N_per_m = 2.0e5", "stiffness_N_per_m = 1.0e15")],
+                                      "contact.stiffness_N_per_m"),
+    "speed above the wave speed": ([(r"^speed_kmh = 300.0", "speed_kmh = 500.0")], "run.speed_kmh"),
+    "infinite speed": ([(r"^speed_kmh = 300.0", "speed_kmh = inf")], "run.speed_kmh"),
+    "time step of 50 ms": ([(r"^dt_s = 0.001", "dt_s = 0.05")], "run.dt_s"),
+    "filter above the step's Nyquist frequency": ([(r"^filter_hz = 20.0", "filter_hz = 600.0")], "run.filter_hz"),
+    "start far before the line": ([(r"^uplift_allowance_m = 0.16", "uplift_allowance_m = 0.16\nstart_m = -1000.0")],
+                                  "run.start_m"),
+    "uplift allowance of 5 m": ([(r"^uplift_allowance_m = 0.16", "uplift_allowance_m = 5.0")], "run.uplift_allowance_m"),
+    "wave-speed switch not a boolean": ([(r"^uplift_allowance_m = 0.16",
+                                          'uplift_allowance_m = 0.16\nallow_speed_above_wave_speed = "yes"')],
+                                        "run.allow_speed_above_wave_speed"),
+    # messages: the misspelt key named as unknown, long values cut
+    "misspelt required key": ([(r"^tension_N = 22000.0", "tension_n = 22000.0")], "catenary.contact_wire.tension_n"),
+    "misspelt table": ([(r"^\[catenary.steady_arm\]", "[catenary.steadyarm]")], "catenary.steadyarm"),
+    "a 200 000-character name": ([(r'^name = "curve_insertion_straight"', 'name = "' + "a" * 200_000 + '"')], "name"),
+    "a 200 000-character speed": ([(r"^speed_kmh = 300.0", 'speed_kmh = "' + "9" * 200_000 + '"')], "run.speed_kmh"),
+}
+# what else the one line must say
+SAYS = {
+    "misspelt required key": "did you mean 'tension_N'?",
+    "misspelt table": "did you mean 'steady_arm'?",
+    "tension of 1e300 N written out": "1e+300: must be <= 60000",
+    "speed above the wave speed": "wave speed sqrt(T/rho) = 460 km/h",
+    "filter above the step's Nyquist frequency": "Nyquist frequency 500 Hz",
+    "static force beyond the head's stroke": "k3_N_per_m = 1000",
 }
 
 
@@ -65,6 +110,27 @@ def test_fault_is_one_line_exit_2(fault, tmp_path, capsys):
     assert "\n" not in err, err
     assert str(path) in err and f"'{field}'" in err, err
     assert "Traceback" not in err
+    assert len(err) < 400 + len(str(path)), err[:1000]
+    assert SAYS.get(fault, "") in err, err
+
+
+def test_at_least_40_malformed_case_files_are_tried():
+    assert len(FAULTS) >= 40
+
+
+def test_speed_above_70_percent_of_the_wave_speed_warns(tmp_path, capsys):
+    path = edited_case(tmp_path, [(r"^speed_kmh = 300.0", "speed_kmh = 350.0")])
+    assert main(["check", str(path)]) == 0
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("warning:") and "76 % of the contact wire's wave speed" in err and "\n" not in err
+
+
+def test_speed_above_the_wave_speed_runs_when_the_case_asks_for_it(tmp_path):
+    path = edited_case(tmp_path, [(r"^speed_kmh = 300.0", "speed_kmh = 500.0"),
+                                  (r"^uplift_allowance_m = 0.16",
+                                   "uplift_allowance_m = 0.16\nallow_speed_above_wave_speed = true")])
+    case = load_case(path)
+    assert case.run.allow_speed_above_wave_speed and "109 %" in case.warnings[0]
 
 
 def test_missing_file(tmp_path, capsys):

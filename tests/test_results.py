@@ -61,15 +61,22 @@ def test_write_run_keys(tmp_path):
     assert header.startswith("t_s,s_m,force_raw_N,force_filtered_N,strip_lateral_m,arm_150m_dz_m")
 
 
-def test_unstable_run_stops_with_message_and_no_summary(tmp_path, capsys):
-    """A uplift far beyond any real pantograph throws the wire up: the run must stop with
-    exit code 3, say why, and leave no summary.json (an old one is removed first)."""
+def test_unstable_run_stops_with_message_and_no_summary(tmp_path):
+    """An uplift far beyond any real pantograph (a case built in code, past the case
+    file's checks) throws the wire up: the run stops with a SimulationError that says it
+    ran away, when and where, and leaves no summary.json (an old one is removed first).
+    The command line's exit code 3 for it: test_faults.py."""
+    import dataclasses
+
+    from pantoexu import load_case
+    from pantoexu.errors import SimulationError
+    from pantoexu.runner import run_case
+
     (tmp_path / "summary.json").write_text("{}")
-    rc = main(["run", str(ROOT / "tests" / "data" / "short_straight.toml"), "--out", str(tmp_path),
-               "--uplift", "50000"])
-    err = capsys.readouterr().err
-    assert rc == 3, err
-    assert "simulation failed" in err and " s " in err
+    case = load_case(ROOT / "tests" / "data" / "short_straight.toml")
+    case = dataclasses.replace(case, pantograph=dataclasses.replace(case.pantograph, static_force_N=50000.0))
+    with pytest.raises(SimulationError, match=r"runaway displacement at t = [0-9.]+ s \(s = [0-9.]+ m\)"):
+        run_case(case, tmp_path)
     assert not (tmp_path / "summary.json").exists()
 
 

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import CASES
+from conftest import CASES, horn_case
 from pantoexu.case import CaseError, load_case, parse_case
 from pantoexu.cli import main
 from pantoexu.output import toml_text
@@ -79,24 +79,24 @@ def test_cli_refuses_bad_sweeps_with_status_2(tmp_path, capsys):
 
 
 def test_a_sweep_runs_each_job_as_pantoexu_run_would(tmp_path, capsys):
-    """Two speeds in two processes, and a third job that runs away: the two agree bit for
-    bit with runs of the varied case in this process; the failure is recorded, the sweep
-    goes on and its status is 3."""
+    """Two speeds of two cases in two processes, the second case's runs leaving the wire:
+    the first case's agree bit for bit with runs of the varied case in this process; the
+    failures are recorded, the sweep goes on and its status is 3."""
     from pantoexu import initialise, simulate, statistics
 
     out = tmp_path / "sw"
     out.mkdir()
     (out / "sweep_results.csv").write_text("stale")
-    rc = main(["sweep", str(SHORT), "--out", str(out), "--jobs", "2", "--vary", "run.speed_kmh", "250", "280",
-               "--vary", "pantograph.static_force_N", "169", "20000"])
+    horn = horn_case(tmp_path)
+    rc = main(["sweep", str(SHORT), str(horn), "--out", str(out), "--jobs", "2", "--vary", "run.speed_kmh", "250", "280"])
     assert rc == 3
     res = json.loads((out / "sweep_results.json").read_text())
     assert res["complete"] and res["jobs"] == res["finished"] == 4 and res["workers"] == 2
     rows = {r["name"]: r for r in res["rows"]}
     for v in (250, 280):
-        assert rows[f"short_straight_speed_kmh{v}_static_force_N20000"]["status"] == "failed"
-        assert "runaway" in rows[f"short_straight_speed_kmh{v}_static_force_N20000"]["message"]
-    row = rows["short_straight_speed_kmh280_static_force_N169"]
+        assert rows[f"horn_speed_kmh{v}"]["status"] == "failed"
+        assert "dewirement at t = " in rows[f"horn_speed_kmh{v}"]["message"]
+    row = rows["short_straight_speed_kmh280"]
     assert row["status"] == "ok"
     run_dir = Path(row["dir"])
     case = load_case(run_dir / "case.toml")  # the varied case, as run
@@ -116,7 +116,7 @@ def test_a_sweep_runs_each_job_as_pantoexu_run_would(tmp_path, capsys):
         else:
             assert r["message"] == rows[r["name"]]["message"] and r["mean_N"] == ""
     md = (out / "report.md").read_text()
-    assert "short_straight (short_straight_speed_kmh250_static_force_N169)" in md
+    assert "short_straight (short_straight_speed_kmh250)" in md
     assert "2 of 4 run(s) finished" in capsys.readouterr().out
 
 
@@ -137,7 +137,8 @@ def test_an_interrupted_sweep_stops_its_jobs_and_says_it_is_incomplete(tmp_path,
         sweep.run_sweep(jobs, out, workers=2, progress=True)
     res = json.loads((out / "sweep_results.json").read_text())
     assert not res["complete"] and res["finished"] == 1 and res["planned"] == [j.name for j in jobs]
-    assert [r["name"] for r in res["rows"]] == ["short_straight_speed_kmh300"]
+    assert [(r["name"], r["status"]) for r in res["rows"]] == [("short_straight_speed_kmh300", "ok"),
+                                                               ("short_straight_speed_kmh100", "interrupted")]
     assert (out / "short_straight_speed_kmh300" / "summary.json").exists()
     assert not (out / "short_straight_speed_kmh100" / "summary.json").exists()
     assert not (out / "sweep_results.csv").exists()

@@ -21,6 +21,7 @@ from scipy.optimize import least_squares
 from scipy.sparse.linalg import splu
 
 from ..case import Case
+from ..errors import SimulationError
 from ..layout import Layout
 from ..track import Track
 from .assemble import Droppers, assemble_wires, droppers, ground_bars, ground_springs, node_dofs, prune
@@ -115,7 +116,8 @@ def solve_static(K: sp.csr_matrix, f: np.ndarray, fixed: np.ndarray, drop: Dropp
         if np.array_equal(new, taut):
             return _Solution(u, taut, lu, it)
         taut = new
-    raise RuntimeError(f"dropper slack iteration did not settle in {max_iter} iterations")
+    raise SimulationError(f"static solve: the set of slack droppers did not settle in {max_iter} iterations "
+                          f"({int((~taut).sum())} slack of {len(taut)})")
 
 
 def _cw_dropper_dofs(mesh: Mesh) -> np.ndarray:
