@@ -2,6 +2,7 @@
 
 - :class:`SimulationError`: the run itself failed (went unstable, left the wire, the
   solver did not converge); the message says what, when and where. Exit code 3.
+- :class:`UserItemError`: an Exudyn item of the user's own failed, not the simulation.
 - :class:`Interrupted`: SIGINT or SIGTERM stopped the run (pantoexu.interrupt). It is a
   KeyboardInterrupt, so ``except Exception`` does not swallow it. Exit code 128 + signal.
 """
@@ -12,6 +13,12 @@ import signal
 
 class SimulationError(RuntimeError):
     """A run that went unstable or off the wire: the message says what, when and where."""
+
+
+class UserItemError(RuntimeError):
+    """An item of the user's own in the Exudyn system (added through on_build or
+    model.mbs: a sensor, a load, a user function) that Exudyn refused or that failed: a
+    mistake in that item, not in the simulation."""
 
 
 class Interrupted(KeyboardInterrupt):

@@ -88,6 +88,10 @@ class DropperOptions:
     ahead_m: float = 12.0
     candidate_N: float = 20.0
 
+    def __post_init__(self):
+        if isinstance(self.slots, bool) or int(self.slots) != self.slots or self.slots < 1:
+            raise ValueError(f"DropperOptions.slots = {self.slots!r}; allowed: a whole number >= 1")
+
 
 @dataclass(frozen=True)
 class StepSolveOptions:

@@ -16,6 +16,7 @@ import numpy as np
 from . import interrupt
 from .catenary.statics import StaticState
 from .errors import SimulationError
+from .options import ModelOptions, WindowOptions
 from .passage import Run
 
 SOLVERS = ("exudyn", "cosim")
@@ -24,7 +25,8 @@ SOLVERS = ("exudyn", "cosim")
 def simulate(state: StaticState, solver: str = "exudyn", dt_s: float | None = None,
              uplift_N: float | None = None, start_m: float | None = None, end_m: float | None = None,
              progress: bool = False, snapshot_every_s: float = 0.0,
-             dynamic_spans: tuple[int, int] | None | str = "case") -> Run:
+             dynamic_spans: tuple[int, int] | None | str = "case", options: ModelOptions | None = None,
+             window_options: WindowOptions | None = None, on_build=None) -> Run:
     """Simulate the passage with the monolithic Exudyn model or the co-simulation reference.
 
     snapshot_every_s > 0 keeps the deformed catenary that often (Run.snapshots, for images).
@@ -32,14 +34,25 @@ def simulate(state: StaticState, solver: str = "exudyn", dt_s: float | None = No
     pantograph dynamic (pantoexu.window); None: the whole catenary; "case": the case's
     [run] dynamic_spans for the Exudyn solver (the reference always runs the whole line).
 
+    options: the monolithic model's numerical policy (pantoexu.options.ModelOptions; with
+    the window, every window's model's unless window_options says otherwise);
+    window_options: the moving window's (pantoexu.options.WindowOptions).
+    on_build(model): called on every monolithic model the run builds (one for the whole
+    line, one per window), before it is assembled: add your own sensors and loads to
+    model.mbs there (monolithic.MonolithicModel). Not for the co-simulation reference.
+
     Raises SimulationError if the run fails, errors.Interrupted (a KeyboardInterrupt) if
     SIGINT, or SIGTERM where a handler is installed, stops it (pantoexu.interrupt).
     """
+    if window_options is None:
+        window_options = WindowOptions() if options is None else WindowOptions(model=options)
     with interrupt.deferred():
-        return _simulate(state, solver, dt_s, uplift_N, start_m, end_m, progress, snapshot_every_s, dynamic_spans)
+        return _simulate(state, solver, dt_s, uplift_N, start_m, end_m, progress, snapshot_every_s, dynamic_spans,
+                         options, window_options, on_build)
 
 
-def _simulate(state, solver, dt_s, uplift_N, start_m, end_m, progress, snapshot_every_s, dynamic_spans) -> Run:
+def _simulate(state, solver, dt_s, uplift_N, start_m, end_m, progress, snapshot_every_s, dynamic_spans,
+              options, window_options, on_build) -> Run:
     if isinstance(dynamic_spans, str):
         if dynamic_spans != "case":
             raise ValueError(f"dynamic_spans {dynamic_spans!r}; allowed: (behind, ahead), None or 'case'")
@@ -54,12 +67,12 @@ def _simulate(state, solver, dt_s, uplift_N, start_m, end_m, progress, snapshot_
         from .window import simulate_windowed
 
         return simulate_windowed(state, *dynamic_spans, dt_s=dt_s, uplift_N=uplift_N, start_m=start_m,
-                                 end_m=end_m, progress=progress)
+                                 end_m=end_m, progress=progress, options=window_options, on_build=on_build)
     if solver == "exudyn":
         from .monolithic import MonolithicModel
 
         model = MonolithicModel(state, dt_s, uplift_N, start_m, end_m, progress,
-                                snapshot_every_s=snapshot_every_s)
+                                snapshot_every_s=snapshot_every_s, options=options, on_build=on_build)
         return model.simulate()
     if solver == "cosim":
         from .cosim import CoSimulation

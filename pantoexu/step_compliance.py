@@ -34,10 +34,11 @@ loads are right from the first iteration and most steps converge after one solve
 Within one step S is dominated by the mass term M/(beta h^2): the response y = S^-1 b
 to a point load decays to 1e-12 of its peak within ~25 m of the load at dt = 1 ms. So
 every influence is solved on a patch of the catenary around its load (grown until the
-response at the patch edge is below PATCH_TOL of its peak), and y^T r needs r only on
-the patch. The loads' values are then right to about PATCH_TOL; Exudyn's residual check
+response at the patch edge is below a tolerance of its peak: options.StepSolveOptions),
+and y^T r needs r only on the patch. The loads' values are then right to about that
+tolerance; Exudyn's residual check
 decides convergence on the whole system, so this changes iteration counts, not the
-converged state beyond Newton's tolerance. PATCH_TOL 1e-6 (reach ~15 m for a contact
+converged state beyond Newton's tolerance. A tolerance of 1e-6 (reach ~15 m for a contact
 element at 1.25 ms) takes the same residuals per step as 1e-9 (~30 m) on the four
 curve-insertion cases, every statistic the same to four decimals, the force within
 3.1e-4 N, at two-thirds of the influences' cost (notes/performance.md, round 12).
@@ -60,15 +61,9 @@ from .banded import BandCholesky, NotBanded
 from .catenary.assemble import node_dofs
 from .catenary.frames import ModelCatenary, element_to_nodal
 from .contact import WireGeometry, nodal_load_basis, shape_basis
+from .options import StepSolveOptions
 from .pantograph import PantographModel
 
-PATCH_REACH_M = 15.0  # first guess of how far a response must be kept; grown until PATCH_TOL holds
-PATCH_MARGIN_M = 15.0  # loads this far from a patch's centre share its factorisation
-PATCH_TOL = 1e-6  # largest response at the patch edge relative to its peak (the loads' relative error)
-PATCH_EDGE_M = 6.0  # the patch edge: its outer band, where the response must be below PATCH_TOL
-PATCHES_KEPT = 8
-ELEMENTS_KEPT = 16  # influences of the last contact elements
-DROPPERS_KEPT = 256  # influences of the last slack droppers
 _ONE = np.ones(1)  # the unit load of a dropper's influence
 
 
@@ -100,7 +95,7 @@ class Patch:
         self.centre = centre
         self.rows = np.flatnonzero(dist <= radius)
         self.whole = len(self.rows) == sc.n
-        self.edge = dist[self.rows] > radius - PATCH_EDGE_M
+        self.edge = dist[self.rows] > radius - sc.options.edge_m
         # S is symmetric positive definite and, with the rows taken along the line, narrow
         # banded: a band Cholesky takes a tenth of SuperLU's time at this size
         try:
@@ -200,10 +195,12 @@ class StepCompliance:
     """The catenary's step matrix, local influences of the loads, and their coupled solve."""
 
     def __init__(self, cat: ModelCatenary, pant: PantographModel, h: float, beta: float, gamma: float,
-                 reach: dict | None = None):
+                 reach: dict | None = None, options: StepSolveOptions | None = None):
         """cat: the catenary in the monolithic model's coordinates (nodal frames); reach:
         the patches' reach [m] per kind of load found by an earlier model of the same
-        catenary (a window's predecessor), instead of growing them from PATCH_REACH_M again."""
+        catenary (a window's predecessor), instead of growing them from options.reach_m again;
+        options: the patches' policy (pantoexu.options.StepSolveOptions)."""
+        self.options = o = options if options is not None else StepSolveOptions()
         free = cat.free
         self.frames = cat.frames
         K, C, M = cat.K, cat.C, cat.M
@@ -215,30 +212,31 @@ class StepCompliance:
         self.pos[free] = np.arange(len(free))
         self.dof_xyz = cat.xyz[free // 6]
         self.head = float(np.linalg.inv(pant.step_matrix(h, beta, gamma))[2, 2])
-        self._elements = Recent(ELEMENTS_KEPT)
-        self._droppers = Recent(DROPPERS_KEPT)
+        self._elements = Recent(o.elements_kept)
+        self._droppers = Recent(o.droppers_kept)
         # per kind of load ("element", "dropper"): a dropper's response reaches about twice
         # as far as a contact element's, and a patch grown for it would slow every element's
         self._patches: dict[str, list[Patch]] = {"element": [], "dropper": []}
-        self.reach = dict(reach) if reach is not None else {"element": PATCH_REACH_M, "dropper": PATCH_REACH_M}
+        self.reach = dict(reach) if reach is not None else {"element": o.reach_m, "dropper": o.reach_m}
 
     # ------------------------------------------------------------ influences
     def _influence(self, load_rows: np.ndarray, loads: np.ndarray, centre: np.ndarray, kind: str) -> Influence:
         """S^-1 of the loads (columns of `loads` on free rows `load_rows`) on a patch
         around `centre` [m]; the patches of this kind of load grow until the response at
-        their edge is below PATCH_TOL of the peak (or a patch is the whole catenary)."""
+        their edge is below options.tol of the peak (or a patch is the whole catenary)."""
+        o = self.options
         patches = self._patches[kind]
         while True:
-            patch = next((pt for pt in patches if math.dist(pt.centre, centre) <= PATCH_MARGIN_M), None)
+            patch = next((pt for pt in patches if math.dist(pt.centre, centre) <= o.margin_m), None)
             if patch is None:
-                patch = Patch(self, centre, self.reach[kind] + PATCH_MARGIN_M)
+                patch = Patch(self, centre, self.reach[kind] + o.margin_m)
                 patches.insert(0, patch)
-                del patches[PATCHES_KEPT:]
+                del patches[o.patches_kept:]
             at = np.searchsorted(patch.rows, load_rows)
             B = np.zeros((len(patch.rows), loads.shape[1]))
             B[at] = loads
             X = patch.factor.solve(B)
-            keep, at_edge = _kept_rows(X, patch.edge, PATCH_TOL)
+            keep, at_edge = _kept_rows(X, patch.edge, o.tol)
             if patch.whole or not at_edge:
                 rows = patch.rows[keep]
                 own = loads.T @ X[at]
@@ -251,7 +249,7 @@ class StepCompliance:
 
     def element(self, w_i: int, wire: WireGeometry, e: int, zeta: np.ndarray) -> ElementLoad:
         """Loads and influence of element e of contact wire w_i (solved the first time;
-        the last ELEMENTS_KEPT are kept). zeta: the strip normal, which turns only slowly
+        the last options.elements_kept are kept). zeta: the strip normal, which turns only slowly
         along the track."""
         def make() -> ElementLoad:
             dofs = self.pos[node_dofs(wire.nodes[e:e + 2]).ravel()]
@@ -263,7 +261,7 @@ class StepCompliance:
 
     def dropper(self, d: int, dofs: np.ndarray) -> Influence:
         """Influence of dropper d's load direction e_d = e_MW,z - e_CW,z, `dofs` = (CW z,
-        MW z) (solved the first time; the last DROPPERS_KEPT are kept)."""
+        MW z) (solved the first time; the last options.droppers_kept are kept)."""
         def make() -> Influence:
             rows = self.pos[dofs]
             keep = rows >= 0

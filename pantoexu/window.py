@@ -5,7 +5,8 @@ While the pantograph runs through span k (pole k to pole k + 1), the catenary DO
 cut end, are dynamic; the rest is held at its static displacement (its load on the
 window enters the constant load f0). In the sponge spans, waves leaving the window are
 absorbed instead of reflected at the held DOFs: extra mass-proportional damping
-sigma(d) M_ii with sigma = SPONGE_1PS (d / sponge)^2, d the depth into the layer. Where
+sigma(d) M_ii with sigma = sponge_1ps (d / sponge)^2, d the depth into the layer
+(options.WindowOptions). Where
 the window reaches an end of the line, the line's own anchors bound it (no sponge).
 
 At every pole the window moves: the monolithic model is built for the new window and
@@ -33,6 +34,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from dataclasses import replace
 import sys
 import time
 
@@ -44,31 +46,22 @@ from .catenary.statics import StaticState
 from . import interrupt
 from .errors import Interrupted
 from .monolithic import DropperSlotsFull, MonolithicModel
+from .options import WindowOptions
 from .passage import Run, SimulationError, quasi_static_contact, solver_inputs
 
-SPONGE_1PS = 30.0  # peak damping rate of the sponge layer [1/s]
-SPONGE_SPANS = 1  # sponge layer at each cut end of the window [spans]
-# droppers that may be slack at once in a window's first model: each slot is two loads
-# that Exudyn evaluates in every residual (~0.1 us each; 72 slots cost ~11 us of a
-# window's ~170 us residual); the curve-insertion cases have at most 5 slack at once. A
-# window that needs more is run again from the same handover with twice as many
-# (the results do not depend on the number of slots)
-WINDOW_DROPPER_SLOTS = 16
-
-
 def window_state(state: StaticState, lo_m: float, hi_m: float, sponge_lo_m: float = 0.0,
-                 sponge_hi_m: float = 0.0) -> StaticState:
+                 sponge_hi_m: float = 0.0, sponge_1ps: float = WindowOptions.sponge_1ps) -> StaticState:
     """The static state with only the DOFs of FE nodes at track position lo_m <= s <= hi_m
     dynamic; the others held at their static displacement (fixed, at state.u). The sponge
     layers are the first sponge_lo_m and the last sponge_hi_m [m] of the window (0: none).
 
     For MonolithicModel with a `start` or `handover` from the whole line: the static
     solvers (catenary.statics, passage.quasi_static_contact) take fixed DOFs as zero."""
-    return _window(state, lo_m, hi_m, sponge_lo_m, sponge_hi_m)[0]
+    return _window(state, lo_m, hi_m, sponge_lo_m, sponge_hi_m, sponge_1ps)[0]
 
 
 def _window(state: StaticState, lo_m: float, hi_m: float, sponge_lo_m: float, sponge_hi_m: float,
-            with_damping: bool = True) -> tuple[StaticState, np.ndarray]:
+            sponge_1ps: float, with_damping: bool = True) -> tuple[StaticState, np.ndarray]:
     """window_state and the sponge's damping added to C's diagonal (n_dofs,), global axes.
 
     with_damping False leaves the state's C None: simulate_windowed's models take their
@@ -84,14 +77,15 @@ def _window(state: StaticState, lo_m: float, hi_m: float, sponge_lo_m: float, sp
     if sponge_hi_m > 0:
         depth = np.maximum(depth, (s - (hi_m - sponge_hi_m)) / sponge_hi_m)
     depth = np.where(held | state.fixed, 0.0, np.clip(depth, 0.0, 1.0))
-    sponge = SPONGE_1PS * depth**2 * state.M.diagonal()
+    sponge = sponge_1ps * depth**2 * state.M.diagonal()
     C = (state.C + sp.diags(sponge)).tocsr() if with_damping else None
     return dataclasses.replace(state, fixed=state.fixed | held, f0=f0, C=C), sponge
 
 
-def span_window(state: StaticState, k: int, behind: int, ahead: int, sponge: int = SPONGE_SPANS) -> StaticState:
+def span_window(state: StaticState, k: int, behind: int, ahead: int,
+                options: WindowOptions = WindowOptions()) -> StaticState:
     """window_state for the pantograph in span k (pole k to k + 1)."""
-    return _window(state, *_span_bounds(state, k, behind, ahead, sponge))[0]
+    return _window(state, *_span_bounds(state, k, behind, ahead, options.sponge_spans), options.sponge_1ps)[0]
 
 
 def _span_bounds(state: StaticState, k: int, behind: int, ahead: int, sponge: int) -> tuple[float, ...]:
@@ -105,37 +99,38 @@ def _span_bounds(state: StaticState, k: int, behind: int, ahead: int, sponge: in
 
 def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float | None = None,
                       uplift_N: float | None = None, start_m: float | None = None, end_m: float | None = None,
-                      progress: bool = False) -> Run:
+                      progress: bool = False, options: WindowOptions | None = None, on_build=None) -> Run:
     """The monolithic model's passage with the moving window (behind, ahead) [spans].
 
     Starts, like the whole-line run, from the whole line's static state with the
     pantograph pressed on. Returns one Run over the whole passage (dofs: the largest
-    window's coordinates)."""
+    window's coordinates). on_build(model) is called on every window's model before it
+    is assembled (MonolithicModel's on_build)."""
     for name, val in (("behind", behind), ("ahead", ahead)):
         if int(val) != val or val < 0:
             raise ValueError(f"dynamic_spans {name} = {val!r}; allowed: a whole number of spans >= 0")
+    options = options if options is not None else WindowOptions()
     t_wall = time.perf_counter()
     pant, pas = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
     start = quasi_static_contact(state, pant, pas, pas.start_m)
     line = model_catenary(state, nodal_frames(state.mesh))  # rotated once: each window takes its part
     setup_s = time.perf_counter() - t_wall  # the whole line's start, once per run
-    poles = state.layout.pole_s_m
-    step = pas.speed_mps * pas.dt_s
-    # the window moves at the first step on or after each pole
-    moves = {int(math.ceil((p - pas.start_m) / step - 1e-9)) for p in poles if pas.start_m < p < pas.end_m}
-    cuts = sorted({0, pas.n_steps} | {m for m in moves if 0 < m < pas.n_steps})
+    poles, step = state.layout.pole_s_m, pas.speed_mps * pas.dt_s
+    cuts = _cuts(poles, pas)
     runs, handover, max_dofs, shown = [], None, 0, time.perf_counter()
-    slots = WINDOW_DROPPER_SLOTS
+    slots = options.dropper_slots
     for j, (a, b) in enumerate(zip(cuts[:-1], cuts[1:])):
         s_a, s_b = float(pas.s_at(a * pas.dt_s)), float(pas.s_at(b * pas.dt_s))
         k = int(np.searchsorted(poles, s_a + 0.5 * step)) - 1
-        window, sponge = _window(state, *_span_bounds(state, k, int(behind), int(ahead), SPONGE_SPANS),
-                                 with_damping=False)
+        window, sponge = _window(state, *_span_bounds(state, k, int(behind), int(ahead), options.sponge_spans),
+                                 options.sponge_1ps, with_damping=False)
         catenary = restricted_catenary(line, window, sponge)
         interrupt.check(a * pas.dt_s, s_a)
         while True:
+            model_options = replace(options.model, droppers=replace(options.model.droppers, slots=slots))
             model = MonolithicModel(window, pas.dt_s, uplift_N, s_a, s_b, start=start if handover is None else None,
-                                    handover=handover, catenary=catenary, dropper_slots=slots)
+                                    handover=handover, catenary=catenary, options=model_options,
+                                    on_build=on_build)
             try:
                 runs.append(model.simulate())
                 break
@@ -145,7 +140,6 @@ def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float |
                 if isinstance(e, DropperSlotsFull) and len(model.slot_loads) == slots:
                     slots *= 2  # the same window again, from the same handover
                     continue
-                # its times count from the window's start
                 raise SimulationError(f"{e} [moving catenary window {j + 1} of {len(cuts) - 1}: its t = 0 is "
                                       f"t = {a * pas.dt_s:.4f} s of the passage]") from None
         handover = model.handover_state()
@@ -155,10 +149,19 @@ def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float |
             shown = now
             print(f"  t = {b * pas.dt_s:6.3f} / {pas.duration_s:.3f} s, s = {s_b:7.1f} m, window {j + 1}/"
                   f"{len(cuts) - 1} ({model.n_cat} DOFs), {b / (now - t_wall):6.0f} steps/s", file=sys.stderr)
-    return _joined(runs, cuts, pas.dt_s, max_dofs, time.perf_counter() - t_wall, setup_s, (int(behind), int(ahead)))
+    return _joined(runs, cuts, pas.dt_s, max_dofs, time.perf_counter() - t_wall, setup_s, (int(behind), int(ahead)),
+                   options)
 
 
-def _joined(runs: list[Run], cuts: list[int], dt: float, dofs: int, wall: float, setup_s: float, spans) -> Run:
+def _cuts(poles: np.ndarray, pas) -> list[int]:
+    """The steps at which the window moves: the first step on or after each pole."""
+    step = pas.speed_mps * pas.dt_s
+    moves = {int(math.ceil((p - pas.start_m) / step - 1e-9)) for p in poles if pas.start_m < p < pas.end_m}
+    return sorted({0, pas.n_steps} | {m for m in moves if 0 < m < pas.n_steps})
+
+
+def _joined(runs: list[Run], cuts: list[int], dt: float, dofs: int, wall: float, setup_s: float, spans,
+            options: WindowOptions) -> Run:
     """One Run from the windows' runs (each starts where the last ended: drop its first sample)."""
     parts = [runs[0]] + [dataclasses.replace(r, t=r.t + a * dt) for r, a in zip(runs[1:], cuts[1:-1])]
 
@@ -168,8 +171,8 @@ def _joined(runs: list[Run], cuts: list[int], dt: float, dofs: int, wall: float,
 
     info = dict(runs[0].info)
     info["max_slack_droppers"] = max(r.info["max_slack_droppers"] for r in runs)
-    info["dynamic_spans"] = {"behind": spans[0], "ahead": spans[1], "sponge": SPONGE_SPANS,
-                             "sponge_1ps": SPONGE_1PS, "windows": len(runs), "setup_s": setup_s}
+    info["dynamic_spans"] = {"behind": spans[0], "ahead": spans[1], "sponge": options.sponge_spans,
+                             "sponge_1ps": options.sponge_1ps, "windows": len(runs), "setup_s": setup_s}
     return dataclasses.replace(runs[0], dofs=dofs, t=cat("t"), s=cat("s"), force=cat("force"), lateral=cat("lateral"),
                                arm_dz=cat("arm_dz"), wire_force=cat("wire_force"), wall_time_s=wall, info=info,
                                snapshots=None)

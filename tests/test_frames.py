@@ -4,10 +4,11 @@ import dataclasses
 import numpy as np
 import pytest
 
-from pantoexu import initialise, load_case, monolithic, step_compliance
+from pantoexu import initialise, load_case
 from pantoexu.catenary.beam import local_axes
 from pantoexu.catenary.frames import NodalFrames, model_catenary, nodal_frames
 from pantoexu.monolithic import MonolithicModel
+from pantoexu.options import ModelOptions, StepSolveOptions
 from conftest import ROOT
 
 CURVE = ROOT / "tests" / "data" / "short_curve.toml"
@@ -61,21 +62,21 @@ def test_a_partly_fixed_node_in_its_own_axes_is_refused(state):
         model_catenary(dataclasses.replace(state, fixed=fixed), fr)
 
 
-def test_monolithic_model_in_nodal_frames_matches_it_in_global_axes(state, monkeypatch):
+def test_monolithic_model_in_nodal_frames_matches_it_in_global_axes(state):
     """The same passage on the canted curve, Exudyn's coordinates in nodal frames and in
     the global axes (identity frames): contact force and steady-arm uplift agree to the
     Newton tolerance. A rotation applied wrongly to the wire's positions or to the
     contact loads would move them by far more (the frames turn by up to 0.01 rad, the
     contact's nodal loads have moments). The step solve's influences are kept to 1e-9
-    here: at the model's PATCH_TOL (1e-6) the two runs' predictions differ by that much and
-    their converged states by up to 1.1e-4 N, within Newton's tolerance but not this test's."""
-    monkeypatch.setattr(step_compliance, "PATCH_TOL", 1e-9)
-    monkeypatch.setattr(step_compliance, "PATCH_REACH_M", 30.0)
+    here: at the model's default (StepSolveOptions.tol 1e-6) the two runs' predictions differ
+    by that much and their converged states by up to 1.1e-4 N, within Newton's tolerance
+    but not this test's. The catenary in global axes is handed to the model as its
+    `catenary` (identity frames)."""
+    options = ModelOptions(step_solve=StepSolveOptions(tol=1e-9, reach_m=30.0))
     runs = {}
-    for label, frames in (("nodal", nodal_frames),
-                          ("global", lambda mesh: NodalFrames(np.tile(np.eye(3), (mesh.n_nodes, 1, 1))))):
-        monkeypatch.setattr(monolithic, "nodal_frames", frames)
-        model = MonolithicModel(state)
+    for label, frames in (("nodal", nodal_frames(state.mesh)),
+                          ("global", NodalFrames(np.tile(np.eye(3), (state.mesh.n_nodes, 1, 1))))):
+        model = MonolithicModel(state, catenary=model_catenary(state, frames), options=options)
         runs[label] = (model.simulate(), model.cat.K.nnz)
     (a, nnz_a), (b, nnz_b) = runs["nodal"], runs["global"]
     assert nnz_a < 0.6 * nnz_b  # the frames did turn

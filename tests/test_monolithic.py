@@ -1,5 +1,6 @@
 """The monolithic Exudyn model (issue 3) on short cases that run in CI time."""
 import dataclasses
+from dataclasses import replace
 import math
 
 import numpy as np
@@ -7,9 +8,13 @@ import pytest
 
 from pantoexu import initialise, load_case, statistics
 from pantoexu.monolithic import MonolithicModel
+from pantoexu.options import JacobianPolicy, ModelOptions
 from pantoexu.pantograph import PantographModel
 from pantoexu.passage import plan_passage, quasi_static_contact
 from conftest import ROOT
+
+# the joints' rows and the Jacobian re-aligned at every step
+EVERY_STEP = ModelOptions(jacobian=JacobianPolicy(turn_rad=0.0, min_steps=1, end_turn_rad=0.0))
 
 SHORT = ROOT / "tests" / "data" / "short_straight.toml"
 CURVE = ROOT / "tests" / "data" / "short_curve.toml"
@@ -37,7 +42,7 @@ def short_run(short_state):
 def test_base_follows_the_track_and_the_masses_stay_on_its_normal():
     """On the canted curve the base point follows the track and each mass stays on the
     line base + z zeta(t) (the prismatic joint), while the frame yaws by 0.01 rad. The
-    base's velocity is prescribed, its position integrated (monolithic._prescribe_base):
+    base's velocity is prescribed, its position integrated (dynamics.base_motion):
     it is off the track's by 3.8e-9 m after these 15 m (5.4e-8 m after the case's
     whole 210 m)."""
     import exudyn as exu
@@ -45,11 +50,11 @@ def test_base_follows_the_track_and_the_masses_stay_on_its_normal():
     st = _state(CURVE)
     m = MonolithicModel(st, start_m=60.0, end_m=75.0)
     run = m.simulate()
-    r, A = m.base_pose()
+    r, A = m.pantograph.base_pose()
     r_exp, A_exp = st.track.pose(run.s[-1], [0.0, 0.0, st.case.pantograph.roof_height_m])
     assert np.linalg.norm(r - r_exp) < 1e-8
     assert np.abs(A - A_exp).max() < 1e-9
-    for b in m.bodies:
+    for b in m.pantograph.bodies:
         p = np.array(m.mbs.GetNodeOutput(m.mbs.GetObject(b)["nodeNumber"], exu.OutputVariableType.Position))
         assert np.abs(A[:, :2].T @ (p - r)).max() < 1e-9
     # the frame is really canted: zeta leans 150 mm / 1.5 m towards the centre
@@ -63,7 +68,7 @@ def _curve_state(*segments):
     return initialise(dataclasses.replace(case, track=dataclasses.replace(case.track, segments=segments)))
 
 
-def test_held_joint_rows_give_the_joint_along_the_turning_zeta(monkeypatch):
+def test_held_joint_rows_give_the_joint_along_the_turning_zeta():
     """On a transition zeta turns by 3.8e-5 rad per step. The joints' rows are held
     between Jacobian refreshes (every ~1e-3 rad, at most every JACOBIAN_MIN_STEPS), with
     offsets and turn loads that keep the joint along zeta(t): the contact force matches a
@@ -75,16 +80,12 @@ def test_held_joint_rows_give_the_joint_along_the_turning_zeta(monkeypatch):
     kept Jacobian stays right between refreshes: 2.003 residuals per step (2.033 with
     stage springs along the points' line, Exudyn's SpringDamper, whose Jacobian turns with
     zeta)."""
-    from pantoexu import monolithic
     from pantoexu.case import Segment
 
     st = _curve_state(Segment("clothoid", 220.0, 1500.0, 150.0))  # into R = 1500 m, 150 mm cant
     held = MonolithicModel(st, start_m=80.0, end_m=110.0)
     run = held.simulate()
-    monkeypatch.setattr(monolithic, "JACOBIAN_MIN_STEPS", 1)
-    monkeypatch.setattr(monolithic, "JACOBIAN_TURN_RAD", 0.0)
-    monkeypatch.setattr(monolithic, "JACOBIAN_END_TURN_RAD", 0.0)
-    every = MonolithicModel(st, start_m=80.0, end_m=110.0)
+    every = MonolithicModel(st, start_m=80.0, end_m=110.0, options=EVERY_STEP)
     ref = every.simulate()
     steps = len(run.t) - 1
     assert every.jacobian_refreshes == steps and held.jacobian_refreshes < steps / 20
@@ -94,36 +95,33 @@ def test_held_joint_rows_give_the_joint_along_the_turning_zeta(monkeypatch):
 
 def test_the_user_functions_views_are_exudyns_state_after_a_run():
     """The user functions read Exudyn's state through views bound once per run
-    (MonolithicModel._bind_state_views): Exudyn 1.13.6 updates its state in place, so after
+    (dynamics.views.StateViews): Exudyn 1.13.6 updates its state in place, so after
     the run the views still are its coordinates, velocities, accelerations and multipliers."""
     st = initialise(load_case(CURVE))
     model = MonolithicModel(st, start_m=60.0, end_m=62.0)
     model.simulate()
     sd = model.mbs.systemData
-    for view, now in ((model._q, sd.GetODE2Coordinates(copy=False)), (model._v, sd.GetODE2Coordinates_t(copy=False)),
-                      (model._a, sd.GetODE2Coordinates_tt(copy=False)), (model._lam, sd.GetAECoordinates(copy=False))):
+    v = model.views
+    for view, now in ((v.q, sd.GetODE2Coordinates(copy=False)), (v.v, sd.GetODE2Coordinates_t(copy=False)),
+                      (v.a, sd.GetODE2Coordinates_tt(copy=False)), (v.lam, sd.GetAECoordinates(copy=False))):
         assert np.shares_memory(view, now) and np.array_equal(view, now)
 
 
-def test_a_refresh_due_shortly_before_the_models_end_is_skipped(monkeypatch):
+def test_a_refresh_due_shortly_before_the_models_end_is_skipped():
     """On the circular curve (R = 1500 m, 150 mm cant) zeta turns 1e-3 rad in ~180 steps.
     A model over 300 steps would refresh its rows once; it skips that refresh (a window's
     model ends so, and the next starts aligned) because the rows stay within
-    JACOBIAN_END_TURN_RAD of zeta to its end. The contact force stays within 5e-5 N of a
+    JacobianPolicy.end_turn_rad of zeta to its end. The contact force stays within 5e-5 N of a
     run whose rows are re-aligned every step (measured: 7.1e-6 N skipped, 5.2e-6 N with
     the refresh), at the same residuals per step."""
-    from pantoexu import monolithic
-
     st = initialise(load_case(CURVE))
     skipped = MonolithicModel(st, start_m=60.0, end_m=85.0)
     run = skipped.simulate()
-    monkeypatch.setattr(monolithic, "JACOBIAN_END_TURN_RAD", monolithic.JACOBIAN_TURN_RAD)
-    refreshed = MonolithicModel(st, start_m=60.0, end_m=85.0)
+    policy = JacobianPolicy()
+    no_skip = ModelOptions(jacobian=replace(policy, end_turn_rad=policy.turn_rad))
+    refreshed = MonolithicModel(st, start_m=60.0, end_m=85.0, options=no_skip)
     refreshed.simulate()
-    monkeypatch.setattr(monolithic, "JACOBIAN_MIN_STEPS", 1)
-    monkeypatch.setattr(monolithic, "JACOBIAN_TURN_RAD", 0.0)
-    monkeypatch.setattr(monolithic, "JACOBIAN_END_TURN_RAD", 0.0)
-    ref = MonolithicModel(st, start_m=60.0, end_m=85.0).simulate()
+    ref = MonolithicModel(st, start_m=60.0, end_m=85.0, options=EVERY_STEP).simulate()
     assert skipped.jacobian_refreshes == 0 and refreshed.jacobian_refreshes == 1
     assert np.abs(run.force - ref.force).max() < 5e-5
     assert skipped.residual_calls <= refreshed.residual_calls
@@ -142,14 +140,14 @@ def test_joint_multipliers_do_not_alternate_along_a_curve():
     st = _curve_state(Segment("clothoid", 60.0, 1500.0, 150.0), Segment("circular", 160.0, 1500.0, 150.0))
     m = MonolithicModel(st, start_m=50.0, end_m=150.0)
     lam = []
-    hold = m._hold_joints
+    hold = m.pantograph.hold_joints
 
-    def record(t, zeta):
-        hold(t, zeta)
+    def record(views, zeta):
+        hold(views, zeta)
         ae = m.mbs.systemData.GetAECoordinates()
-        lam.append(ae[m.line_ae_xy].ravel())
+        lam.append(ae[m.pantograph.line_ae_xy].ravel())
 
-    m._hold_joints = record
+    m.pantograph.hold_joints = record
     run = m.simulate()
     steps = len(run.t) - 1
     lam = np.array(lam)
@@ -171,9 +169,9 @@ def test_held_rows_are_released_where_the_track_stops_turning():
                       Segment("straight", 55.0))
     m = MonolithicModel(st, start_m=150.0, end_m=180.0)
     m.simulate()
-    r, A = m.base_pose()
-    assert not m._holding and np.abs(m._rows @ A[:, 2]).max() < 1e-15
-    for b in m.bodies:
+    r, A = m.pantograph.base_pose()
+    assert not m.pantograph.holding and np.abs(m.pantograph.rows @ A[:, 2]).max() < 1e-15
+    for b in m.pantograph.bodies:
         p = np.array(m.mbs.GetNodeOutput(m.mbs.GetObject(b)["nodeNumber"], exu.OutputVariableType.Position))
         assert np.abs(A[:, :2].T @ (p - r)).max() < 1e-12
 
@@ -218,7 +216,7 @@ def test_pantograph_frequency_response_matches_transfer_function():
 
     def record(t):
         m_record(t)
-        zs.append(float(m.head_position() @ m._frame_at(t)[:, 2]))
+        zs.append(float(m.pantograph.head_displacement() @ m.pantograph.motion.frame_at(t)[:, 2]))
     m._record = record
     run = m.simulate()
     assert len(zs) == base_step + 1
@@ -285,21 +283,21 @@ def test_pantograph_stays_on_a_long_curve():
 
 def test_contact_loads_exist_only_along_the_passage(short_state):
     """Load markers are made for the contact-wire coordinates along the passage (with
-    MARKER_MARGIN_M beyond its ends), not for the whole wire; a contact on an element
-    without them stops the run with a message instead of dropping its loads."""
-    from pantoexu import monolithic
+    options.ModelOptions.marker_margin_m beyond its ends), not for the whole wire; a
+    contact on an element without them stops the run with a message instead of dropping
+    its loads."""
     from pantoexu.contact import ContactPoint
     from pantoexu.passage import SimulationError
 
     m = MonolithicModel(short_state, start_m=95.0, end_m=100.0)
     wire = m.passage.wires[0]
-    marks = m.wire_markers[0]
+    marks = m.contact.wire_markers[0]
     has = (marks >= 0).any(axis=1)
     x = wire.x0[:, 0]
     assert has[(x > 90.0) & (x < 105.0)].all()
-    beyond = monolithic.MARKER_MARGIN_M + monolithic.MARKER_REACH_M + 1.0
+    beyond = m.options.marker_margin_m + m.options.marker_reach_m + 1.0
     assert not has[(x < 95.0 - beyond) | (x > 100.0 + beyond)].any()
     far = int(np.flatnonzero(x < 60.0)[-1])
     cp = ContactPoint(far, 0.5, 0.0, -1e-3, 50.0, np.zeros(3), np.ones(12), True)
     with pytest.raises(SimulationError, match="outside the stretch"):
-        m._apply_contact([cp], np.zeros(3), np.array([0.0, 0.0, 1.0]))
+        m.contact.apply([cp], np.array([0.0, 0.0, 1.0]), m.pantograph.head_force)

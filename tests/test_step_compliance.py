@@ -7,7 +7,9 @@ from scipy.sparse.linalg import splu
 
 from pantoexu import initialise, load_case, step_compliance
 from pantoexu.catenary.frames import model_catenary, nodal_frames
-from pantoexu.monolithic import NEWMARK_BETA, NEWMARK_GAMMA, MonolithicModel
+from pantoexu.constants import NEWMARK_BETA, NEWMARK_GAMMA
+from pantoexu.monolithic import MonolithicModel
+from pantoexu.options import DropperOptions, ModelOptions, NewtonOptions, StepSolveOptions
 from pantoexu.pantograph import PantographModel
 from pantoexu.passage import plan_passage
 from conftest import ROOT
@@ -20,22 +22,21 @@ def state():
     return initialise(load_case(SHORT))
 
 
-def _compliance(state):
+def _compliance(state, options=StepSolveOptions()):
     pant = PantographModel.from_spec(state.case.pantograph)
     cat = model_catenary(state, nodal_frames(state.mesh))
-    return step_compliance.StepCompliance(cat, pant, state.case.run.dt_s, NEWMARK_BETA, NEWMARK_GAMMA)
+    return step_compliance.StepCompliance(cat, pant, state.case.run.dt_s, NEWMARK_BETA, NEWMARK_GAMMA,
+                                          options=options)
 
 
-@pytest.mark.parametrize("reach_m", [step_compliance.PATCH_REACH_M, 3.0])
-def test_local_influences_equal_the_whole_catenarys(state, monkeypatch, reach_m):
+@pytest.mark.parametrize("reach_m", [StepSolveOptions().reach_m, 3.0])
+def test_local_influences_equal_the_whole_catenarys(state, reach_m):
     """An element's compliances W^T S^-1 W and a dropper's response, solved on a patch,
     equal those of the whole catenary's S; a first reach far too short (3 m, patches
     shared within 1 m) grows until the response at the patch edge is negligible, for
     each kind of load, and the result is the same."""
-    monkeypatch.setattr(step_compliance, "PATCH_REACH_M", reach_m)
-    if reach_m < 10:
-        monkeypatch.setattr(step_compliance, "PATCH_MARGIN_M", 1.0)
-    sc = _compliance(state)
+    options = StepSolveOptions(reach_m=reach_m, margin_m=1.0 if reach_m < 10 else StepSolveOptions().margin_m)
+    sc = _compliance(state, options)
     lu = splu(sc.S.tocsc())
     wire = plan_passage(state).wires[0]
     zeta = np.array([0.0, 0.0, 1.0])
@@ -48,7 +49,7 @@ def test_local_influences_equal_the_whole_catenarys(state, monkeypatch, reach_m)
     W[el.dofs[keep]] = el.W[keep]
     Y = lu.solve(W)
     G = W.T @ Y
-    tol = step_compliance.PATCH_TOL  # the patch's promise: the response is cut where below it
+    tol = options.tol  # the patch's promise: the response is cut where below it
     assert np.abs(el.influence.own - G).max() < tol * np.abs(G).max()
     probe = np.arange(0, sc.n, 7)
     for col in range(6):
@@ -94,7 +95,7 @@ def test_step_solve_converges_in_one_newton_solve_to_the_plain_iterations_state(
     st = initialise(case)
     runs, calls = {}, {}
     for solve in (True, False):
-        m = MonolithicModel(st, start_m=95.0, end_m=125.0, contact_solve=solve)
+        m = MonolithicModel(st, start_m=95.0, end_m=125.0, options=ModelOptions(newton=NewtonOptions(contact_solve=solve)))
         runs[solve] = m.simulate()
         calls[solve] = m.residual_calls / (len(runs[solve].t) - 1)
     assert runs[True].info["max_slack_droppers"] >= 2
@@ -103,19 +104,17 @@ def test_step_solve_converges_in_one_newton_solve_to_the_plain_iterations_state(
     assert np.abs(runs[True].force - F).max() < 1e-3 * F.max()
 
 
-def test_refused_predictions_repeat_the_step_to_the_same_state(state, monkeypatch):
+def test_refused_predictions_repeat_the_step_to_the_same_state(state):
     """A step's convergence check keeps the loads predicted in its first iteration only
-    when they match the converged state's (monolithic.PREDICTED_LOAD_TOL_N). With the
+    when they match the converged state's (NewtonOptions.predicted_load_tol_N). With the
     tolerance below zero every predicted step is refused and repeated with the loads
     re-solved in every iteration: the same forces, more residuals; with the default
     nearly none is refused."""
-    from pantoexu import monolithic
-
-    default_tol = monolithic.PREDICTED_LOAD_TOL_N
+    default_tol = NewtonOptions().predicted_load_tol_N
     runs, models = {}, {}
     for tol in (default_tol, -1.0):
-        monkeypatch.setattr(monolithic, "PREDICTED_LOAD_TOL_N", tol)
-        m = MonolithicModel(state, start_m=95.0, end_m=110.0)
+        options = ModelOptions(newton=NewtonOptions(predicted_load_tol_N=tol))
+        m = MonolithicModel(state, start_m=95.0, end_m=110.0, options=options)
         runs[tol], models[tol] = m.simulate(), m
     strict, default = models[-1.0], models[default_tol]
     steps = len(runs[-1.0].t) - 1
@@ -222,19 +221,16 @@ def test_kcm_rows_and_kept_rows():
     assert not at_edge
 
 
-def test_slack_set_predicted_in_the_step_solve(state, monkeypatch):
+def test_slack_set_predicted_in_the_step_solve(state):
     """The step solve predicts which taut droppers near the pantograph slacken (and which
     slack ones tighten), so that the post-Newton check rarely has to repeat a step for a
     changed slack set; the converged states are the same as with the check alone."""
-    from pantoexu import monolithic
-
     case = dataclasses.replace(state.case, pantograph=dataclasses.replace(state.case.pantograph, static_force_N=250.0))
     st = initialise(case)
-    default = monolithic.SLACK_CANDIDATE_N
+    default = DropperOptions().candidate_N
     runs, calls = {}, {}
     for cand in (default, -np.inf):
-        monkeypatch.setattr(monolithic, "SLACK_CANDIDATE_N", cand)
-        m = MonolithicModel(st, start_m=95.0, end_m=125.0)
+        m = MonolithicModel(st, start_m=95.0, end_m=125.0, options=ModelOptions(droppers=DropperOptions(candidate_N=cand)))
         runs[cand] = m.simulate()
         calls[cand] = m.residual_calls / (len(runs[cand].t) - 1)
     predicted, checked = calls[default], calls[-np.inf]

@@ -10,8 +10,8 @@ from pantoexu.bench import CASES, case_with_spans
 from pantoexu.cli import main
 from pantoexu.monolithic import DropperSlotsFull, MonolithicModel
 from pantoexu.catenary.frames import model_catenary, nodal_frames, restricted_catenary
-import pantoexu.window as window_module
-from pantoexu.window import SPONGE_1PS, _span_bounds, _window, span_window, window_state
+from pantoexu.options import DropperOptions, ModelOptions, WindowOptions
+from pantoexu.window import _span_bounds, _window, span_window, window_state
 from conftest import ROOT
 
 SHORT = ROOT / "tests" / "data" / "short_straight.toml"
@@ -44,7 +44,7 @@ def test_held_dofs_keep_the_static_state_in_equilibrium(eleven):
     assert np.all(w.fixed[(s < lo) | (s > hi)]) and not np.any(w.fixed[free])
     assert np.all(extra >= 0.0)
     ends = ~w.fixed & ((s == lo) | (s == hi))  # depth 1: the full sponge rate
-    assert ends.any() and np.allclose(extra[ends], SPONGE_1PS * st.M.diagonal()[ends])
+    assert ends.any() and np.allclose(extra[ends], WindowOptions().sponge_1ps * st.M.diagonal()[ends])
     assert not np.any((extra > 0) & (s >= poles[3]) & (s <= poles[9]))
 
 
@@ -56,14 +56,14 @@ def test_a_windows_catenary_taken_from_the_lines_is_its_own(eleven):
     st = eleven
     line = model_catenary(st, nodal_frames(st.mesh))
     for k in (0, 5, 10):
-        w, sponge = _window(st, *_span_bounds(st, k, 2, 3, 1))
+        w, sponge = _window(st, *_span_bounds(st, k, 2, 3, 1), WindowOptions().sponge_1ps)
         own, taken = model_catenary(w, nodal_frames(w.mesh)), restricted_catenary(line, w, sponge)
         assert np.array_equal(own.free, taken.free)
         for a, b in ((own.M, taken.M), (own.K, taken.K), (own.C, taken.C)):
             assert abs(a - b).max() <= 1e-13 * abs(a).max()
         assert np.abs(own.f0 - taken.f0).max() <= 1e-13 * np.abs(own.f0).max()
         assert np.array_equal(own.u, taken.u)
-    w, sponge = _window(st, *_span_bounds(st, 5, 2, 3, 1))
+    w, sponge = _window(st, *_span_bounds(st, 5, 2, 3, 1), WindowOptions().sponge_1ps)
     with pytest.raises(ValueError, match="superset"):
         restricted_catenary(model_catenary(w, nodal_frames(w.mesh)), st, np.zeros(st.mesh.n_dofs))
 
@@ -154,46 +154,32 @@ def test_a_section_wholly_outside_the_window_carries_no_load():
     w = window_state(st, -np.inf, first_s1 - 5.0)
     pant, pas = solver_inputs(st, start_m=2.0, end_m=30.0)
     model = MonolithicModel(w, start_m=2.0, end_m=30.0, start=quasi_static_contact(st, pant, pas, 2.0))
-    assert model.wire_loads[1] == [] and len(model.wire_loads[0]) == 12
+    assert model.contact.wire_loads[1] == [] and len(model.contact.wire_loads[0]) == 12
     run = model.simulate()
     assert np.all(run.wire_force[:, 1] == 0.0) and run.wire_force[:, 0].min() > 0.0
 
 
-def test_a_window_out_of_dropper_slots_is_run_again_with_more(short, monkeypatch):
-    """A window's model has WINDOW_DROPPER_SLOTS load slots for slack droppers (each costs
+def test_a_window_out_of_dropper_slots_is_run_again_with_more(short):
+    """A window's model has WindowOptions.dropper_slots load slots for slack droppers (each costs
     Exudyn two loads in every residual); one that needs more is run again from the same
     handover with twice as many, and the passage is the same as with enough from the start."""
     ref = simulate(short, dynamic_spans=(1, 1))
     assert ref.info["max_slack_droppers"] >= 3  # so that one slot is not enough
     made = []
-
-    class Counted(MonolithicModel):
-        def __init__(self, *args, **kwargs):
-            made.append(kwargs["dropper_slots"])
-            super().__init__(*args, **kwargs)
-
-    monkeypatch.setattr(window_module, "WINDOW_DROPPER_SLOTS", 1)
-    monkeypatch.setattr(window_module, "MonolithicModel", Counted)
-    run = simulate(short, dynamic_spans=(1, 1))
+    run = simulate(short, dynamic_spans=(1, 1), window_options=WindowOptions(dropper_slots=1),
+                   on_build=lambda model: made.append(model.options.droppers.slots))
     assert made[0] == 1 and max(made) >= 4 and len(made) > run.info["dynamic_spans"]["windows"]
     assert np.array_equal(run.force, ref.force) and np.array_equal(run.arm_dz, ref.arm_dz)
 
 
-def test_a_windows_model_is_freed_when_the_next_one_takes_over(short, monkeypatch):
+def test_a_windows_model_is_freed_when_the_next_one_takes_over(short):
     """A window's model lets go of its Exudyn user functions after its run, so that it is
     freed as soon as the next window's model replaces it (not kept until Python's cyclic
     collector runs: the memory the old systems held slowed every next factorisation)."""
     made = []
-
-    class Tracked(MonolithicModel):
-        def __init__(self, *args, **kwargs):
-            super().__init__(*args, **kwargs)
-            made.append(weakref.ref(self))
-
-    monkeypatch.setattr(window_module, "MonolithicModel", Tracked)
     gc.disable()
     try:
-        run = simulate(short, dynamic_spans=(1, 1))
+        run = simulate(short, dynamic_spans=(1, 1), on_build=lambda model: made.append(weakref.ref(model)))
         alive = sum(ref() is not None for ref in made)
     finally:
         gc.enable()
@@ -203,6 +189,6 @@ def test_a_windows_model_is_freed_when_the_next_one_takes_over(short, monkeypatc
 
 def test_a_model_out_of_dropper_slots_stops_with_a_message(short):
     with pytest.raises(DropperSlotsFull, match=r"more than 1 droppers slack at once near t = \d"):
-        MonolithicModel(short, dropper_slots=1).simulate()
-    with pytest.raises(ValueError, match=r"dropper_slots = 0; allowed: a whole number >= 1"):
-        MonolithicModel(short, dropper_slots=0)
+        MonolithicModel(short, options=ModelOptions(droppers=DropperOptions(slots=1))).simulate()
+    with pytest.raises(ValueError, match=r"DropperOptions.slots = 0; allowed: a whole number >= 1"):
+        DropperOptions(slots=0)

@@ -1,0 +1,88 @@
+"""The pantograph base's prescribed motion along the track (method.md 7).
+
+The base is a point that follows the vehicle roof: r_0(s) = r_t(s) + A_t(s) [0, 0, h_roof],
+s = s_0 + v t, its frame the track frame A_t(s). Its pose at every step time is
+tabulated once; between step times (Exudyn evaluates some functions at other times)
+it is evaluated along the track.
+"""
+from __future__ import annotations
+
+import numpy as np
+from exudyn.utilities import MarkerNodeCoordinate, NodePointGround, ObjectConnectorCoordinate
+
+from ..catenary.statics import StaticState
+from ..passage import Passage, base_pose
+from ..pantograph import PantographModel
+
+
+class BaseMotion:
+    """The base's pose and velocity along the passage, and the Exudyn constraints that
+    prescribe its velocity.
+
+    Why its velocity and not its position: with positions prescribed, the trapezoidal
+    rule leaves the base's velocity an undamped period-2 mode (v_n + v_n+1 = 2 (r_n+1 -
+    r_n) / h, so an alternation of v is never seen by the positions); excited on curves,
+    it kept the joints' multipliers alternating by hundreds of N at dt = 1.25 ms and
+    Newton taking a second solve. The position this leaves to the integration drifts
+    from the track's by ~2e-8 m per second of passage (5.4e-8 m after the 210 m of
+    tests/data/short_curve.toml)."""
+
+    def __init__(self, state: StaticState, pant: PantographModel, passage: Passage, ds_m: float):
+        """ds_m: central-difference spacing of the base's velocity along the track [m]."""
+        self.state, self.pant, self.passage, self.ds_m = state, pant, passage, ds_m
+        self.start = base_pose(state, pant, passage.start_m)  # (r_0, A) where the passage starts
+        steps = np.arange(passage.n_steps + 1) * passage.dt_s
+        self.pose_r, self.pose_A = base_pose(state, pant, passage.s_at(steps))
+        self.pose_v = self.velocity(passage.s_at(steps))
+        self._t = None
+
+    def velocity(self, s) -> np.ndarray:
+        """The base's velocity [m/s] (global) at track positions s (n,): central differences
+        of the base pose ds_m apart (the track's splines are C2), times the speed."""
+        s = np.asarray(s, float)
+        lo = np.maximum(s - self.ds_m, 0.0)
+        hi = np.minimum(s + self.ds_m, self.state.track.length_m)
+        dr = base_pose(self.state, self.pant, hi)[0] - base_pose(self.state, self.pant, lo)[0]
+        return self.passage.speed_mps * dr / (hi - lo)[..., None]
+
+    def step_at(self, t) -> int | None:
+        """The step whose time t is (the tables pose_r, pose_A, pose_v), or None."""
+        k = int(round(t / self.passage.dt_s))
+        return k if 0 <= k < len(self.pose_r) and abs(t - k * self.passage.dt_s) <= 1e-9 else None
+
+    def at(self, t):
+        """Prescribed base position and frame at t: from the table of step times, or
+        evaluated (cached per time value: many calls share one t)."""
+        k = self.step_at(t)
+        if k is not None:
+            return self.pose_r[k], self.pose_A[k]
+        if t != self._t:
+            self._t = t
+            self._pose = base_pose(self.state, self.pant, float(self.passage.s_at(t)))
+        return self._pose
+
+    def frame_at(self, t) -> np.ndarray:
+        return self.at(t)[1]
+
+    def velocity_at(self, t) -> np.ndarray:
+        k = self.step_at(t)
+        return self.pose_v[k] if k is not None else self.velocity(float(self.passage.s_at(t)))
+
+    def prescribe(self, mbs, base_node: int) -> None:
+        """Constrain the base node's three velocities to the track's (velocity-level
+        coordinate constraints; offsets set before every step by `move`, which Exudyn
+        evaluates at the step's end time)."""
+        ground = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
+        g_marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+        self.constraints = []
+        for j in range(3):
+            n_marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=base_node, coordinate=j))
+            self.constraints.append(mbs.AddObject(ObjectConnectorCoordinate(
+                markerNumbers=[g_marker, n_marker], offset=float(self.pose_v[0][j]), velocityLevel=True)))
+
+    def move(self, mbs, t) -> np.ndarray:
+        """Set the constraints' offsets to the track's velocity at t; returns that velocity."""
+        vel = self.velocity_at(t)
+        for j, c in enumerate(self.constraints):
+            mbs.SetObjectParameter(c, "offset", float(vel[j]))
+        return vel

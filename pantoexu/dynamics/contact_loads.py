@@ -1,0 +1,169 @@
+"""The strip-wire contact's loads in the Exudyn system (method.md 8).
+
+The geometry and the penalty law are pantoexu.contact's; this part puts them into the
+model: each contact wire gets NodeCoordinate markers on the coordinates the strip can
+reach (within marker_reach_m of the track in plan, marker_margin_m beyond the passage's
+ends) and 12 coordinate loads that are re-targeted to the element in contact; the head
+gets the opposite force. Several contact wires (an overlap) each have their own loads,
+and the head carries their sum.
+
+The contact is evaluated from the current Newton iterate in the pre-Newton residual,
+so it is implicit. Its search starts from the element of the last converged step: only
+a converged state moves that start (an iterate far from convergence must not drag the
+search along the wire).
+
+Units: N, m; loads in the catenary's nodal frames, the head's force global.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from exudyn.utilities import LoadCoordinate
+
+from ..catenary.assemble import node_dofs
+from ..catenary.frames import element_to_nodal
+from ..catenary.statics import StaticState
+from ..contact import WireDofs, contact
+from ..errors import SimulationError
+from ..passage import Passage, strip_ends
+from .catenary import CatenaryPart
+
+MISSING_MARKER = -2  # a coordinate the model has but no marker was made for
+
+
+class ContactPart:
+    """The contact loads on every contact wire and their state between steps.
+
+    `elements` (W,): per wire, the element the search starts from (the last converged
+    step's); `applied_force` (W,) [N] and `applied_at` (element, xi): the loads set last."""
+
+    def __init__(self, state: StaticState, passage: Passage, catenary: CatenaryPart, margin_m: float, reach_m: float,
+                 rigid_wire: bool, node_forces: bool, handover: tuple[list, list] | None):
+        """rigid_wire: the wire is held rigid (no load on it); node_forces: the contact
+        evaluation computes the wire's nodal loads itself (False: the step solve sets
+        them); handover: (elements, applied_force) of the model this one goes on from."""
+        self.state, self.passage, self.catenary = state, passage, catenary
+        self.margin_m, self.reach_m = margin_m, reach_m
+        self.rigid_wire, self.node_forces = rigid_wire, node_forces
+        n = len(passage.wires)
+        self.elements, self.applied_force = (list(handover[0]), list(handover[1])) if handover else ([0] * n, [0.0] * n)
+        self.load_element = [-1] * n
+        self.applied_at = [(-1, 0.0)] * n
+        self._key_index: dict[tuple, np.ndarray] = {}
+
+    def _passage_nodes(self, wire) -> np.ndarray:
+        """Which nodes of a contact wire (n,) lie where the strip passes."""
+        pas, track = self.passage, self.state.track
+        s = np.arange(max(pas.start_m - self.margin_m, 0.0), min(pas.end_m + self.margin_m, track.length_m) + 0.5, 0.5)
+        s[-1] = min(s[-1], track.length_m)
+        xy_track = track.position(s)[:, :2]
+        xy = wire.x0[:, :2]
+        box = np.flatnonzero(((xy >= xy_track.min(axis=0) - self.reach_m) &
+                              (xy <= xy_track.max(axis=0) + self.reach_m)).all(axis=1))
+        near = np.zeros(len(wire.nodes), bool)
+        d2 = ((xy[box, None] - xy_track[None]) ** 2).sum(axis=2)
+        near[box] = d2.min(axis=1) <= self.reach_m ** 2
+        return near
+
+    def add_to(self, mbs) -> None:
+        """Markers on the wires' coordinates the strip can reach (-1: a coordinate the model
+        does not have, MISSING_MARKER: one it has but without a marker) and 12 loads per
+        wire (none for a wire held entirely outside a catenary window)."""
+        local = self.catenary.local
+        self.mbs = mbs
+        self.wire_markers = []
+        self.wire_mesh_dofs = [node_dofs(w.nodes) for w in self.passage.wires]  # (n, 6) per wire
+        for w, dofs in zip(self.passage.wires, self.wire_mesh_dofs):
+            marks = np.where(local[dofs] >= 0, MISSING_MARKER, -1)
+            near = self._passage_nodes(w)
+            for idx in zip(*np.nonzero((local[dofs] >= 0) & near[:, None])):
+                marks[idx] = int(self.catenary.marker(int(dofs[idx])))
+            self.wire_markers.append(marks)
+        self.wire_loads = []
+        for marks in self.wire_markers:
+            any_marker = int(marks[marks >= 0][0]) if (marks >= 0).any() else None
+            self.wire_loads.append([mbs.AddLoad(LoadCoordinate(markerNumber=any_marker, load=0.0))
+                                    for _ in range(12)] if any_marker is not None else [])
+
+    def index(self) -> None:
+        """Where each wire's nodal values are read from Exudyn's coordinates (what a DOF the
+        model does not have stays at: zero at supports, static outside a window), and each
+        wire node's global -> nodal axes (6, 6)."""
+        cat = self.catenary
+        self.wire_dofs = [WireDofs(cat.gidx[d], cat.cat.u[d], cat.cat.frames.R[w.nodes])
+                          for w, d in zip(self.passage.wires, self.wire_mesh_dofs)]
+        self.wire_to_nodal = [cat.cat.frames.blocks(w.nodes) for w in self.passage.wires]
+
+    def evaluate(self, q, t: float, A: np.ndarray, r3: np.ndarray, strip_length_m: float, converged: bool = False):
+        """Contact points (pantoexu.contact.ContactPoint or None) of every wire with the
+        strip of the head at r3 in the base frame A, from coordinates q at time t."""
+        ra, rb = strip_ends(r3, A, strip_length_m)
+        zeta = A[:, 2]
+        pas = self.passage
+        pts = []
+        for w_i, (wire, dofs) in enumerate(zip(pas.wires, self.wire_dofs)):
+            cp = contact(wire, dofs, q, ra, rb, zeta, pas.contact_stiffness, pas.wire_radius_m, self.elements[w_i],
+                         loads=self.node_forces)
+            if cp is not None and cp.on_strip and not self.wire_loads[w_i]:
+                raise SimulationError(f"the strip touches contact wire {w_i} at t = {t:.4f} s, but the model "
+                                      f"does not load that wire: it is outside the catenary window (make the "
+                                      f"window larger) or more than {self.reach_m} m from the track")
+            pts.append(cp)
+            if cp is not None and converged:
+                self.elements[w_i] = cp.element
+        return pts
+
+    def apply(self, pts, zeta: np.ndarray, head_force: int) -> None:
+        """Set the wires' loads of the contact points and the head's load `head_force`."""
+        mbs = self.mbs
+        total_f = np.zeros(3)
+        for w_i, cp in enumerate(pts):
+            loads = self.wire_loads[w_i]
+            if cp is None or self.rigid_wire or not cp.on_strip:  # no force on this wire
+                for ld in loads:
+                    mbs.SetLoadParameter(ld, 'load', 0.0)
+                continue
+            marks = self.wire_markers[w_i][cp.element:cp.element + 2].ravel()
+            if self.load_element[w_i] != cp.element:
+                if (marks == MISSING_MARKER).any():
+                    raise SimulationError(f"the strip touches contact wire {w_i} at element {cp.element}, outside "
+                                          f"the stretch the model loads (options.ModelOptions.marker_margin_m, "
+                                          f"marker_reach_m)")
+                for ld, mk in zip(loads, marks):
+                    if mk >= 0:
+                        mbs.SetLoadParameter(ld, 'markerNumber', int(mk))
+                self.load_element[w_i] = cp.element
+            forces = element_to_nodal(self.wire_to_nodal[w_i][cp.element:cp.element + 2], cp.node_forces)
+            for ld, mk, f in zip(loads, marks, forces.tolist()):
+                mbs.SetLoadParameter(ld, 'load', f if mk >= 0 else 0.0)
+        for w_i, cp in enumerate(pts):
+            self.applied_force[w_i] = cp.force_N if cp is not None and not self.rigid_wire else 0.0
+            self.applied_at[w_i] = (cp.element, cp.xi) if cp is not None else (-1, 0.0)
+            if cp is not None:
+                total_f -= cp.force_N * zeta
+        mbs.SetLoadParameter(head_force, 'loadVector', total_f.tolist())
+
+    def mismatch(self, pts) -> float:
+        """Largest difference [N] between the contact loads set last and those of points
+        `pts` (forces, and their shift along the element; inf if the element changed)."""
+        off = 0.0
+        for w, cp in enumerate(pts):
+            f = cp.force_N if cp is not None and cp.on_strip else 0.0
+            off = max(off, abs(f - self.applied_force[w]))
+            if f > 0.0:
+                e, xi = self.applied_at[w]
+                if e != cp.element:
+                    return math.inf
+                off = max(off, f * abs(xi - cp.xi))
+        return off
+
+    def key(self, q, pts, head_xyz: np.ndarray) -> bytes:
+        """The coordinates a contact evaluation depends on (head and crossing elements)."""
+        elements = tuple(-1 if cp is None else cp.element for cp in pts)
+        idx = self._key_index.get(elements)
+        if idx is None:
+            idx = np.concatenate([head_xyz] + [d.index[e:e + 2].ravel() for d, e in zip(self.wire_dofs, elements)
+                                               if e >= 0])
+            idx = self._key_index[elements] = idx[idx >= 0]
+        return q.take(idx).tobytes()

@@ -1,0 +1,287 @@
+"""The pantograph in the Exudyn system: base, three masses on prismatic joints, stages.
+
+- Base: a point whose motion is prescribed along the track (dynamics.base_motion).
+- Masses m1, m2, m3 (m3 the head) as points: each is held on the line base + z zeta(t)
+  by two coordinate constraints (the prismatic joint along the base normal zeta). Their
+  rows are held between Jacobian refreshes and kept on zeta(t) by offsets and turn
+  loads set every step (`before_step`). No rotational coordinates: the masses only
+  translate along zeta, so the joints' reaction moments do not enter the contact
+  dynamics and the mass matrix stays constant.
+- Stages: linear Cartesian spring-dampers k_i, c_i between consecutive points, their
+  rest offset turned with zeta (their Jacobian never goes stale), preloaded for static
+  equilibrium at the start's contact force; the uplift on m1 along zeta; gravity.
+- The head carries a force load (`head_force`): the contact's (dynamics.contact) or a
+  prescribed one.
+
+Frames: all coordinates are global (x along the initial track tangent, z up).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import exudyn as exu
+import numpy as np
+from exudyn.utilities import (LoadForceVector, MarkerBodyPosition, MarkerNodeCoordinates,
+                              ObjectConnectorCartesianSpringDamper, ObjectConnectorCoordinateVector)
+
+from ..constants import G, NEWMARK_BETA, NEWMARK_GAMMA
+from ..options import JacobianPolicy
+from ..pantograph import PantographModel
+from .base_motion import BaseMotion
+from .joint_kernels import head_step, joint_holds, moved, rows_normal_to, smoothed_across, turn_off
+
+
+@dataclass
+class PantographHandover:
+    """The pantograph's state at the end of a model's passage: chain_r, chain_v, chain_a
+    (4, 3) positions [m], velocities [m/s] and accelerations [m/s^2] of base, m1, m2, m3
+    (global; chain_a None: unknown); z0 (3,) the masses' heights above the base at the
+    start, stage_len, stage_pre (3,) the springs' reference lengths [m] and preloads
+    [N]; rows (2, 3) the prismatic joints' held constraint rows."""
+
+    chain_r: np.ndarray
+    chain_v: np.ndarray
+    z0: np.ndarray
+    stage_len: np.ndarray
+    stage_pre: np.ndarray
+    rows: np.ndarray
+    chain_a: np.ndarray | None = None
+
+
+class PantographPart:
+    """The pantograph's Exudyn items and its work before every step.
+
+    After add_to: `base` and `bodies` (Exudyn mass-point object numbers: base, m1, m2,
+    m3), `head_marker` (a body marker at the head, the strip centre), `head_force` (its
+    force load); after index: `chain_xyz` (4, 3) ODE2 indices and `chain_ref` (4, 3)
+    reference positions of base, m1, m2, m3, `head_xyz`, `head_ref`."""
+
+    def __init__(self, pant: PantographModel, motion: BaseMotion, start_z3_m: float, preload_N: tuple[float, float],
+                 handover: PantographHandover | None, jacobian: JacobianPolicy, stage_gap_m: float):
+        """start_z3_m: the head's start height above the base along zeta [m]; preload_N:
+        the contact force the stage-1 preload and the stage-2, 3 preloads hold (the second
+        differs only for a deliberately disturbed start); handover: go on from it."""
+        self.pant, self.motion, self.passage = pant, motion, motion.passage
+        self.preload_N, self.ho, self.policy = preload_N, handover, jacobian
+        self.z0 = handover.z0 if handover is not None else \
+            np.array([start_z3_m - 2 * stage_gap_m, start_z3_m - stage_gap_m, start_z3_m])
+        self.jacobian_refreshes = 0
+        self.refresh_requested = False
+
+    # ---------------------------------------------------------------- build
+    def add_to(self, mbs) -> None:
+        self.mbs = mbs
+        r0, A0 = self.motion.start
+        zeta = A0[:, 2]
+        st, pas = self.motion.state, self.passage
+        dr, _, dA = st.track.pose_rates(pas.start_m, [0, 0, self.pant.roof_height_m])
+        omega_skew = pas.speed_mps * dA @ A0.T
+        self._start_rates = (dr, np.array([omega_skew[2, 1], omega_skew[0, 2], omega_skew[1, 0]]))
+        self.base = self._point(0, r0, zeta, 1.0, False)  # its mass does not matter: all prescribed
+        self.base_end = (self.ho.chain_r[0] if self.ho is not None else r0).copy()  # where the step ends
+        self._aligned_frame = A0
+        self.rows = A0[:, :2].T.copy()  # the joints' rows, held between Jacobian refreshes
+        if self.ho is not None:  # turned as little as possible from the previous model's
+            self.rows = rows_normal_to(self.ho.rows.copy(), zeta)
+        self.held_zeta = zeta.copy()  # the direction the held rows are normal to
+        self.offsets = np.zeros((3, 2))  # the joints' offsets and turn loads [N] on m1, m2, m3
+        self.turn_force = np.zeros((3, 3))
+        self._last_joint_acc: np.ndarray | None = None  # m1..m3 accelerations as last used (3, 3)
+        self._jacobian_step = 0
+        self.holding = False  # the rows are held off zeta(t): offsets and turn loads are set
+        self.motion.prescribe(mbs, mbs.GetObject(self.base)["nodeNumber"])
+        self.bodies = [self._point(k + 1, r0, zeta, float(self.pant.m[k]), True) for k in range(3)]
+        self._add_joints(mbs)
+        self._add_stages(mbs, zeta)
+        self.head_marker = mbs.AddMarker(MarkerBodyPosition(bodyNumber=self.bodies[2], localPosition=[0, 0, 0]))
+        self.head_force = mbs.AddLoad(LoadForceVector(markerNumber=self.head_marker, loadVector=[0, 0, 0]))
+
+    def _point(self, k, r0, zeta, mass, gravity):
+        """Mass point k (0 the base) at the start, or where the handed-over state left it."""
+        if self.ho is not None:
+            r, vel = self.ho.chain_r[k], self.ho.chain_v[k]
+        else:  # moving with the track frame
+            dr, omega = self._start_rates
+            r = r0 + (0.0 if k == 0 else self.z0[k - 1]) * zeta
+            vel = self.passage.speed_mps * dr + np.cross(omega, r - r0)
+        if k == 0:  # the base: its velocity is prescribed
+            vel = self.motion.pose_v[0]
+        return self.mbs.CreateMassPoint(referencePosition=r.tolist(), initialVelocity=vel.tolist(),
+                                        mass=mass, gravity=[0, 0, -G] if gravity else [0, 0, 0])
+
+    def _add_joints(self, mbs) -> None:
+        """The prismatic joints. ConnectorCoordinateVector acts on the markers' current
+        positions (reference plus displacement; measured on Exudyn 1.13.6): S1 p_base -
+        S0 p_mass = offset = 0 with S0 = S1 = two rows normal to zeta keeps the mass on
+        the base's normal line. Each mass also gets a force load (turn loads, preloads, uplift)."""
+        base_coords = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=mbs.GetObject(self.base)["nodeNumber"]))
+        self.line_constraints, self.mass_loads = [], []
+        for b in self.bodies:
+            coords = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=mbs.GetObject(b)["nodeNumber"]))
+            self.line_constraints.append(mbs.AddObject(ObjectConnectorCoordinateVector(
+                markerNumbers=[coords, base_coords], scalingMarker0=self.rows.tolist(),
+                scalingMarker1=self.rows.tolist(), offset=[0.0, 0.0])))
+            self.mass_loads.append(mbs.AddLoad(LoadForceVector(
+                markerNumber=mbs.AddMarker(MarkerBodyPosition(bodyNumber=b, localPosition=[0, 0, 0])),
+                loadVector=[0.0, 0.0, 0.0])))
+
+    def _add_stages(self, mbs, zeta) -> None:
+        """The stage springs, preloaded for static equilibrium on level track. Each stage is
+        k (d - length zeta(t)) + c d' with d the upper point's position from the lower's:
+        along zeta the stage's spring-damper (method.md 7), across zeta the joints hold
+        the masses. Exudyn's SpringDamper along the points' line would do the same, but
+        its Jacobian turns with the line: kept between refreshes, it went stale in
+        transitions and cost a second Newton solve there."""
+        pant, g_zeta = self.pant, G * zeta[2]
+        pre = pant.stage_preloads(self.preload_N[0], g_zeta)
+        # a disturbed start changes only the upper stages: their preloads do not move the
+        # static equilibrium (stage 1's would: it is the frame spring k1)
+        pre[1:] = pant.stage_preloads(self.preload_N[1], g_zeta)[1:]
+        lengths = np.diff(np.concatenate([[0.0], self.z0]))
+        if self.ho is not None:
+            pre, lengths = self.ho.stage_pre, self.ho.stage_len
+        self.stage_pre, self.stage_len = pre, lengths
+        chain = [self.base] + self.bodies
+        self.springs = []
+        for k in range(3):
+            ends = [mbs.AddMarker(MarkerBodyPosition(bodyNumber=b, localPosition=[0, 0, 0]))
+                    for b in (chain[k], chain[k + 1])]
+            self.springs.append(mbs.AddObject(ObjectConnectorCartesianSpringDamper(
+                markerNumbers=ends, stiffness=[float(pant.k[k])] * 3, damping=[float(pant.c[k])] * 3,
+                offset=(float(lengths[k]) * zeta).tolist())))
+        # the stages' preloads (compressive: each pushes its upper mass up, its lower one
+        # down) and the uplift on m1: constant forces along zeta(t) on m1, m2, m3 [N], set
+        # with the turn loads on the same load per mass
+        self.axial_N = np.asarray(pre, float) - np.append(np.asarray(pre[1:], float), 0.0)
+        self.axial_N[0] += pant.uplift_N
+        for ld, f in zip(self.mass_loads, np.outer(self.axial_N, zeta).tolist()):
+            mbs.SetLoadParameter(ld, "loadVector", f)
+
+    def index(self, mbs) -> None:
+        """ODE2 indices and reference positions of the chain, the joints' AE indices."""
+        chain_nodes = [mbs.GetObject(b)['nodeNumber'] for b in [self.base] + self.bodies]
+        self.chain_xyz = np.array([mbs.GetNodeODE2Index(nd) for nd in chain_nodes])[:, None] + np.arange(3)  # (4, 3)
+        self.chain_ref = np.array([mbs.GetNodeOutput(nd, exu.OutputVariableType.Position,
+                                                     configuration=exu.ConfigurationType.Reference)
+                                   for nd in chain_nodes])  # (4, 3)
+        self.head_xyz, self.head_ref = self.chain_xyz[3], self.chain_ref[3]
+        self.line_ae_xy = np.array([mbs.systemData.GetObjectLTGAE(c)[0] for c in self.line_constraints])[:, None] \
+            + np.arange(2)
+        self.head_step_inverse = np.linalg.inv(self.pant.step_matrix(self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA))
+
+    # ------------------------------------------------------------ each step
+    def before_step(self, views, t: float, step: int) -> None:
+        """Move the base's constraints to the track's velocity at t (the step ending at t)
+        and keep the joints on the line base + z zeta(t)."""
+        vel = self.motion.move(self.mbs, t)
+        g = self.chain_xyz[0]
+        q, v = views.q, views.v  # at t - h
+        self.base_end = self.chain_ref[0] + q[g] + 0.5 * self.passage.dt_s * (v[g] + vel)
+        self._align_with_track(views, t, step)
+
+    def _align_with_track(self, views, t, step: int) -> None:
+        """Keep the prismatic joints on the line base + z zeta(t), and the uplift along zeta(t).
+
+        The joints' constraint rows R_J are held between Jacobian refreshes, so that the
+        kept Jacobian stays exact: rows re-set every step left it stale, which cost a third
+        residual per step in transitions. With R(t) the rows normal to zeta(t), two terms
+        make the held joint the joint along zeta(t):
+        - the offset R_J (p_b - p_m) = -z* R_J zeta(t) puts its line through p_b + z* zeta(t),
+          z* the mass's height along zeta(t) predicted as q + h v + h^2/2 a;
+        - the load (R(t) - R_J)^T lambda on the mass turns the reaction R_J^T lambda onto R(t),
+          lambda the last step's multipliers (smooth: smoothed_across).
+        What remains is the turn since the refresh (< turn_rad) times the step's changes in
+        z and lambda: 1.2e-4 N in the contact force against the joint re-aligned every step
+        on a transition into R = 1500 m; 7e-3 N where a transition meets the circular curve
+        (the roll rate's kink), on R = 6000 m, with refreshes every 25 steps."""
+        A = self.motion.frame_at(t)
+        turning = moved(A, self._aligned_frame, self.policy.frame_tol)
+        if not turning and not self.holding:
+            return  # straight, level track: nothing turns (and no allocations in Exudyn)
+        self._aligned_frame = A
+        zeta = A[:, 2]
+        # take the period-2 alternation out of the masses' accelerations across their
+        # joints (a null mode of the trapezoidal rule with index-3 constraints, excited
+        # where the joints' motion is not smooth to the scheme: window starts, refreshes)
+        self._last_joint_acc = smoothed_across(views.a, self.chain_xyz[1:], self.rows, self._last_joint_acc)
+        since = step - self._jacobian_step
+        p = self.policy
+        # where the track stops turning, the rows are aligned with it for good
+        if not turning or since >= p.max_steps or (since >= p.min_steps and self._refresh_due(zeta, step, since)):
+            self._refresh_rows(zeta, step)
+        self.holding = turning
+        self.hold_joints(views, zeta)
+
+    def _refresh_due(self, zeta: np.ndarray, step: int, since: int) -> bool:
+        """Whether the held rows have turned off zeta by more than turn_rad, and would turn
+        beyond end_turn_rad by the model's end at their rate since the last alignment."""
+        turn = turn_off(self.rows, zeta)
+        if turn <= self.policy.turn_rad:
+            return False
+        return turn * (self.passage.n_steps - step + since) / since > self.policy.end_turn_rad
+
+    def hold_joints(self, views, zeta: np.ndarray) -> None:
+        """Set the held joints' offsets, the masses' loads (turn loads, preloads and uplift
+        along zeta) and the stage springs' offsets for the step about to be taken."""
+        mbs = self.mbs
+        self.offsets, self.turn_force, loads, springs = joint_holds(
+            views.q, views.v, views.a, views.lam, self.chain_xyz[1:], self.chain_ref[1:], self.line_ae_xy,
+            self.base_end, zeta, self.passage.dt_s, self.rows, self.axial_N, self.stage_len)
+        for c, ld, spring, offset, force, rest in zip(self.line_constraints, self.mass_loads, self.springs,
+                                                      self.offsets.tolist(), loads.tolist(), springs.tolist()):
+            mbs.SetObjectParameter(c, "offset", offset)
+            mbs.SetLoadParameter(ld, "loadVector", force)
+            mbs.SetObjectParameter(spring, "offset", rest)
+
+    def _refresh_rows(self, zeta: np.ndarray, step: int) -> None:
+        """Re-align the held rows with zeta and ask Exudyn for a new Jacobian. Any two
+        orthonormal rows normal to zeta make the same joint; turned as little as possible
+        from the last ones, they stay valid ten times longer on a canted curve than rows
+        turned with the track's yaw."""
+        rows = self.rows = rows_normal_to(self.rows, zeta)
+        self.held_zeta = zeta.copy()
+        for c in self.line_constraints:
+            self.mbs.SetObjectParameter(c, "scalingMarker0", rows.tolist())
+            self.mbs.SetObjectParameter(c, "scalingMarker1", rows.tolist())
+        self.mbs.solverSignalJacobianUpdate = True
+        self._jacobian_step = step
+        self.jacobian_refreshes += 1
+
+    # ------------------------------------------------------------- queries
+    def head(self, q) -> np.ndarray:
+        """The head's position [m] (global) in coordinates q."""
+        return self.head_ref + q[self.head_xyz]
+
+    def head_rise(self, r3: np.ndarray, t: float) -> float:
+        """The head's height above the base along zeta at t, less its start height [m]."""
+        b, A = self.motion.at(t)
+        zeta = A[:, 2]
+        return (r3[0] - b[0]) * zeta[0] + (r3[1] - b[1]) * zeta[1] + (r3[2] - b[2]) * zeta[2] - self.z0[2]
+
+    def head_step(self, views, zeta) -> float:
+        """The head's displacement along zeta [m] that Exudyn's Newton step from the iterate
+        makes without a contact force: the three masses' residuals along their joints'
+        free direction (stages, preloads and uplift along zeta, gravity, inertia, turn
+        loads) and the base's offset from where the step takes it, through the
+        pantograph's step matrix, plus the head's move across the held rows onto its
+        joint's line."""
+        pant, h = self.pant, self.passage.dt_s
+        base_k = pant.k[0] + NEWMARK_GAMMA / (NEWMARK_BETA * h) * pant.c[0]
+        return head_step(views.q, views.v, views.a, self.chain_xyz, self.chain_ref, pant.k, pant.c, self.stage_len,
+                         self.axial_N, pant.m, self.held_zeta, self.turn_force, self.base_end, self.rows,
+                         self.offsets[2], zeta, self.head_step_inverse[2], base_k)
+
+    def head_displacement(self) -> np.ndarray:
+        """The head's current displacement from its reference position [m] (global)."""
+        return self.mbs.systemData.GetODE2Coordinates(copy=False)[self.head_xyz]
+
+    def base_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """The base's current position [m] and frame (the track frame at its position)."""
+        node = self.mbs.GetObject(self.base)['nodeNumber']
+        r = np.array(self.mbs.GetNodeOutput(node, exu.OutputVariableType.Position))
+        return r, self.motion.frame_at(self.mbs.systemData.GetTime())
+
+    def handover(self, q, v, a) -> PantographHandover:
+        return PantographHandover(self.chain_ref + q[self.chain_xyz], v[self.chain_xyz], self.z0.copy(),
+                                  np.array(self.stage_len, float), np.array(self.stage_pre, float), self.rows.copy(),
+                                  a[self.chain_xyz])
