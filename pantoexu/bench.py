@@ -33,12 +33,13 @@ from __future__ import annotations
 import dataclasses
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 from scipy.sparse.linalg import splu
 
+from .benchmarks import BENCH_CASES
 from .case import Case, Segment, load_case
+from .constants import NEWMARK_BETA, NEWMARK_GAMMA
 from .catenary.assemble import node_dofs
 from .catenary.frames import element_to_nodal, model_catenary, nodal_frames
 from .contact import WireDofs, contact
@@ -47,8 +48,8 @@ from .monolithic import MonolithicModel
 from .passage import base_pose, plan_passage, strip_ends
 from .window import simulate_windowed, span_window
 
-CASES = Path(__file__).resolve().parents[1] / "cases" / "curve_insertion"
-BETA, GAMMA = 0.25, 0.5
+CASES = BENCH_CASES  # package data: the bench runs from any install
+BETA, GAMMA = NEWMARK_BETA, NEWMARK_GAMMA
 
 
 def case_with_spans(case: Case, n_spans: int, curved: bool) -> Case:

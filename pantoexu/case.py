@@ -7,9 +7,9 @@ command line turns it into exit code 2.
 Example
 -------
 >>> from pantoexu.case import load_case
->>> case = load_case("cases/curve_insertion/straight.toml")   # doctest: +SKIP
->>> case.catenary.contact_wire.tension_N                      # doctest: +SKIP
-22000.0
+>>> case = load_case("tests/data/short_straight.toml")
+>>> case.catenary.contact_wire.tension_N, case.run.speed_kmh
+(22000.0, 300.0)
 """
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ import copy
 import difflib
 import math
 import tomllib
-from dataclasses import dataclass, field, replace
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -43,8 +43,8 @@ def short(value: Any, limit: int = 60) -> str:
     """A value as a message shows it: numbers to six significant digits, strings and
     lists cut after `limit` characters or 8 entries.
 
-    >>> short(1e300), short(10**301), short(0.1 + 0.2), short("x" * 100)[-18:]
-    ('1e+300', '1e+301', '0.3', "'... (100 characters)")
+    >>> short(1e300), short(10**301), short(0.1 + 0.2), len(short("x" * 100_000))
+    ('1e+300', '1e+301', '0.3', 85)
     """
     if isinstance(value, bool):
         return "true" if value else "false"
@@ -460,22 +460,24 @@ def _read_droppers(r: _Reader) -> Droppers:
     return d
 
 
-def _read_catenary(r: _Reader, n_line_m: float) -> CatenarySpec:
-    cw = _read_wire(r.sub("contact_wire"))
-    mw = _read_wire(r.sub("messenger_wire"))
-    drop = _read_droppers(r.sub("droppers"))
-    sa_r = r.sub("steady_arm")
-    sa = SteadyArm(sa_r.number("length_m", 1.0, min=0.2, max=5.0, why="steady arms are 0.5-2 m long"),
-                   sa_r.number("mass_kg", 1.0, min=0.0, max=20.0, why="steady arms weigh 0.3-3 kg"),
-                   sa_r.number("EA_N", 1e7, min=1e3, max=1e10, why="a steady arm and its support: 1e4-1e8 N"),
-                   sa_r.number("clamp_kg", 0.2, min=0.0, max=5.0, why="steady-arm clamps weigh 0.1-1 kg"))
-    sa_r.finish()
-    ms_r = r.sub("messenger_support")
-    ms = MessengerSupport(ms_r.number("stiffness_N_per_m", min=1e3, max=1e9,
-                                      why="messenger supports: 1e4-1e7 N/m"),
-                          ms_r.number("damping_Ns_per_m", 0.0, min=0.0, max=1e5))
-    ms_r.finish()
+def _read_steady_arm(r: _Reader) -> SteadyArm:
+    sa = SteadyArm(r.number("length_m", 1.0, min=0.2, max=5.0, why="steady arms are 0.5-2 m long"),
+                   r.number("mass_kg", 1.0, min=0.0, max=20.0, why="steady arms weigh 0.3-3 kg"),
+                   r.number("EA_N", 1e7, min=1e3, max=1e10, why="a steady arm and its support: 1e4-1e8 N"),
+                   r.number("clamp_kg", 0.2, min=0.0, max=5.0, why="steady-arm clamps weigh 0.1-1 kg"))
+    r.finish()
+    return sa
 
+
+def _read_messenger_support(r: _Reader) -> MessengerSupport:
+    ms = MessengerSupport(r.number("stiffness_N_per_m", min=1e3, max=1e9, why="messenger supports: 1e4-1e7 N/m"),
+                          r.number("damping_Ns_per_m", 0.0, min=0.0, max=1e5))
+    r.finish()
+    return ms
+
+
+def _read_spans(r: _Reader) -> tuple[tuple[float, ...] | None, str | None]:
+    """span_lengths_m, or n_spans with span_m, or span_rule: (spans, rule)."""
     spans = r.numbers("span_lengths_m", None)
     span_rule = r.text("span_rule", None)
     if spans is None and r.has("n_spans"):
@@ -494,7 +496,11 @@ def _read_catenary(r: _Reader, n_line_m: float) -> CatenarySpec:
         raise r.fail("span_lengths_m", "<missing>", "give span_lengths_m, n_spans with span_m, or span_rule")
     elif span_rule not in rule_names():
         raise r.fail("span_rule", span_rule, f"allowed: {', '.join(rule_names())}")
+    return spans, span_rule
 
+
+def _read_staggers(r: _Reader) -> tuple[tuple[StaggerRange, ...], str | None]:
+    """stagger_mm and stagger_ranges, or stagger_rule: (ranges by first pole, rule)."""
     stagger_rule = r.text("stagger_rule", None)
     staggers = []
     if r.has("stagger_mm"):
@@ -513,7 +519,10 @@ def _read_catenary(r: _Reader, n_line_m: float) -> CatenarySpec:
         raise r.fail("stagger_ranges", staggers[0].from_pole, "the first stagger range must start at pole 0")
     if stagger_rule is not None and stagger_rule not in rule_names():
         raise r.fail("stagger_rule", stagger_rule, f"allowed: {', '.join(rule_names())}")
+    return tuple(staggers), stagger_rule
 
+
+def _read_sections(r: _Reader) -> tuple[Section, ...]:
     sections = []
     for t in r.tables("sections"):
         first, last = t.number("first_pole", integer=True, min=0), t.number("last_pole", integer=True, min=1)
@@ -529,7 +538,18 @@ def _read_catenary(r: _Reader, n_line_m: float) -> CatenarySpec:
             u.finish()
         sections.append(Section(first, last, tuple(sorted(supports, key=lambda o: o.pole))))
         t.finish()
+    return tuple(sections)
 
+
+def _read_catenary(r: _Reader, n_line_m: float) -> CatenarySpec:
+    cw = _read_wire(r.sub("contact_wire"))
+    mw = _read_wire(r.sub("messenger_wire"))
+    drop = _read_droppers(r.sub("droppers"))
+    sa = _read_steady_arm(r.sub("steady_arm"))
+    ms = _read_messenger_support(r.sub("messenger_support"))
+    spans, span_rule = _read_spans(r)
+    staggers, stagger_rule = _read_staggers(r)
+    sections = _read_sections(r)
     spec = CatenarySpec(
         contact_wire=cw, messenger_wire=mw, droppers=drop, steady_arm=sa, messenger_support=ms,
         contact_wire_height_m=r.number("contact_wire_height_m", min=3.0, max=8.0),
@@ -539,9 +559,9 @@ def _read_catenary(r: _Reader, n_line_m: float) -> CatenarySpec:
         rayleigh_beta_s=r.number("rayleigh_beta_s", 0.0, min=0.0, max=0.01, why="catenaries: about 1e-5-1e-3 s"),
         start_s_m=r.number("start_s_m", 0.0, min=0.0),
         span_lengths_m=spans, span_rule=span_rule,
-        staggers=tuple(staggers), stagger_rule=stagger_rule,
+        staggers=staggers, stagger_rule=stagger_rule,
         pole_side=r.text("pole_side", "outside", choices=("outside", "inside", "left", "right")),
-        sections=tuple(sections),
+        sections=sections,
         elements_between_droppers=r.number("elements_between_droppers", 6, integer=True, min=1, max=50),
     )
     r.finish()
@@ -754,6 +774,78 @@ def set_field(data: dict, path: str, value: Any, file: str) -> None:
     node[keys[-1]] = value
 
 
+def case_data(case: Case) -> dict:
+    """The TOML document of a Case, such that parse_case(case_data(case)) == case: a case
+    built or changed in code, written as a case file (output.toml_text) or re-checked.
+
+    >>> case = load_case("tests/data/short_straight.toml")
+    >>> parse_case(case_data(case), case.file) == case
+    True
+    """
+    cat, run = case.catenary, case.run
+    c = {"contact_wire": asdict(cat.contact_wire), "messenger_wire": asdict(cat.messenger_wire),
+         "droppers": _lists(asdict(cat.droppers)), "steady_arm": asdict(cat.steady_arm),
+         "messenger_support": asdict(cat.messenger_support)}
+    c.update({k: getattr(cat, k) for k in ("contact_wire_height_m", "encumbrance_m", "rayleigh_alpha_1ps",
+                                           "rayleigh_beta_s", "start_s_m", "pole_side", "elements_between_droppers")})
+    if cat.span_lengths_m is not None:
+        c["span_lengths_m"] = list(cat.span_lengths_m)
+    else:
+        c["span_rule"] = cat.span_rule
+    if cat.stagger_rule is not None:
+        c["stagger_rule"] = cat.stagger_rule
+    else:
+        c["stagger_mm"] = [cat.staggers[0].b1_mm, cat.staggers[0].b2_mm]
+        c["stagger_ranges"] = [{"from_pole": st.from_pole, "stagger_mm": [st.b1_mm, st.b2_mm]}
+                               for st in cat.staggers[1:]]
+    c["sections"] = [{"first_pole": sec.first_pole, "last_pole": sec.last_pole,
+                      "supports": [asdict(o) for o in sec.supports]} for sec in cat.sections]
+    r = {"speed_kmh": run.speed_kmh, "dt_s": run.dt_s, "window_m": list(run.window_m), "filter_hz": run.filter_hz,
+         "uplift_allowance_m": run.uplift_allowance_m, "windows": {n: list(w) for n, w in run.windows},
+         "allow_speed_above_wave_speed": run.allow_speed_above_wave_speed}
+    if run.start_m is not None:
+        r["start_m"] = run.start_m
+    if run.dynamic_spans is not None:
+        r["dynamic_spans"] = list(run.dynamic_spans)
+    return {"name": case.name, "description": case.description, "track": _track_data(case.track), "catenary": c,
+            "pantograph": asdict(case.pantograph), "contact": asdict(case.contact), "run": r}
+
+
+def _lists(d: dict) -> dict:
+    return {k: list(v) if isinstance(v, tuple) else v for k, v in d.items()}
+
+
+def _track_data(t: TrackSpec) -> dict:
+    d: dict[str, Any] = {"rail_distance_m": t.rail_distance_m}
+    if t.table is not None:
+        d["table"] = _lists(asdict(t.table))
+    else:
+        d["segments"] = [{"type": seg.kind, "length_m": seg.length_m}
+                         | ({"radius_m": seg.radius_m, "cant_mm": seg.cant_mm} if seg.kind != "straight" else {})
+                         for seg in t.segments]
+        for seg, sd in zip(t.segments, d["segments"]):
+            if seg.kind == "clothoid" and math.isinf(seg.radius_m):
+                del sd["radius_m"]  # leads back to straight track
+    if t.profile_s_m:
+        d["profile"] = {"s_m": list(t.profile_s_m), "z_m": list(t.profile_z_m)}
+    return d
+
+
+def document(case: Case) -> dict:
+    """The case's TOML document: the one it was read from, unless it was changed in code
+    since (dataclasses.replace), then its own (case_data)."""
+    if case.data is not None and parse_case(case.data, case.file) == case:
+        return case.data
+    return case_data(case)
+
+
+def check_case(case: Case) -> Case:
+    """The case validated as a case file would be: a Case read from a file as it is, one
+    built or changed in code (dataclasses.replace) checked field by field (CaseError)."""
+    data = document(case)
+    return case if data is case.data else parse_case(data, case.file)
+
+
 def vary(case: Case, overrides: dict[str, Any]) -> Case:
     """The case with fields changed by their dotted paths in the case file, validated as
     the file would be (CaseError, one line, names the field).
@@ -766,9 +858,7 @@ def vary(case: Case, overrides: dict[str, Any]) -> Case:
     ...
     pantoexu.case.CaseError: tests/data/short_straight.toml: field 'run.speed_kmh' = -5: must be > 0
     """
-    if case.data is None:
-        raise TypeError("vary needs a case read by load_case or parse_case (it changes the case's TOML document)")
-    data = copy.deepcopy(case.data)
+    data = copy.deepcopy(document(case))
     for path, value in overrides.items():
         set_field(data, path, value, case.file)
     return parse_case(data, case.file)

@@ -80,14 +80,14 @@ def _positive(name):
     return parse
 
 
-def _print_window(label: str, summary: dict) -> None:
-    cf, lim = summary["contact_force_N"], summary["limits"]
-    print(f"{label} window {summary['window_m'][0]:g}-{summary['window_m'][1]:g} m: "
-          f"mean {cf['mean']:.1f} N, std {cf['std']:.1f} N, max {cf['max']:.1f} N, min {cf['min']:.1f} N, "
-          f"loss {summary['contact_loss_percent']:.2f} %")
-    print(f"  limits: F_max <= 350 N {'OK' if lim['fmax_ok'] else 'EXCEEDED'}, std <= 0.3 F_m "
-          f"{'OK' if lim['std_ok'] else 'EXCEEDED'}; uplift at arms: "
-          + ", ".join(f"{a['pole_s_m']:.0f} m {a['uplift_m'] * 1000:.1f} mm" for a in summary["steady_arm_uplift_m"]))
+def _print_window(label: str, summary) -> None:
+    cf, lim = summary.contact_force_N, summary.limits
+    print(f"{label} window {summary.window_m[0]:g}-{summary.window_m[1]:g} m: "
+          f"mean {cf.mean:.1f} N, std {cf.std:.1f} N, max {cf.max:.1f} N, min {cf.min:.1f} N, "
+          f"loss {summary.contact_loss_percent:.2f} %")
+    print(f"  limits: F_max <= {lim.fmax_N:g} N {'OK' if lim.fmax_ok else 'EXCEEDED'}, std <= 0.3 F_m "
+          f"{'OK' if lim.std_ok else 'EXCEEDED'}; uplift at arms: "
+          + ", ".join(f"{a.pole_s_m:.0f} m {a.uplift_m * 1000:.1f} mm" for a in summary.steady_arm_uplift_m))
 
 
 def _cmd_run(args) -> int:
@@ -110,7 +110,7 @@ def _cmd_run(args) -> int:
     _print_window(f"{case.name} [{args.solver}]", summary)
     for name, w in case.run.windows:
         _print_window(f"  {name}", statistics(run, w))
-    print(f"  {summary['simulated_time_s']:.2f} s simulated in {summary['wall_time_s']:.1f} s "
+    print(f"  {summary.simulated_time_s:.2f} s simulated in {summary.wall_time_s:.1f} s "
           f"({time.perf_counter() - t0:.1f} s in all); wrote {args.out}/summary.json, contact_force.csv, "
           f"contact_force.png")
     return 0
@@ -193,8 +193,8 @@ def _cmd_tune(args) -> int:
     state = initialise(case)
     F0, stats = tune_uplift(state, args.mean_force, args.solver, progress=True)
     print(f"{F0:.2f}")
-    print(f"static uplift {F0:.2f} N gives mean contact force {stats['contact_force_N']['mean']:.2f} N "
-          f"in {stats['window_m'][0]:g}-{stats['window_m'][1]:g} m", file=sys.stderr)
+    print(f"static uplift {F0:.2f} N gives mean contact force {stats.contact_force_N.mean:.2f} N "
+          f"in {stats.window_m[0]:g}-{stats.window_m[1]:g} m", file=sys.stderr)
     return 0
 
 
@@ -290,6 +290,13 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("case")
     s.add_argument("--out", required=True, help="output folder")
     s.set_defaults(func=_cmd_statics)
+    _add_run(sub)
+    _add_sweep(sub)
+    _add_other(sub)
+    return p
+
+
+def _add_run(sub) -> None:
     r = sub.add_parser("run", help="simulate the passage and report contact quality")
     r.add_argument("case")
     r.add_argument("--out", required=True, help="output folder")
@@ -303,6 +310,9 @@ def build_parser() -> argparse.ArgumentParser:
                           "overrides the case's [run] dynamic_spans)")
     r.add_argument("--whole-line", action="store_true", help="the whole catenary dynamic, whatever the case says")
     r.set_defaults(func=_cmd_run)
+
+
+def _add_sweep(sub) -> None:
     sw = sub.add_parser("sweep", help="many runs on all cores: case files times parameter variations")
     sw.add_argument("cases", nargs="+", metavar="CASE")
     sw.add_argument("--out", required=True, help="output folder: one run directory per job, sweep_results.json/.csv")
@@ -315,6 +325,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_dynamic_spans(sw, "only these spans around the pantograph dynamic (overrides the cases)")
     sw.add_argument("--whole-line", action="store_true", help="the whole catenary dynamic, whatever the cases say")
     sw.set_defaults(func=_cmd_sweep)
+
+
+def _add_other(sub) -> None:
     t = sub.add_parser("tune", help="find the static uplift that gives a mean contact force")
     t.add_argument("case")
     t.add_argument("--mean-force", type=_positive("--mean-force"), required=True, help="target mean force [N]")
@@ -344,7 +357,6 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--repeat", type=_positive_int("--repeat"), default=1,
                    help="medians of this many alternated measurements per row (default 1)")
     b.set_defaults(func=_cmd_bench)
-    return p
 
 
 def _one_line(text: str, limit: int = 600) -> str:

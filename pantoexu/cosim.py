@@ -34,12 +34,12 @@ from scipy.sparse.linalg import splu
 from .catenary.assemble import node_dofs
 from .catenary.beam import local_axes
 from .catenary.statics import StaticState
-from .pantograph import G
+from .constants import G, NEWMARK_BETA, NEWMARK_GAMMA
 from . import interrupt
 from .passage import (Recorder, Run, SimulationError, SnapshotRecorder, base_pose, quasi_static_contact, solver_inputs,
                       strip_ends)
 
-BETA, GAMMA = 0.25, 0.5
+BETA, GAMMA = NEWMARK_BETA, NEWMARK_GAMMA
 TOL_M = 1e-7  # dropper elongation change that ends the slack iteration
 SLACK_TOL_N = 1e-3  # a dropper changes state only when |N| exceeds this
 RUNAWAY_M = 1.5
@@ -103,7 +103,7 @@ class CoSimulation:
         self.snapshot_every_s = snapshot_every_s
         self.start = quasi_static_contact(state, self.pant, self.passage, self.passage.start_m)
         self._setup_catenary()
-        self._setup_pantograph()
+        self.pantograph = PantographBDF(state, self.pant, self.passage, self.start)
 
     # ------------------------------------------------------------------ catenary
     def _setup_catenary(self):
@@ -269,46 +269,6 @@ class CoSimulation:
         c = self.N0[s] + self.k[s] * (Bs @ u_new + self.beta_r * (Bs @ v_new))
         return Bs.T @ c
 
-    # ---------------------------------------------------------------- pantograph
-    def _setup_pantograph(self):
-        st, pant, pas = self.state, self.pant, self.passage
-        s = np.linspace(pas.start_m, pas.end_m, max(8, int((pas.end_m - pas.start_m) / 0.25) + 1))
-        v = pas.speed_mps
-        acc, w2, gz = [], [], []
-        h = [0.0, 0.0, pant.roof_height_m]
-        for x in s:
-            _, d2r, dA = st.track.pose_rates(x, h)
-            A = st.track.frame(x)
-            zeta, dzeta = A[:, 2], dA[:, 2]
-            acc.append(v * v * d2r @ zeta)
-            w2.append(v * v * dzeta @ dzeta)
-            gz.append(G * zeta[2])
-        t = (s - pas.start_m) / v
-        self.base_acc = CubicSpline(t, np.array(acc) + np.array(gz))  # r_0'' . zeta + g zeta_z
-        self.omega2 = CubicSpline(t, np.array(w2))
-        _, A0 = base_pose(st, pant, pas.start_m)
-        z3 = self.start.z3_m
-        gap = 0.15
-        self.z_ref = np.array([z3 - 2 * gap, z3 - gap, z3])
-        F = self.start.force_N
-        self.pre = pant.stage_preloads(F, G * A0[2, 2])
-        self.lengths = np.diff(np.concatenate([[0.0], self.z_ref]))
-        self.f_hist = [(0.0, F), (-pas.dt_s, F)]  # (t, force), newest first
-
-    def _force_at(self, t):
-        (t1, f1), (t0, f0) = self.f_hist
-        return max(0.0, f1 + (f1 - f0) * (t - t1) / (t1 - t0))
-
-    def _rhs(self, t, y):
-        p = self.pant
-        z, zd = y[:3], y[3:]
-        L = np.diff(np.concatenate([[0.0], z]))
-        Ld = np.diff(np.concatenate([[0.0], zd]))
-        P = self.pre + p.k * (self.lengths - L) - p.c * Ld  # stage compressions, pushing apart
-        F = np.array([P[0] - P[1] + p.uplift_N, P[1] - P[2], P[2] - self._force_at(t)])
-        acc = F / p.m - self.base_acc(t) + z * self.omega2(t)
-        return np.concatenate([zd, acc])
-
     # -------------------------------------------------------------------- the run
     def simulate(self) -> Run:
         st, pas, pant = self.state, self.passage, self.pant
@@ -316,7 +276,8 @@ class CoSimulation:
         Kp, r_w = pas.contact_stiffness, pas.wire_radius_m
         # initial accelerations of the catenary from its equations (static start: ~0)
         b = np.zeros(len(self.u))
-        ra, rb, zeta = self._strip(0.0, self.z_ref[2])
+        bdf = self.pantograph
+        ra, rb, zeta = self._strip(0.0, bdf.z_ref[2])
         hits = self._contact_geometry(self.u, ra, rb, zeta, r_w)
         wire_force0 = np.zeros(len(self.wires))
         for w, e, xi, N in hits:
@@ -329,27 +290,14 @@ class CoSimulation:
         rec = Recorder(n + 1, len(self.arm_pos), len(self.wires))
         rec.add(0.0, wire_force0, 0.0, self.u[self.arm_pos] - self.arm_static)
         snaps = SnapshotRecorder(self.snapshot_every_s, h)
-        self._snapshot(snaps, 0, 0.0, self.z_ref[2])
+        self._snapshot(snaps, 0, 0.0, bdf.z_ref[2])
         self.max_slack = int(self.slack.sum())
-        y0 = np.concatenate([self.z_ref, np.zeros(3)])
-        ode = BDF(self._rhs, 0.0, y0, t_bound=pas.duration_s + 2 * h, max_step=h, rtol=1e-8, atol=1e-10)
-        wall0 = time.perf_counter()
-        last = wall0
-
-        def advance(t_target):
-            while ode.t < t_target - 1e-14:
-                msg = ode.step()
-                if ode.status == "failed":
-                    raise SimulationError(f"pantograph BDF failed at t = {ode.t:.4f} s: {msg}")
-            return ode.dense_output()
-
-        dense = advance(h)
+        wall0 = last = time.perf_counter()
+        bdf.advance(h)
         for k in range(n):
             t1 = (k + 1) * h
             interrupt.check(k * h, float(pas.s_at(k * h)))
-            if dense.t_max < t1 - 1e-14 or dense.t_min > t1 + 1e-14:
-                dense = ode.dense_output()
-            z3 = float(dense(t1)[2]) if dense.t_min <= t1 <= dense.t_max + 1e-14 else float(ode.y[2])
+            z3 = bdf.head_at(t1)
             ra, rb, zeta = self._strip(t1, z3)
             wire_force, lateral, n_hits = self._catenary_step(ra, rb, zeta, r_w, Kp)
             force = float(wire_force.sum())
@@ -357,15 +305,15 @@ class CoSimulation:
                 raise SimulationError(f"no contact wire crosses the strip at t = {t1:.4f} s "
                                       f"(s = {float(pas.s_at(t1)):.2f} m)")
             arm = self.u[self.arm_pos] - self.arm_static
-            if not np.isfinite(force) or np.abs(arm).max() > RUNAWAY_M or abs(z3 - self.z_ref[2]) > RUNAWAY_M:
+            if not np.isfinite(force) or np.abs(arm).max() > RUNAWAY_M or abs(z3 - bdf.z_ref[2]) > RUNAWAY_M:
                 raise SimulationError(f"runaway or non-finite solution at t = {t1:.4f} s "
                                       f"(s = {float(pas.s_at(t1)):.2f} m)")
             rec.add(t1, wire_force, lateral, arm)
             self._snapshot(snaps, k + 1, t1, z3)
             self.max_slack = max(self.max_slack, int(self.slack.sum()))
-            self.f_hist = [(t1, force), self.f_hist[0]]
+            bdf.f_hist = [(t1, force), bdf.f_hist[0]]
             if k + 1 < n:
-                dense = advance(t1 + h)
+                bdf.advance(t1 + h)
             now = time.perf_counter()
             if self.progress and now - last > 2.0:
                 last = now
@@ -398,3 +346,71 @@ class CoSimulation:
         r0, A = base_pose(self.state, self.pant, float(self.passage.s_at(t)))
         ra, rb = strip_ends(r0 + z3 * A[:, 2], A, self.pant.strip_length_m)
         return ra, rb, A[:, 2]
+
+
+class PantographBDF:
+    """The reference's pantograph: the three masses' heights z (3,) above the base along
+    zeta_0 [m] in their own equations (module docstring), integrated by scipy's BDF with
+    steps no longer than the catenary's. The contact force it feels is extrapolated
+    linearly from the last two catenary steps (f_hist: (t, force) newest first), clipped
+    at zero."""
+
+    def __init__(self, state: StaticState, pant, pas, start):
+        self.pant = pant
+        st = state
+        s = np.linspace(pas.start_m, pas.end_m, max(8, int((pas.end_m - pas.start_m) / 0.25) + 1))
+        v = pas.speed_mps
+        acc, w2, gz = [], [], []
+        h = [0.0, 0.0, pant.roof_height_m]
+        for x in s:
+            _, d2r, dA = st.track.pose_rates(x, h)
+            A = st.track.frame(x)
+            zeta, dzeta = A[:, 2], dA[:, 2]
+            acc.append(v * v * d2r @ zeta)
+            w2.append(v * v * dzeta @ dzeta)
+            gz.append(G * zeta[2])
+        t = (s - pas.start_m) / v
+        self.base_acc = CubicSpline(t, np.array(acc) + np.array(gz))  # r_0'' . zeta + g zeta_z
+        self.omega2 = CubicSpline(t, np.array(w2))
+        _, A0 = base_pose(st, pant, pas.start_m)
+        z3 = start.z3_m
+        gap = 0.15
+        self.z_ref = np.array([z3 - 2 * gap, z3 - gap, z3])
+        F = start.force_N
+        self.pre = pant.stage_preloads(F, G * A0[2, 2])
+        self.lengths = np.diff(np.concatenate([[0.0], self.z_ref]))
+        self.f_hist = [(0.0, F), (-pas.dt_s, F)]  # (t, force), newest first
+        y0 = np.concatenate([self.z_ref, np.zeros(3)])
+        self.ode = BDF(self._rhs, 0.0, y0, t_bound=pas.duration_s + 2 * pas.dt_s, max_step=pas.dt_s, rtol=1e-8,
+                       atol=1e-10)
+        self.dense = None
+
+    def _force_at(self, t):
+        (t1, f1), (t0, f0) = self.f_hist
+        return max(0.0, f1 + (f1 - f0) * (t - t1) / (t1 - t0))
+
+    def _rhs(self, t, y):
+        p = self.pant
+        z, zd = y[:3], y[3:]
+        L = np.diff(np.concatenate([[0.0], z]))
+        Ld = np.diff(np.concatenate([[0.0], zd]))
+        P = self.pre + p.k * (self.lengths - L) - p.c * Ld  # stage compressions, pushing apart
+        F = np.array([P[0] - P[1] + p.uplift_N, P[1] - P[2], P[2] - self._force_at(t)])
+        acc = F / p.m - self.base_acc(t) + z * self.omega2(t)
+        return np.concatenate([zd, acc])
+
+    def advance(self, t_target: float) -> None:
+        """Integrate up to t_target [s]."""
+        ode = self.ode
+        while ode.t < t_target - 1e-14:
+            msg = ode.step()
+            if ode.status == "failed":
+                raise SimulationError(f"pantograph BDF failed at t = {ode.t:.4f} s: {msg}")
+        self.dense = ode.dense_output()
+
+    def head_at(self, t: float) -> float:
+        """The head's height above the base along zeta_0 at t [m] (dense output)."""
+        dense, ode = self.dense, self.ode
+        if dense.t_max < t - 1e-14 or dense.t_min > t + 1e-14:
+            dense = self.dense = ode.dense_output()
+        return float(dense(t)[2]) if dense.t_min <= t <= dense.t_max + 1e-14 else float(ode.y[2])

@@ -13,12 +13,12 @@ belong to one section and one span.
 
 Example
 -------
->>> from pantoexu.case import load_case                      # doctest: +SKIP
->>> from pantoexu.track import Track                         # doctest: +SKIP
->>> case = load_case("cases/curve_insertion/straight.toml")  # doctest: +SKIP
->>> lay = build_layout(case, Track.from_spec(case.track))    # doctest: +SKIP
->>> lay.n_poles, lay.n_droppers                              # doctest: +SKIP
-(23, 198)
+>>> from pantoexu.case import load_case
+>>> from pantoexu.track import Track
+>>> case = load_case("tests/data/short_straight.toml")
+>>> lay = build_layout(case, Track.from_spec(case.track))
+>>> lay.n_poles, lay.n_droppers
+(5, 36)
 """
 from __future__ import annotations
 
@@ -27,10 +27,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .case import Case, CaseError, Section
+from .constants import G
 from .rules import RuleError, rule_row
 from .track import Track
 
-G = 9.81  # m/s^2
 
 
 @dataclass(frozen=True)

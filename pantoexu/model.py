@@ -2,16 +2,16 @@
 
 Example
 -------
->>> from pantoexu import load_case, initialise                 # doctest: +SKIP
->>> state = initialise(load_case("cases/curve_insertion/straight.toml"))  # doctest: +SKIP
->>> state.cw_deviation_m < 1e-3                                # doctest: +SKIP
-True
+>>> from pantoexu import load_case, initialise
+>>> state = initialise(load_case("tests/data/short_straight.toml"))
+>>> bool(state.cw_deviation_m < 1e-3), bool(state.taut.all()), describe(state.case)["dofs"]
+(True, True, 2892)
 """
 from __future__ import annotations
 
 from dataclasses import asdict
 
-from .case import Case, check_start
+from .case import Case, check_case, check_start
 from .catenary.mesh import Mesh, build_mesh
 from .catenary.statics import StaticState
 from .catenary.statics import initialise as _initialise
@@ -20,7 +20,9 @@ from .track import Track
 
 
 def initialise(case: Case) -> StaticState:
-    """Track, layout, mesh and static initialisation of `case`."""
+    """Track, layout, mesh and static initialisation of `case`, which is checked first as a
+    case file would be (a Case built or changed in code too: case.check_case)."""
+    case = check_case(case)
     track, layout, mesh = _geometry(case)
     return _initialise(case, track, layout, mesh)
 

@@ -16,8 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .case import PantographSpec
+from .constants import G
 
-G = 9.81
 
 
 @dataclass(frozen=True)

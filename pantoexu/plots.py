@@ -9,6 +9,7 @@ import numpy as np  # noqa: E402
 
 from .catenary.mesh import CW  # noqa: E402
 from .catenary.statics import StaticState  # noqa: E402
+from .constants import FMAX_LIMIT_N  # noqa: E402
 from .output import atomic_save_figure  # noqa: E402
 
 
@@ -69,14 +70,14 @@ def plot_contact_force(run, filtered, summary, path) -> None:
     ax.plot(run.s, filtered, color="C0", lw=1.2, label=f"filtered 0-{run.filter_hz:g} Hz")
     a, b = run.window_m
     ax.axvspan(a, b, color="C2", alpha=0.12, label=f"analysis window {a:g}-{b:g} m")
-    cf = summary["contact_force_N"]
-    ax.axhline(summary["limits"]["fmax_N"], color="C3", ls="--", lw=0.9, label="F_max limit 350 N")
-    ax.axhline(cf["mean"], color="C0", ls=":", lw=0.9, label=f"F_m = {cf['mean']:.1f} N")
+    cf = summary.contact_force_N
+    ax.axhline(summary.limits.fmax_N, color="C3", ls="--", lw=0.9, label=f"F_max limit {summary.limits.fmax_N:g} N")
+    ax.axhline(cf.mean, color="C0", ls=":", lw=0.9, label=f"F_m = {cf.mean:.1f} N")
     ax.axhline(0.0, color="k", lw=0.5)
     ax.set_xlabel("pantograph position s [m]")
     ax.set_ylabel("contact force [N]")
-    ax.set_title(f"{run.case} ({run.solver}, {run.speed_kmh:g} km/h): sigma = {cf['std']:.1f} N, "
-                 f"max {cf['max']:.0f} N, loss {summary['contact_loss_percent']:.2f} %")
+    ax.set_title(f"{run.case} ({run.solver}, {run.speed_kmh:g} km/h): sigma = {cf.std:.1f} N, "
+                 f"max {cf.max:.0f} N, loss {summary.contact_loss_percent:.2f} %")
     ax.legend(loc="upper right", fontsize=8, ncol=2)
     fig.tight_layout()
     atomic_save_figure(fig, path, dpi=110)
@@ -89,14 +90,14 @@ def plot_report_forces(runs, path) -> None:
                              squeeze=False)
     for ax, r in zip(axes[:, 0], runs):
         s = r["summary"]
-        a, b = s["window_m"]
+        a, b = s.window_m
         ax.plot(r["s"], r["filtered"], lw=0.9, color="C0")
         ax.axvspan(a, b, color="C2", alpha=0.12)
-        ax.axhline(350.0, color="C3", ls="--", lw=0.8)
-        ax.axhline(s["contact_force_N"]["mean"], color="C0", ls=":", lw=0.8)
+        ax.axhline(s.limits.fmax_N, color="C3", ls="--", lw=0.8)
+        ax.axhline(s.contact_force_N.mean, color="C0", ls=":", lw=0.8)
         ax.set_ylabel("force [N]")
-        ax.set_title(f"{r['label']} ({s['solver']}): F_m {s['contact_force_N']['mean']:.1f} N, "
-                     f"σ {s['contact_force_N']['std']:.1f} N in the window (green); red: 350 N limit",
+        ax.set_title(f"{r['label']} ({s.solver}): F_m {s.contact_force_N.mean:.1f} N, "
+                     f"σ {s.contact_force_N.std:.1f} N in the window (green); red: {s.limits.fmax_N:g} N limit",
                      fontsize=9)
     axes[-1, 0].set_xlabel("pantograph position s [m]")
     fig.tight_layout()
@@ -157,12 +158,12 @@ def plot_report_wire_forces(runs, path) -> None:
             ax.plot(s, wf[:, i], lw=0.7, color=f"C{i}", label=f"contact wire of section {i} (raw)")
         ax.plot(s, r["filtered"], color="k", lw=1.1, label="total, filtered 0-20 Hz")
         for name, w in r["windows"].items():
-            a, b = w["window_m"]
+            a, b = w.window_m
             if b > lo and a < hi:
                 ax.axvspan(a, b, color="C2", alpha=0.12)
                 ax.text(0.5 * (a + b), 0.97, f"{name} window", transform=ax.get_xaxis_transform(),
                         ha="center", va="top", fontsize=8)
-        ax.axhline(350.0, color="C3", ls="--", lw=0.8, label="350 N limit")
+        ax.axhline(FMAX_LIMIT_N, color="C3", ls="--", lw=0.8, label=f"{FMAX_LIMIT_N:g} N limit")
         ax.set_xlim(lo, hi)
         view = (s >= lo) & (s <= hi)
         ax.set_ylim(min(0.0, float(wf[view].min())) - 20.0, max(400.0, 1.1 * float(wf[view].max())))

@@ -14,8 +14,15 @@ how much.
 
 Example
 -------
->>> from pantoexu.render import render_run                         # doctest: +SKIP
->>> render_run("out/straight", "out/straight/passage.png", time_s=8.0)  # doctest: +SKIP
+>>> import tempfile
+>>> from pantoexu import initialise, load_case
+>>> from pantoexu.render import render_case
+>>> out = tempfile.mkdtemp()
+>>> paths = render_case(initialise(load_case("tests/data/short_straight.toml")), out + "/static.png")
+>>> [p.name for p in paths]
+['static.png']
+
+`render_run(run_dir, "passage.png", time_s=8.0)` does the same for a run folder's snapshots.
 """
 from __future__ import annotations
 

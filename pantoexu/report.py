@@ -17,7 +17,9 @@ from pathlib import Path
 
 import numpy as np
 
+from .constants import FMAX_LIMIT_N, STD_LIMIT_FRACTION
 from .output import atomic_write_text
+from .summary import Summary
 
 
 class ReportError(ValueError):
@@ -28,7 +30,7 @@ def load_run_dir(d: Path) -> dict:
     s = d / "summary.json"
     if not s.exists():
         raise ReportError(f"{d}: no summary.json (not a finished run directory)")
-    data = {"dir": d, "summary": json.loads(s.read_text())}
+    data = {"dir": d, "summary": Summary.from_json(json.loads(s.read_text()))}
     csv = np.genfromtxt(d / "contact_force.csv", delimiter=",", names=True)
     data["s"], data["filtered"], data["lateral"] = csv["s_m"], csv["force_filtered_N"], csv["strip_lateral_m"]
     wires = [n for n in csv.dtype.names if n.startswith("wire") and n.endswith("_force_raw_N")]
@@ -37,14 +39,15 @@ def load_run_dir(d: Path) -> dict:
     st = d / "statics.json"
     data["statics"] = json.loads(st.read_text()) if st.exists() else None
     win = d / "windows.json"
-    data["windows"] = json.loads(win.read_text()) if win.exists() else {}
+    data["windows"] = ({name: Summary.from_json(w) for name, w in json.loads(win.read_text()).items()}
+                       if win.exists() else {})
     return data
 
 
 def label_runs(runs: list[dict]) -> None:
     """Each run's label in the table and figures: its case name, or, where several runs
     share a case name (a sweep of one case, say), the case name and its directory's."""
-    names = [r["summary"]["case"] for r in runs]
+    names = [r["summary"].case for r in runs]
     for r, name in zip(runs, names):
         r["label"] = name if names.count(name) == 1 else f"{name} ({Path(r['dir']).name})"
 
@@ -56,15 +59,14 @@ def table(runs: list[dict]) -> str:
     rows = [head, "|" + "---|" * 13]
     entries = [e for r in runs for e in [(r, r["summary"], "")] + [(r, w, name) for name, w in r["windows"].items()]]
     for r, s, name in entries:
-        c = s["contact_force_N"]
-        up = ", ".join(f"{a['pole_s_m']:.0f} m: {a['uplift_m'] * 1000:.1f}" for a in s["steady_arm_uplift_m"])
-        lim = s["limits"]
-        ok = ("F_max ok" if lim["fmax_ok"] else "**F_max > 350 N**") + ", " + \
-             ("σ ok" if lim["std_ok"] else "**σ > 0.3 F_m**")
-        w = f"{s['window_m'][0]:g}–{s['window_m'][1]:g}" + (f" ({name})" if name else "")
-        rows.append(f"| {r['label']} | {s['solver']} | {w} | {c['mean']:.1f} | {c['std']:.1f} | {c['max']:.1f} | "
-                    f"{c['min']:.1f} | {c['amplitude']:.1f} | {c['stat_max']:.1f} | {c['stat_min']:.1f} | "
-                    f"{s['contact_loss_percent']:.2f} | {up} | {ok} |")
+        c, lim = s.contact_force_N, s.limits
+        up = ", ".join(f"{a.pole_s_m:.0f} m: {a.uplift_m * 1000:.1f}" for a in s.steady_arm_uplift_m)
+        ok = ("F_max ok" if lim.fmax_ok else f"**F_max > {lim.fmax_N:g} N**") + ", " + \
+             ("σ ok" if lim.std_ok else f"**σ > {STD_LIMIT_FRACTION:g} F_m**")
+        w = f"{s.window_m[0]:g}–{s.window_m[1]:g}" + (f" ({name})" if name else "")
+        rows.append(f"| {r['label']} | {s.solver} | {w} | {c.mean:.1f} | {c.std:.1f} | {c.max:.1f} | "
+                    f"{c.min:.1f} | {c.amplitude:.1f} | {c.stat_max:.1f} | {c.stat_min:.1f} | "
+                    f"{s.contact_loss_percent:.2f} | {up} | {ok} |")
     return "\n".join(rows) + "\n"
 
 
@@ -84,8 +86,9 @@ def write_report(dirs: list[str | Path], out: str | Path) -> Path:
     if any(r["statics"] for r in runs):
         plot_report_supports([r for r in runs if r["statics"]], out / "supports.png")
         figures.append("supports.png")
-    w = runs[0]["summary"]["window_m"]
+    w = runs[0]["summary"].window_m
     md = ["# Contact quality report\n", f"Analysis window {w[0]:g}–{w[1]:g} m (and the cases' named windows); "
-          f"statistics of the 0–20 Hz filtered contact force; limits F_max ≤ 350 N, σ ≤ 0.3 F_m.\n", table(runs)]
+          f"statistics of the 0–20 Hz filtered contact force; limits F_max ≤ {FMAX_LIMIT_N:g} N, "
+          f"σ ≤ {STD_LIMIT_FRACTION:g} F_m.\n", table(runs)]
     md += [f"![{f}]({f})\n" for f in figures]
     return atomic_write_text(out / "report.md", "\n".join(md))

@@ -22,11 +22,11 @@ from pathlib import Path
 import numpy as np
 from scipy.signal import butter, sosfiltfilt
 
+from .constants import FMAX_LIMIT_N, STD_LIMIT_FRACTION
 from .output import atomic_write_bytes, atomic_write_json, atomic_write_text
 from .passage import Run, Snapshots
+from .summary import ArmUplift, ForceStatistics, Limits, StripSweep, Summary
 
-FMAX_LIMIT_N = 350.0
-STD_LIMIT_FRACTION = 0.3
 
 
 def filtered_force(run: Run) -> np.ndarray:
@@ -46,8 +46,9 @@ def window_mask(run: Run) -> np.ndarray:
     return m
 
 
-def statistics(run: Run, window_m: tuple[float, float] | None = None) -> dict:
-    """The summary of a run (keys fixed by issue 3) in its window, or in `window_m` [m]."""
+def statistics(run: Run, window_m: tuple[float, float] | None = None) -> Summary:
+    """The summary of a run in its window, or in `window_m` [m] (summary.Summary; its
+    to_json() is summary.json)."""
     if window_m is not None:
         run = replace(run, window_m=(float(window_m[0]), float(window_m[1])))
     ff = filtered_force(run)
@@ -55,39 +56,45 @@ def statistics(run: Run, window_m: tuple[float, float] | None = None) -> dict:
     f = ff[w]
     mean, std = float(f.mean()), float(f.std())
     a, b = run.window_m
-    arms = [{"pole_s_m": float(s), "uplift_m": float(np.max(run.arm_dz[:, i]))}
-            for i, s in enumerate(run.arm_s_m) if a - 1e-6 <= s <= b + 1e-6]
-    return {
-        "case": run.case, "solver": run.solver, "speed_kmh": float(run.speed_kmh), "dt_s": float(run.dt_s),
-        "dofs": int(run.dofs), "uplift_force_N": float(run.uplift_force_N), "window_m": [float(a), float(b)],
-        "contact_force_N": {"mean": mean, "std": std, "max": float(f.max()), "min": float(f.min()),
-                            "amplitude": float(f.max() - f.min()), "stat_max": mean + 3 * std,
-                            "stat_min": mean - 3 * std},
-        "contact_loss_percent": float(100.0 * np.mean(run.force[w] <= 0.0)),
-        "steady_arm_uplift_m": arms,
-        "strip_sweep_m": {"min": float(run.lateral[w].min()), "max": float(run.lateral[w].max())},
-        "limits": {"fmax_N": FMAX_LIMIT_N, "fmax_ok": bool(f.max() <= FMAX_LIMIT_N),
-                   "std_max_N": STD_LIMIT_FRACTION * mean, "std_ok": bool(std <= STD_LIMIT_FRACTION * mean)},
-        "simulated_time_s": float(run.t[-1] - run.t[0]), "wall_time_s": float(run.wall_time_s),
-    }
+    arms = tuple(ArmUplift(float(s), float(np.max(run.arm_dz[:, i])))
+                 for i, s in enumerate(run.arm_s_m) if a - 1e-6 <= s <= b + 1e-6)
+    return Summary(
+        run.case, run.solver, float(run.speed_kmh), float(run.dt_s), int(run.dofs), float(run.uplift_force_N),
+        (float(a), float(b)),
+        ForceStatistics(mean, std, float(f.max()), float(f.min()), float(f.max() - f.min()), mean + 3 * std,
+                        mean - 3 * std),
+        float(100.0 * np.mean(run.force[w] <= 0.0)), arms,
+        StripSweep(float(run.lateral[w].min()), float(run.lateral[w].max())),
+        Limits(FMAX_LIMIT_N, bool(f.max() <= FMAX_LIMIT_N), STD_LIMIT_FRACTION * mean,
+               bool(std <= STD_LIMIT_FRACTION * mean)),
+        float(run.t[-1] - run.t[0]), float(run.wall_time_s))
+
+
+def time_series(run: Run) -> dict[str, np.ndarray]:
+    """The run's time series as named columns, one value per recorded step (what
+    contact_force.csv holds; `pandas.DataFrame(time_series(run))` makes a table of it):
+    t_s [s], s_m [m] the pantograph's position, force_raw_N and force_filtered_N [N],
+    strip_lateral_m [m] the contact point on the strip (left +), arm_<s>m_dz_m [m] the
+    contact wire's vertical displacement at each steady arm, and with several contact
+    wires (an overlap) wire<i>_force_raw_N [N]."""
+    cols = {"t_s": run.t, "s_m": run.s, "force_raw_N": run.force, "force_filtered_N": filtered_force(run),
+            "strip_lateral_m": run.lateral}
+    cols.update({f"arm_{s:.0f}m_dz_m": run.arm_dz[:, i] for i, s in enumerate(run.arm_s_m)})
+    if run.wire_force.shape[1] > 1:
+        cols.update({f"wire{i}_force_raw_N": run.wire_force[:, i] for i in range(run.wire_force.shape[1])})
+    return cols
 
 
 def time_series_csv(run: Run) -> str:
-    """One row per step; with several contact wires (an overlap) also each wire's raw force."""
-    ff = filtered_force(run)
-    cols = ["t_s", "s_m", "force_raw_N", "force_filtered_N", "strip_lateral_m"]
-    cols += [f"arm_{s:.0f}m_dz_m" for s in run.arm_s_m]
-    data = [run.t, run.s, run.force, ff, run.lateral, run.arm_dz]
-    if run.wire_force.shape[1] > 1:
-        cols += [f"wire{i}_force_raw_N" for i in range(run.wire_force.shape[1])]
-        data.append(run.wire_force)
-    data = np.column_stack(data)
+    """contact_force.csv: time_series(run), one row per step."""
+    cols = time_series(run)
     buf = io.StringIO()
-    np.savetxt(buf, data, delimiter=",", header=",".join(cols), comments="", fmt="%.9g")
+    np.savetxt(buf, np.column_stack(list(cols.values())), delimiter=",", header=",".join(cols), comments="",
+               fmt="%.9g")
     return buf.getvalue()
 
 
-def write_run(run: Run, out: str | Path, windows=()) -> dict:
+def write_run(run: Run, out: str | Path, windows=()) -> Summary:
     """contact_force.csv, contact_force.png, windows.json (if further named `windows`
     ((name, (start, end)), ...) are given), snapshots.npz (if the run kept snapshots)
     and, last, summary.json in `out`."""
@@ -99,10 +106,10 @@ def write_run(run: Run, out: str | Path, windows=()) -> dict:
     atomic_write_text(out / "contact_force.csv", time_series_csv(run))
     plot_contact_force(run, filtered_force(run), summary, out / "contact_force.png")
     if windows:
-        atomic_write_json(out / "windows.json", {name: statistics(run, w) for name, w in windows})
+        atomic_write_json(out / "windows.json", {name: statistics(run, w).to_json() for name, w in windows})
     if run.snapshots is not None:
         atomic_write_bytes(out / "snapshots.npz", snapshots_npz(run.snapshots))
-    atomic_write_json(out / "summary.json", summary)
+    atomic_write_json(out / "summary.json", summary.to_json())
     return summary
 
 

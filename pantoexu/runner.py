@@ -6,9 +6,13 @@ first, then the run's files with summary.json last (results.write_run). Every fi
 earlier run wrote there is removed before anything else (results.RUN_FILES), so a folder
 never mixes two runs and an interrupted run never leaves one that looks finished.
 
->>> from pantoexu.case import load_case                                  # doctest: +SKIP
->>> case = load_case("cases/curve_insertion/straight.toml")              # doctest: +SKIP
->>> run, summary = run_case(case, "out/straight", dynamic_spans=(2, 3))  # doctest: +SKIP
+>>> import tempfile
+>>> from pathlib import Path
+>>> from pantoexu.case import load_case
+>>> out = Path(tempfile.mkdtemp())
+>>> run, summary = run_case(load_case("tests/data/short_straight.toml"), out, dynamic_spans=(1, 1))
+>>> sorted(p.name for p in out.iterdir())
+['case.toml', 'contact_force.csv', 'contact_force.png', 'statics.json', 'summary.json']
 """
 from __future__ import annotations
 
@@ -17,11 +21,12 @@ from pathlib import Path
 
 from .case import Case
 from .passage import Run
+from .summary import Summary
 
 
 def run_case(case: Case, out: str | Path, *, case_toml: str | None = None, solver: str = "exudyn",
              dt_s: float | None = None, uplift_N: float | None = None, snapshot_every_s: float = 0.0,
-             dynamic_spans: tuple[int, int] | None | str = "case", progress: bool = False) -> tuple[Run, dict]:
+             dynamic_spans: tuple[int, int] | None | str = "case", progress: bool = False) -> tuple[Run, Summary]:
     """Initialise `case`, simulate it (pantoexu.simulate's options) and write the run to `out`.
 
     case_toml: the case file's text to keep as out/case.toml (default: the case's file;
@@ -38,7 +43,7 @@ def run_case(case: Case, out: str | Path, *, case_toml: str | None = None, solve
         print(f"initialising {case.name} ...", file=sys.stderr)
     state = initialise(case)
     atomic_write_json(out / "statics.json", statics_summary(state))
-    atomic_write_text(out / "case.toml", case_toml if case_toml is not None else _case_text(case))
+    atomic_write_text(out / "case.toml", case_toml if case_toml is not None else _case_text(state.case))
     if progress:
         print(f"simulating with {solver} ...", file=sys.stderr)
     run = simulate(state, solver, dt_s, uplift_N, progress=progress, snapshot_every_s=snapshot_every_s,
@@ -48,11 +53,11 @@ def run_case(case: Case, out: str | Path, *, case_toml: str | None = None, solve
 
 def _case_text(case: Case) -> str:
     """The case file's own text (its comments kept), or the TOML document of a case that
-    was changed in code."""
-    from .case import read_case_data
+    was changed in code (case.vary, dataclasses.replace)."""
+    from .case import document, read_case_data
     from .output import toml_text
 
-    path = Path(case.file)
-    if case.data is not None and (not path.is_file() or read_case_data(path) != case.data):
-        return toml_text(case.data)
+    path, data = Path(case.file), document(case)
+    if not path.is_file() or read_case_data(path) != data:
+        return toml_text(data)
     return path.read_text(encoding="utf-8")

@@ -2,10 +2,12 @@
 
 Example
 -------
->>> import pantoexu                                                      # doctest: +SKIP
->>> state = pantoexu.initialise(pantoexu.load_case("cases/curve_insertion/straight.toml"))  # doctest: +SKIP
->>> run = pantoexu.simulate(state)                                       # doctest: +SKIP
->>> pantoexu.statistics(run)["contact_force_N"]["mean"]                  # doctest: +SKIP
+>>> import pantoexu
+>>> state = pantoexu.initialise(pantoexu.load_case("tests/data/short_straight.toml"))
+>>> mono = pantoexu.simulate(state, start_m=57.0, end_m=60.0)
+>>> ref = pantoexu.simulate(state, "cosim", start_m=57.0, end_m=60.0)
+>>> bool(abs(mono.force.mean() / ref.force.mean() - 1) < 0.01), mono.solver, ref.solver
+(True, 'exudyn', 'cosim')
 """
 from __future__ import annotations
 
@@ -98,7 +100,7 @@ def tune_uplift(state: StaticState, mean_force_N: float, solver: str = "exudyn",
     history = []
     for k in range(max_runs):
         stats = statistics(simulate(state, solver, dt_s, F0, end_m=end_m))
-        mean = stats["contact_force_N"]["mean"]
+        mean = stats.contact_force_N.mean
         history.append((F0, mean))
         if progress:
             print(f"  tune run {k + 1}: uplift {F0:.3f} N -> mean {mean:.3f} N", file=sys.stderr)

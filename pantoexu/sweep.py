@@ -24,10 +24,12 @@ unstable, or any error) is recorded with its message and the others go on. Ctrl-
 (not failed), the jobs not started have no row, and a stopped job's directory has no
 summary.json.
 
->>> from pantoexu.sweep import Variation, plan_sweep, run_sweep          # doctest: +SKIP
->>> jobs = plan_sweep(["cases/curve_insertion/straight.toml"],          # doctest: +SKIP
-...                   [Variation("run.speed_kmh", (250.0, 300.0))])
->>> results = run_sweep(jobs, "out/speeds", workers=2)                   # doctest: +SKIP
+>>> from pantoexu.sweep import Variation, plan_sweep
+>>> jobs = plan_sweep(["tests/data/short_straight.toml"], [Variation("run.speed_kmh", (250.0, 280.0))])
+>>> [job.name for job in jobs], jobs[1].case.run.speed_kmh
+(['short_straight_speed_kmh250', 'short_straight_speed_kmh280'], 280.0)
+
+`run_sweep(jobs, "out/speeds", workers=2)` runs them, one process per core.
 """
 from __future__ import annotations
 
@@ -45,6 +47,7 @@ from pathlib import Path
 from typing import Any
 
 from .case import Case, parse_case, read_case_data, set_field
+from .summary import Summary
 
 RESULTS_JSON = "sweep_results.json"
 RESULTS_CSV = "sweep_results.csv"
@@ -129,7 +132,7 @@ def run_job(job: SweepJob, out: str, options: RunOptions) -> dict:
     try:
         _, summary = run_case(job.case, row["dir"], case_toml=toml_text(job.data), solver=options.solver,
                               dt_s=options.dt_s, dynamic_spans=options.dynamic_spans)
-        row.update(status="ok", message="", summary=summary)
+        row.update(status="ok", message="", summary=summary.to_json())
     except SimulationError as e:
         row.update(status="failed", message=str(e))
     except Interrupted as e:
@@ -259,7 +262,7 @@ def _stop(procs, grace_s: float = 5.0) -> None:
 
 def _results(jobs, rows, workers, wall_s) -> dict:
     done = [r for r in rows.values() if r["status"] == "ok"]
-    simulated = sum(r["summary"]["simulated_time_s"] for r in done)
+    simulated = sum(Summary.from_json(r["summary"]).simulated_time_s for r in done)
     finished = sum(r["status"] != "interrupted" for r in rows.values())
     return {"complete": finished == len(jobs), "jobs": len(jobs), "finished": finished, "workers": workers,
             "planned": [j.name for j in jobs],
@@ -276,11 +279,11 @@ def _csv_row(r: dict) -> list:
     over = ";".join(f"{f}={v}" for f, v in r["overrides"].items())
     if r["status"] != "ok":
         return [r["name"], r["status"], over] + [""] * (len(CSV_COLUMNS) - 4) + [r["message"]]
-    s, cf = r["summary"], r["summary"]["contact_force_N"]
-    arms = [a["uplift_m"] for a in s["steady_arm_uplift_m"]]
-    return [r["name"], "ok", over, cf["mean"], cf["std"], cf["max"], cf["min"], cf["stat_max"], cf["stat_min"],
-            s["contact_loss_percent"], 1000 * max(arms) if arms else "", s["limits"]["fmax_ok"],
-            s["limits"]["std_ok"], s["simulated_time_s"], s["wall_time_s"], ""]
+    s = Summary.from_json(r["summary"])
+    cf, uplift = s.contact_force_N, s.max_uplift_m
+    return [r["name"], "ok", over, cf.mean, cf.std, cf.max, cf.min, cf.stat_max, cf.stat_min,
+            s.contact_loss_percent, 1000 * uplift if uplift is not None else "", s.limits.fmax_ok,
+            s.limits.std_ok, s.simulated_time_s, s.wall_time_s, ""]
 
 
 def _finish(out: Path, rows: list[dict]) -> None:
@@ -303,8 +306,8 @@ def _finish(out: Path, rows: list[dict]) -> None:
 def _line(r: dict) -> str:
     if r["status"] != "ok":
         return f"{r['name']}: {r['status']}: {r['message']}"
-    s = r["summary"]
-    cf = s["contact_force_N"]
-    return (f"{r['name']}: F_m {cf['mean']:.1f} N, std {cf['std']:.1f} N, max {cf['max']:.1f} N, "
-            f"min {cf['min']:.1f} N, loss {s['contact_loss_percent']:.2f} %; "
-            f"{s['simulated_time_s']:.2f} s simulated in {s['wall_time_s']:.1f} s")
+    s = Summary.from_json(r["summary"])
+    cf = s.contact_force_N
+    return (f"{r['name']}: F_m {cf.mean:.1f} N, std {cf.std:.1f} N, max {cf.max:.1f} N, "
+            f"min {cf.min:.1f} N, loss {s.contact_loss_percent:.2f} %; "
+            f"{s.simulated_time_s:.2f} s simulated in {s.wall_time_s:.1f} s")

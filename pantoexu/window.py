@@ -26,9 +26,11 @@ design or speed once against the whole line.
 
 Example
 -------
->>> import pantoexu                                                      # doctest: +SKIP
->>> state = pantoexu.initialise(pantoexu.load_case("cases/curve_insertion/straight.toml"))  # doctest: +SKIP
->>> run = pantoexu.simulate(state, dynamic_spans=(2, 3))                  # doctest: +SKIP
+>>> import pantoexu
+>>> state = pantoexu.initialise(pantoexu.load_case("tests/data/short_straight.toml"))
+>>> run = pantoexu.simulate(state, dynamic_spans=(1, 1), start_m=106.0, end_m=114.0)
+>>> run.info["dynamic_spans"]["windows"]  # the window moved at the pole at 110 m
+2
 """
 from __future__ import annotations
 

@@ -67,10 +67,10 @@ def assert_solvers_agree(mono, ref):
     from pantoexu import statistics
     from pantoexu.results import filtered_force, window_mask
 
-    a, b = statistics(mono)["contact_force_N"], statistics(ref)["contact_force_N"]
-    assert abs(a["mean"] / b["mean"] - 1) < 0.005
-    assert abs(a["std"] / b["std"] - 1) < 0.02
-    assert abs(a["max"] / b["max"] - 1) < 0.03
+    a, b = statistics(mono).contact_force_N, statistics(ref).contact_force_N
+    assert abs(a.mean / b.mean - 1) < 0.005
+    assert abs(a.std / b.std - 1) < 0.02
+    assert abs(a.max / b.max - 1) < 0.03
     w = window_mask(mono)
     assert np.array_equal(w, window_mask(ref))
     assert np.corrcoef(filtered_force(mono)[w], filtered_force(ref)[w])[0, 1] > 0.99

@@ -84,3 +84,32 @@ def test_bench_repeat_takes_medians(monkeypatch, capsys):
         main(["bench", "--spans", "3", "--repeat", "0"])
     assert e.value.code == 2
     assert "--repeat must be >= 1, got '0'" in capsys.readouterr().err
+
+
+def test_the_bench_cases_shipped_with_the_package_are_the_bundled_cases():
+    from pantoexu.benchmarks import BENCH_CASES
+
+    for name in ("straight", "r4000"):
+        assert (BENCH_CASES / f"{name}.toml").read_bytes() == (CASES / "curve_insertion" / f"{name}.toml").read_bytes()
+
+
+def test_bench_runs_from_a_plain_install_outside_the_checkout(tmp_path):
+    """`pip install .` puts the bench's cases in the package: from a folder that is not the
+    checkout, with the package installed into a folder of its own, the bench runs."""
+    import subprocess
+    import sys
+
+    from conftest import ROOT
+
+    target = tmp_path / "site"
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps",
+                    "--target", str(target), str(ROOT)], check=True, capture_output=True)
+    work = tmp_path / "elsewhere"
+    work.mkdir()
+    env = {"PATH": "/usr/bin:/bin", "PYTHONPATH": str(target), "HOME": str(tmp_path)}
+    done = subprocess.run([sys.executable, "-c", "import pantoexu, sys; print(pantoexu.__file__); "
+                           "from pantoexu.cli import main; sys.exit(main(['bench', '--spans', '3', '--steps', '5']))"],
+                          cwd=work, env=env, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.splitlines()[0].startswith(str(target))
+    assert "r4000" in done.stdout

@@ -31,6 +31,6 @@ def test_droppers_slacken_in_both(pair):
 
 def test_steady_arm_uplift_agrees(pair):
     mono, ref = pair
-    ua = [x["uplift_m"] for x in statistics(mono)["steady_arm_uplift_m"]]
-    ub = [x["uplift_m"] for x in statistics(ref)["steady_arm_uplift_m"]]
+    ua = [x.uplift_m for x in statistics(mono).steady_arm_uplift_m]
+    ub = [x.uplift_m for x in statistics(ref).steady_arm_uplift_m]
     assert np.allclose(ua, ub, rtol=0.02)

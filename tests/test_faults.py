@@ -102,10 +102,10 @@ def test_a_run_that_leaves_the_wire_is_one_line_exit_3_saying_when_and_where(tmp
     assert not (tmp_path / "run" / "summary.json").exists()
 
 
-def test_a_fault_at_the_start_of_a_run_is_a_simulation_error_and_the_folder_holds_no_old_run(tmp_path):
-    """A case built in code past the checks (1e7 N static force): the run fails at t = 0
-    as a SimulationError in one line, not a bare traceback; the folder held a complete
-    run before, and none of that run's files are left beside the new run's."""
+def test_a_failed_run_leaves_no_file_of_the_runs_the_folder_held_before(tmp_path):
+    """The folder held a complete run; a new run that dewires fails as a SimulationError
+    in one line, and none of the old run's files are left beside the new run's (the
+    user's own files stay)."""
     from pantoexu import load_case
     from pantoexu.errors import SimulationError
     from pantoexu.runner import run_case
@@ -115,13 +115,34 @@ def test_a_fault_at_the_start_of_a_run_is_a_simulation_error_and_the_folder_hold
     for name in ("summary.json", "contact_force.csv", "contact_force.png", "windows.json", "snapshots.npz"):
         (out / name).write_text("an earlier run's")
     (out / "my_notes.txt").write_text("the user's own")
-    case = load_case(SHORT)
-    case = dataclasses.replace(case, pantograph=dataclasses.replace(case.pantograph, static_force_N=1e7))
     with pytest.raises(SimulationError) as e:
-        run_case(case, out)
-    assert "\n" not in str(e.value) and "t = 0.0000 s" in str(e.value)
+        run_case(load_case(horn_case(tmp_path)), out)
+    assert "\n" not in str(e.value) and str(e.value).startswith("dewirement at t = ")
     assert sorted(p.name for p in out.iterdir()) == ["case.toml", "my_notes.txt", "statics.json"]
     assert (out / "case.toml").read_text() != "an earlier run's"
+
+
+def test_a_case_built_in_code_is_checked_as_a_case_file_would_be():
+    """initialise re-checks a Case changed in code: a negative or zero speed, or a tension
+    no wire has, is the case file's one-line error, not a failure deep in the model; a
+    dewirement at t = 0 (a static force past the checks, set on the state) is a
+    SimulationError that says when and where."""
+    from pantoexu import CaseError, initialise, load_case, simulate
+    from pantoexu.errors import SimulationError
+
+    case = load_case(SHORT)
+    for run, field in ((dataclasses.replace(case.run, speed_kmh=-300.0), "run.speed_kmh"),
+                       (dataclasses.replace(case.run, speed_kmh=0.0), "run.speed_kmh")):
+        with pytest.raises(CaseError, match=f"field '{field}'"):
+            initialise(dataclasses.replace(case, run=run))
+    wire = dataclasses.replace(case.catenary.contact_wire, tension_N=100.0)
+    with pytest.raises(CaseError, match="'catenary.contact_wire.tension_N' = 100: must be >= 2000"):
+        initialise(dataclasses.replace(case, catenary=dataclasses.replace(case.catenary, contact_wire=wire)))
+    state = initialise(case)
+    pushed = dataclasses.replace(case, pantograph=dataclasses.replace(case.pantograph, static_force_N=1e7))
+    with pytest.raises(SimulationError, match=r"^dewirement at t = 0.0000 s, s = [0-9.]+ m: ") as e:
+        simulate(dataclasses.replace(state, case=pushed))
+    assert "\n" not in str(e.value)
 
 
 def _run_and_signal(argv, sig, tmp_path):

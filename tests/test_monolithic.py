@@ -258,11 +258,11 @@ def test_droppers_slacken_when_the_uplift_is_raised():
 
 def test_statistics_of_the_short_run(short_run):
     s = statistics(short_run)
-    cf = s["contact_force_N"]
-    assert 120 < cf["mean"] < 200 and 5 < cf["std"] < 80
-    assert cf["stat_max"] == pytest.approx(cf["mean"] + 3 * cf["std"])
-    assert s["strip_sweep_m"]["max"] > 0.15 and s["strip_sweep_m"]["min"] < -0.15
-    assert len(s["steady_arm_uplift_m"]) == 3 and all(0 < a["uplift_m"] < 0.2 for a in s["steady_arm_uplift_m"])
+    cf = s.contact_force_N
+    assert 120 < cf.mean < 200 and 5 < cf.std < 80
+    assert cf.stat_max == pytest.approx(cf.mean + 3 * cf.std)
+    assert s.strip_sweep_m.max > 0.15 and s.strip_sweep_m.min < -0.15
+    assert len(s.steady_arm_uplift_m) == 3 and all(0 < a.uplift_m < 0.2 for a in s.steady_arm_uplift_m)
 
 
 def test_same_case_gives_the_same_numbers_twice(short_state, short_run):

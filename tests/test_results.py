@@ -7,6 +7,7 @@ import pytest
 from pantoexu.cli import main
 from pantoexu.passage import Run
 from pantoexu.results import filtered_force, statistics, window_mask, write_run
+from pantoexu.summary import Summary
 from conftest import ROOT
 
 
@@ -21,12 +22,12 @@ def test_statistics_of_a_known_signal():
     t = np.arange(4000) * 1e-3
     f = 150 + 30 * np.sin(2 * np.pi * 2.5 * t)  # 3 periods in the 1.2 s window; passes the filter
     s = statistics(_run(f))
-    cf = s["contact_force_N"]
-    assert cf["mean"] == pytest.approx(150.0, abs=0.5)
-    assert cf["std"] == pytest.approx(30 / np.sqrt(2), rel=0.01)
-    assert cf["max"] == pytest.approx(180.0, abs=0.2) and cf["amplitude"] == pytest.approx(60.0, abs=0.4)
-    assert s["contact_loss_percent"] == 0.0
-    assert s["limits"]["fmax_ok"] and s["limits"]["std_ok"]
+    cf = s.contact_force_N
+    assert cf.mean == pytest.approx(150.0, abs=0.5)
+    assert cf.std == pytest.approx(30 / np.sqrt(2), rel=0.01)
+    assert cf.max == pytest.approx(180.0, abs=0.2) and cf.amplitude == pytest.approx(60.0, abs=0.4)
+    assert s.contact_loss_percent == 0.0
+    assert s.limits.fmax_ok and s.limits.std_ok
 
 
 def test_filter_is_zero_phase_and_removes_high_frequencies():
@@ -43,15 +44,16 @@ def test_contact_loss_counts_raw_zeros():
     f[1500:1600] = 0.0  # 100 of the 1200 samples in the window
     run = _run(f)
     s = statistics(run)
-    assert s_all["contact_loss_percent"] == 0.0
-    assert s["contact_loss_percent"] == pytest.approx(100 * 100 / window_mask(run).sum(), rel=1e-9)
+    assert s_all.contact_loss_percent == 0.0
+    assert s.contact_loss_percent == pytest.approx(100 * 100 / window_mask(run).sum(), rel=1e-9)
 
 
 def test_write_run_keys(tmp_path):
     t = np.arange(4000) * 1e-3
     summary = write_run(_run(150 + 10 * np.sin(t)), tmp_path)
     data = json.loads((tmp_path / "summary.json").read_text())
-    assert data == json.loads(json.dumps(summary))
+    assert data == json.loads(json.dumps(summary.to_json()))
+    assert Summary.from_json(data) == summary
     assert set(data) == {"case", "solver", "speed_kmh", "dt_s", "dofs", "uplift_force_N", "window_m",
                          "contact_force_N", "contact_loss_percent", "steady_arm_uplift_m", "strip_sweep_m",
                          "limits", "simulated_time_s", "wall_time_s"}
@@ -61,23 +63,21 @@ def test_write_run_keys(tmp_path):
     assert header.startswith("t_s,s_m,force_raw_N,force_filtered_N,strip_lateral_m,arm_150m_dz_m")
 
 
-def test_unstable_run_stops_with_message_and_no_summary(tmp_path):
-    """An uplift far beyond any real pantograph (a case built in code, past the case
-    file's checks) throws the wire up: the run stops with a SimulationError that says it
-    ran away, when and where, and leaves no summary.json (an old one is removed first).
-    The command line's exit code 3 for it: test_faults.py."""
+def test_a_run_that_diverges_stops_with_a_message_that_says_when_and_where():
+    """An uplift far beyond any real pantograph throws the wire up: the run stops with a
+    SimulationError that says it ran away, when and where. (No case file can ask for it
+    (test_case.py); here the state's case is changed past the checks, after the statics,
+    which do not depend on the pantograph. A run fault through the command line: exit 3,
+    test_faults.py.)"""
     import dataclasses
 
-    from pantoexu import load_case
+    from pantoexu import initialise, load_case, simulate
     from pantoexu.errors import SimulationError
-    from pantoexu.runner import run_case
 
-    (tmp_path / "summary.json").write_text("{}")
-    case = load_case(ROOT / "tests" / "data" / "short_straight.toml")
-    case = dataclasses.replace(case, pantograph=dataclasses.replace(case.pantograph, static_force_N=50000.0))
+    state = initialise(load_case(ROOT / "tests" / "data" / "short_straight.toml"))
+    case = dataclasses.replace(state.case, pantograph=dataclasses.replace(state.case.pantograph, static_force_N=5e4))
     with pytest.raises(SimulationError, match=r"runaway displacement at t = [0-9.]+ s \(s = [0-9.]+ m\)"):
-        run_case(case, tmp_path)
-    assert not (tmp_path / "summary.json").exists()
+        simulate(dataclasses.replace(state, case=case))
 
 
 def test_run_command_bad_option(capsys):

@@ -10,6 +10,7 @@ from conftest import CASES, horn_case
 from pantoexu.case import CaseError, load_case, parse_case
 from pantoexu.cli import main
 from pantoexu.output import toml_text
+from pantoexu.summary import Summary
 from pantoexu.sweep import Variation, parse_value, plan_sweep
 
 DATA = Path(__file__).parent / "data"
@@ -102,9 +103,9 @@ def test_a_sweep_runs_each_job_as_pantoexu_run_would(tmp_path, capsys):
     case = load_case(run_dir / "case.toml")  # the varied case, as run
     assert case.run.speed_kmh == 280.0
     mine = statistics(simulate(initialise(case)))
-    theirs = json.loads((run_dir / "summary.json").read_text())
-    assert mine["contact_force_N"] == theirs["contact_force_N"]
-    assert mine["steady_arm_uplift_m"] == theirs["steady_arm_uplift_m"]
+    theirs = Summary.from_json(json.loads((run_dir / "summary.json").read_text()))
+    assert mine.contact_force_N == theirs.contact_force_N
+    assert mine.steady_arm_uplift_m == theirs.steady_arm_uplift_m
     assert res["simulated_time_s"] == pytest.approx(sum(r["summary"]["simulated_time_s"]
                                                        for r in res["rows"] if r["status"] == "ok"))
     with open(out / "sweep_results.csv", newline="") as fh:

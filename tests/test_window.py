@@ -95,10 +95,9 @@ def test_a_window_of_two_behind_three_ahead_keeps_the_statistics(eleven):
     window = (poles[4], poles[6])
     sf, sw = statistics(full, window), statistics(win, window)
     for key in ("mean", "std", "max", "min"):
-        f, w = sf["contact_force_N"][key], sw["contact_force_N"][key]
+        f, w = getattr(sf.contact_force_N, key), getattr(sw.contact_force_N, key)
         assert abs(w - f) <= 0.01 * abs(f), (key, f, w)
-    uf = max(x["uplift_m"] for x in sf["steady_arm_uplift_m"])
-    uw = max(x["uplift_m"] for x in sw["steady_arm_uplift_m"])
+    uf, uw = sf.max_uplift_m, sw.max_uplift_m
     assert abs(uw - uf) <= 0.01 * uf
 
 

@@ -23,13 +23,13 @@ TRACKS = ["straight", "r6000", "r4000", "r4000_stagger_200_0"]
 
 def report(name, state, run):
     s = pantoexu.statistics(run)
-    cf = s["contact_force_N"]
+    cf = s.contact_force_N
     pole = next(p for p in state.poles if abs(p.s_m - 715.0) < 1.0)
-    print(f"{name:28s} F_m {cf['mean']:6.1f} N  sigma {cf['std']:5.1f} N  max {cf['max']:6.1f} N  "
-          f"loss {s['contact_loss_percent']:5.2f} %  | arm at 715 m: {pole.f_lat_N:6.1f} N, {pole.angle_deg:4.1f} deg")
+    print(f"{name:28s} F_m {cf.mean:6.1f} N  sigma {cf.std:5.1f} N  max {cf.max:6.1f} N  "
+          f"loss {s.contact_loss_percent:5.2f} %  | arm at 715 m: {pole.f_lat_N:6.1f} N, {pole.angle_deg:4.1f} deg")
 
 
-def main(quick: bool):
+def run_study(quick: bool):
     extent = dict(start_m=440.0, end_m=800.0) if quick else {}
     for name in TRACKS:
         case = pantoexu.load_case(HERE / f"{name}.toml")
@@ -43,5 +43,9 @@ def main(quick: bool):
     report("r4000 (+200, 0) built in code", state, pantoexu.simulate(state, **extent))
 
 
+def main(argv=None):
+    run_study("--quick" in (sys.argv[1:] if argv is None else argv))
+
+
 if __name__ == "__main__":
-    main("--quick" in sys.argv)
+    main()

@@ -35,10 +35,10 @@ def describe_overlap(state):
 
 
 def window_line(name, stats):
-    cf = stats["contact_force_N"]
-    print(f"  {name:9s} {stats['window_m'][0]:6.0f}-{stats['window_m'][1]:<6.0f} F_m {cf['mean']:6.1f} N  "
-          f"sigma {cf['std']:5.1f} N  max {cf['max']:6.1f} N  min {cf['min']:6.1f} N  "
-          f"loss {stats['contact_loss_percent']:5.2f} %")
+    cf = stats.contact_force_N
+    print(f"  {name:9s} {stats.window_m[0]:6.0f}-{stats.window_m[1]:<6.0f} F_m {cf.mean:6.1f} N  "
+          f"sigma {cf.std:5.1f} N  max {cf.max:6.1f} N  min {cf.min:6.1f} N  "
+          f"loss {stats.contact_loss_percent:5.2f} %")
 
 
 def overlap_share(run, window):
@@ -78,7 +78,7 @@ def lower_raise(case, raise_m):
     return dataclasses.replace(case, catenary=dataclasses.replace(case.catenary, sections=sections))
 
 
-def main(quick: bool, out: Path | None):
+def run_study(quick: bool, out: Path | None):
     case = pantoexu.load_case(HERE / "line.toml")
     windows = dict(case.run.windows)
     overlap = windows["overlap"]
@@ -111,7 +111,11 @@ def main(quick: bool, out: Path | None):
     overlap_share(run_low, overlap)
 
 
-if __name__ == "__main__":
-    args = sys.argv[1:]
+def main(argv=None):
+    args = sys.argv[1:] if argv is None else argv
     out = Path(args[args.index("--out") + 1]) if "--out" in args else None
-    main("--quick" in args, out)
+    run_study("--quick" in args, out)
+
+
+if __name__ == "__main__":
+    main()

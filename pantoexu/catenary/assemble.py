@@ -12,10 +12,10 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..case import Case
+from ..constants import G
 from .beam import bar_matrices, beam_local, local_axes, rotate
 from .mesh import CW, Mesh, wire_of
 
-G = 9.81
 
 
 def scatter(mats: np.ndarray, dofs: np.ndarray, n: int) -> sp.csr_matrix:

@@ -21,13 +21,13 @@ from scipy.optimize import least_squares
 from scipy.sparse.linalg import splu
 
 from ..case import Case
+from ..constants import G
 from ..errors import SimulationError
 from ..layout import Layout
 from ..track import Track
 from .assemble import Droppers, assemble_wires, droppers, ground_bars, ground_springs, node_dofs, prune
 from .mesh import Mesh
 
-G = 9.81
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,52 @@
+"""The scripts that reproduce figures in notes/ and cases/ run, in their quick modes, so
+that they cannot rot: each on a short case, its result checked for what it measures."""
+import importlib.util
+import sys
+
+import pytest
+
+from conftest import ROOT
+
+
+def _main(path):
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[path.stem] = module
+    spec.loader.exec_module(module)
+    return module.main
+
+
+def test_time_step_convergence_quick():
+    worst = _main(ROOT / "notes" / "scripts" / "time_step_convergence.py")(["0.0014", "--quick"])
+    assert 0.0 < worst["short_straight"][0] < 5.0  # a real difference, of the size the criterion judges
+
+
+def test_window_validation_quick():
+    worst = _main(ROOT / "notes" / "scripts" / "window_validation.py")(["--quick"])
+    assert 0.0 < max(worst.values()) < 5.0
+
+
+def test_convergence_quick():
+    out = _main(ROOT / "notes" / "scripts" / "convergence.py")(["--quick"])
+    assert set(out) == {"half step", "12 elements"}
+    assert all(abs(v) < 10.0 for change in out.values() for v in change.values())
+
+
+def test_the_scripting_example_runs():
+    """cases/scripting/sensors.py: sensors on the head and on the wire at mid-span, a
+    parameter changed in code; the wire rises under the passing pantograph, the head
+    moves, and the time series' columns are the CSV's."""
+    out = _main(ROOT / "cases" / "scripting" / "sensors.py")(["--quick"])
+    assert out["head_z_range_m"] > 1e-3 and out["wire_uplift_max_m"] > 1e-3
+    assert out["columns"][:5] == ["t_s", "s_m", "force_raw_N", "force_filtered_N", "strip_lateral_m"]
+    assert 100.0 < out["mean_force_N"] < 250.0
+
+
+@pytest.mark.parametrize("study", ["curve_insertion", "two_sections"])
+def test_the_case_studies_run_quick(study, tmp_path):
+    """The worked studies of README, quick: they run through; the two-section one writes
+    its overlap figure and images."""
+    argv = ["--quick"] + (["--out", str(tmp_path)] if study == "two_sections" else [])
+    _main(ROOT / "cases" / study / "study.py")(argv)
+    if study == "two_sections":
+        assert (tmp_path / "overlap_forces.png").exists() and len(list(tmp_path.glob("*.png"))) >= 2
