@@ -5,7 +5,7 @@ patches of a few hundred to a thousand DOFs, many times per run. Ordered along t
 such a block has a narrow band (a node couples only with its neighbours along the wires
 and across the droppers: bandwidth ~16), and LAPACK's band Cholesky (dpbtrf, dpbtrs)
 factorises and solves it in a tenth of the time SuperLU takes, whose set-up costs more
-than the arithmetic at this size (notes/performance.md, round 14).
+than the arithmetic at this size (notes/performance.md).
 
 Example
 -------

@@ -1,4 +1,4 @@
-"""Speed benchmark: the monolithic Exudyn path against the linear-solver limit (issue 6).
+"""Speed benchmark: the monolithic Exudyn path against the linear-solver limit.
 
 For each case and number of spans it measures, in the same process and one after the
 other, on the same mesh and time step:
@@ -23,7 +23,7 @@ ratio_to_whole_line_limit, against the whole line's limit loop.
 With --repeat N each row's figures are the medians of N measurements of the monolithic
 path and the limit taken alternately, and its ratio the median of the N pairs' ratios
 (each pair measured back to back: these machines' speed wanders by 10–50 % within
-minutes, notes/performance.md, rounds 9 and 11, which a ratio of medians taken minutes
+minutes, notes/performance.md, which a ratio of medians taken minutes
 apart would carry).
 
     pantoexu bench [--spans 5 11 22 44] [--steps 300] [--json FILE] [--dynamic-spans B A] [--dt S] [--repeat N]

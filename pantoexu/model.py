@@ -36,7 +36,7 @@ def _geometry(case: Case) -> tuple[Track, Layout, Mesh]:
 
 
 def statics_summary(state: StaticState) -> dict:
-    """The content of statics.json (keys fixed by issue 2)."""
+    """The content of statics.json (a public format: its keys do not change)."""
     lay = state.layout
     return {
         "case": state.case.name,

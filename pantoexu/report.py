@@ -1,4 +1,4 @@
-"""Gather run directories into one markdown table and comparison figures (issue 5).
+"""Gather run directories into one markdown table and comparison figures.
 
     pantoexu report DIR... --out REPORT_DIR
 

@@ -1,4 +1,4 @@
-"""The loads set from the Newton iterate, solved with the step's linear model (issue 6).
+"""The loads set from the Newton iterate, solved with the step's linear model.
 
 The monolithic model sets two kinds of loads from the current Newton iterate: the
 strip-wire contact forces and the compensating loads of the slack droppers. Exudyn's
@@ -41,7 +41,7 @@ decides convergence on the whole system, so this changes iteration counts, not t
 converged state beyond Newton's tolerance. A tolerance of 1e-6 (reach ~15 m for a contact
 element at 1.25 ms) takes the same residuals per step as 1e-9 (~30 m) on the four
 curve-insertion cases, every statistic the same to four decimals, the force within
-3.1e-4 N, at two-thirds of the influences' cost (notes/performance.md, round 12).
+3.1e-4 N, at two-thirds of the influences' cost (notes/performance.md).
 
 Units: N, m; vectors in the catenary's free-DOF numbering and nodal frames (catenary.frames:
 the monolithic model's coordinates).

@@ -207,7 +207,7 @@ def run_sweep(jobs: list[SweepJob], out: str | Path, workers: int | None = None,
 # Each job runs in a process of its own, started fresh (spawn: nothing of this process's
 # Exudyn is shared) and reaped by this thread alone, so that Ctrl-C stops them all for
 # certain. A process pool was used before; its manager thread also waits for the workers,
-# and once (CI, stop 13) a terminated worker still looked alive after the pool shut down.
+# and once a terminated worker still looked alive after the pool shut down.
 _SPAWN = multiprocessing.get_context("spawn")
 
 

@@ -1,4 +1,4 @@
-"""The moving catenary window: only the spans around the pantograph dynamic (issue 6).
+"""The moving catenary window: only the spans around the pantograph dynamic.
 
 While the pantograph runs through span k (pole k to pole k + 1), the catenary DOFs from
 `behind` spans behind it to `ahead` spans ahead of it, plus a `sponge` span at either
@@ -20,8 +20,8 @@ What it changes: waves that leave the window are gone, so their reflections at t
 line's anchors and far droppers never come back. The window (2 behind, 3 ahead, 1 sponge)
 gives the whole line's statistics within 1 % on the curve-insertion cases and the
 two-section line at 300 km/h (and at 250 km/h); smaller ones do not ((2, 2, 1): the
-overlap's minimum -1.06 %, notes/performance.md "Round 8"), and at 200 or 350 km/h
-single extremes move by up to 1.5 % (notes/performance.md, "Round 3"). Check a new
+overlap's minimum -1.06 %, notes/performance.md), and at 200 or 350 km/h
+single extremes move by up to 1.5 % (notes/performance.md). Check a new
 design or speed once against the whole line.
 
 Example

@@ -1,5 +1,5 @@
 """Shared helpers: case files edited as text, a straight beam chain for FE checks, and the
-solver-agreement assertions of issue 4."""
+solver-agreement assertions."""
 from __future__ import annotations
 
 import re
@@ -62,7 +62,7 @@ def straight_state():
 
 
 def assert_solvers_agree(mono, ref):
-    """Issue 4's tolerances between the monolithic run and the reference: mean 0.5 %,
+    """The tolerances between the monolithic run and the reference: mean 0.5 %,
     standard deviation 2 %, maximum 3 %, the same window, filtered forces correlated > 0.99."""
     from pantoexu import statistics
     from pantoexu.results import filtered_force, window_mask

@@ -1,4 +1,4 @@
-"""The speed benchmark command runs and reports what issue 6 asks (timings are not asserted)."""
+"""The speed benchmark command runs and reports its rows (timings are not asserted)."""
 import json
 
 import pytest

@@ -1,4 +1,4 @@
-"""The co-simulation reference against the monolithic Exudyn model (issue 4).
+"""The co-simulation reference against the monolithic Exudyn model.
 
 Two short cases that run in CI time, a straight one and a canted curve, both with
 droppers that slacken during the passage. Tolerances are the issue's: mean 0.5 %,

@@ -1,4 +1,4 @@
-"""The monolithic Exudyn model (issue 3) on short cases that run in CI time."""
+"""The monolithic Exudyn model on short cases that run in CI time."""
 import dataclasses
 from dataclasses import replace
 import math
@@ -301,3 +301,43 @@ def test_contact_loads_exist_only_along_the_passage(short_state):
     cp = ContactPoint(far, 0.5, 0.0, -1e-3, 50.0, np.zeros(3), np.ones(12), True)
     with pytest.raises(SimulationError, match="outside the stretch"):
         m.contact.apply([cp], np.array([0.0, 0.0, 1.0]), m.pantograph.head_force)
+
+
+def test_users_sensors_through_the_hook_read_the_models_coordinates(short_state):
+    """A sensor on the head and one on the contact wire's coordinate that locate() finds,
+    added by on_build before the model is assembled, record what the model's own state
+    holds; a sensor Exudyn refuses is the user's item error, not a failed run."""
+    import exudyn as exu
+    from exudyn.utilities import SensorBody, SensorNode
+
+    from pantoexu.errors import UserItemError
+
+    made = {}
+
+    def hook(model):
+        made["wire"] = model.catenary.locate(58.0, "contact", 2)
+        made["head"] = model.mbs.AddSensor(SensorBody(bodyNumber=model.pantograph.bodies[2], storeInternal=True,
+                                                      outputVariableType=exu.OutputVariableType.Position))
+        made["node"] = model.mbs.AddSensor(SensorNode(nodeNumber=made["wire"].node, storeInternal=True,
+                                                      outputVariableType=exu.OutputVariableType.Coordinates))
+    m = MonolithicModel(short_state, start_m=57.0, end_m=59.0, on_build=hook)
+    m.simulate()
+    wire = made["wire"]
+    q = m.mbs.systemData.GetODE2Coordinates()
+    index = m.catenary.gidx[wire.dof]  # known once assembled (located before: wire.index is -1)
+    assert abs(wire.s_m - 58.0) < 0.5 and wire.index == -1 and index >= 0
+    assert m.catenary.locate(58.0, "contact", 2).index == index
+    node = m.mbs.GetSensorStoredData(made["node"])
+    assert node[-1, 1 + wire.coordinate] == q[index]
+    head = m.mbs.GetSensorStoredData(made["head"])
+    assert np.allclose(head[-1, 1:], m.pantograph.head(q))
+    assert abs(wire.axis[2]) > 0.99  # the vertical DOF of a wire node: its axis is (nearly) vertical
+
+    def bad(model):
+        c = model.catenary.locate(58.0, "contact", 2)
+        model.mbs.AddSensor(SensorNode(nodeNumber=c.node, outputVariableType=exu.OutputVariableType.Position))
+    with pytest.raises(UserItemError, match="OutputVariableType 'Position' is not available"):
+        MonolithicModel(short_state, start_m=57.0, end_m=59.0, on_build=bad)
+    with pytest.raises(ValueError, match="is held"):
+        MonolithicModel(short_state, start_m=57.0, end_m=59.0,
+                        on_build=lambda model: model.catenary.locate(0.0, "contact", 0))

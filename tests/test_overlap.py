@@ -1,4 +1,4 @@
-"""Two sections meeting in an overlap (issue 5): layout, statics, contact with two wires.
+"""Two sections meeting in an overlap: layout, statics, contact with two wires.
 
 tests/data/short_overlap.toml is mirror-symmetric: section 1 is section 0 reflected
 about the line's centre plane and the overlap's middle. Both solvers run it; in the

@@ -1,4 +1,4 @@
-"""Offscreen images (issue 5): Exudyn's raytracer, no display needed.
+"""Offscreen images: Exudyn's raytracer, no display needed.
 
 The images are checked for content, not pixels: the wire colours must be present, a
 displaced frame must differ from the static one, and bad requests must fail clearly.

@@ -1,4 +1,4 @@
-"""The step solve of the loads set from the Newton iterate (pantoexu/step_compliance.py, issue 6)."""
+"""The step solve of the loads set from the Newton iterate (pantoexu/step_compliance.py)."""
 import dataclasses
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""The moving catenary window (pantoexu/window.py, issue 6)."""
+"""The moving catenary window (pantoexu/window.py)."""
 import gc
 import weakref
 
@@ -71,7 +71,7 @@ def test_a_windows_catenary_taken_from_the_lines_is_its_own(eleven):
 def test_a_window_over_the_whole_line_reproduces_the_whole_line_run(short):
     """Rebuilt at every pole and going on from the handed-over state, a window that
     covers everything gives the whole-line run: the handover carries the full state.
-    With the accelerations and multipliers handed over (round 13) the two agree to
+    With the accelerations and multipliers handed over the two agree to
     2.1e-9 N and 2.6e-14 m; with Exudyn's initial accelerations computed again in each
     window instead they differed by 2.4e-5 N and 1.8e-10 m."""
     poles = short.layout.pole_s_m

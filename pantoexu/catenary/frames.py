@@ -15,7 +15,7 @@ This is an exact, orthogonal change of coordinates: x_nodal = T x_global with T
 block-diagonal (one rotation per node, for its 3 displacements and its 3 rotations),
 A_nodal = T A T^T for a matrix. On the 22-span line it takes M, K and C from ~230 000
 to ~85 000 non-zeros each and the LU of the step matrix from ~660 000 to ~330 000
-(notes/performance.md, round 9).
+(notes/performance.md).
 
 Example
 -------

@@ -44,10 +44,10 @@ class WireCoordinate:
     fe_node: the FE node (mesh numbering); s_m: its track position [m]; dof: its mesh DOF
     (6 fe_node + direction, 0-2 translations, 3-5 rotations, in the node's own frame);
     node: the Exudyn node number; coordinate: the coordinate inside that node; index:
-    the ODE2 index in Exudyn's system vector; marker: an Exudyn NodeCoordinate marker on
-    it; axis (3,): the global direction of that coordinate (a translation's: the node's
-    frame axis, so that the displacement along global z is the sum of axis[2] times the
-    node's three translations)."""
+    the ODE2 index in Exudyn's system vector (-1 when located before the model is
+    assembled, as in an on_build hook: CatenaryPart.gidx[dof] after it); marker: an
+    Exudyn NodeCoordinate marker on it; axis (3,): the global direction of the
+    coordinate's axis (a value x of the coordinate moves the node by x * axis)."""
 
     fe_node: int
     s_m: float
