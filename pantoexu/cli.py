@@ -14,6 +14,7 @@ from pathlib import Path
 
 from . import interrupt
 from .case import Case, CaseError, load_case, vary
+from .constants import STD_LIMIT_FRACTION
 from .errors import Interrupted, SimulationError
 from .output import OutputError, output_file, output_folder
 
@@ -85,7 +86,7 @@ def _print_window(label: str, summary) -> None:
     print(f"{label} window {summary.window_m[0]:g}-{summary.window_m[1]:g} m: "
           f"mean {cf.mean:.1f} N, std {cf.std:.1f} N, max {cf.max:.1f} N, min {cf.min:.1f} N, "
           f"loss {summary.contact_loss_percent:.2f} %")
-    print(f"  limits: F_max <= {lim.fmax_N:g} N {'OK' if lim.fmax_ok else 'EXCEEDED'}, std <= 0.3 F_m "
+    print(f"  limits: F_max <= {lim.fmax_N:g} N {'OK' if lim.fmax_ok else 'EXCEEDED'}, std <= {STD_LIMIT_FRACTION:g} F_m "
           f"{'OK' if lim.std_ok else 'EXCEEDED'}; uplift at arms: "
           + ", ".join(f"{a.pole_s_m:.0f} m {a.uplift_m * 1000:.1f} mm" for a in summary.steady_arm_uplift_m))
 

@@ -327,6 +327,7 @@ def test_users_sensors_through_the_hook_read_the_models_coordinates(short_state)
     index = m.catenary.gidx[wire.dof]  # known once assembled (located before: wire.index is -1)
     assert abs(wire.s_m - 58.0) < 0.5 and wire.index == -1 and index >= 0
     assert m.catenary.locate(58.0, "contact", 2).index == index
+    assert m.catenary.locate(58.0, "contact", "z").dof == wire.dof  # the global vertical: the node's z
     node = m.mbs.GetSensorStoredData(made["node"])
     assert node[-1, 1 + wire.coordinate] == q[index]
     head = m.mbs.GetSensorStoredData(made["head"])

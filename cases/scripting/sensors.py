@@ -10,8 +10,8 @@ What it shows:
 - `simulate(..., on_build=hook)`: the hook gets every Exudyn model the run builds (one
   for the whole line, one per window with --dynamic-spans) before it is assembled, so
   sensors and loads added to `model.mbs` work in every mode;
-- the locators: `model.pantograph.bodies` (base, m1, m2, m3: the head is bodies[3 - 1]),
-  `model.catenary.locate(s, "contact", 2)` (the Exudyn node and coordinate of the
+- the locators: `model.pantograph.bodies` (m1, m2, m3: the head is bodies[2]),
+  `model.catenary.locate(s, "contact", "z")` (the Exudyn node and coordinate of the
   contact wire's vertical displacement nearest track position s);
 - `pantoexu.time_series(run)`: the run's columns (what contact_force.csv holds) as numpy
   arrays, ready for `pandas.DataFrame(...)`.
@@ -43,7 +43,7 @@ def main(argv=None) -> dict:
 
     def add_sensors(model):
         head = model.pantograph.bodies[2]
-        wire = model.catenary.locate(mid_span, "contact", 2)
+        wire = model.catenary.locate(mid_span, "contact", "z")
         sensors.append((model, wire,
                         model.mbs.AddSensor(SensorBody(bodyNumber=head, storeInternal=True,
                                                        outputVariableType=exu.OutputVariableType.Position)),

@@ -152,11 +152,14 @@ class CatenaryPart:
         """Exudyn's first n accelerations from a (n_dofs,) in mesh numbering, global axes."""
         return self.cat.frames.to_nodal(a_mesh)[self.cat.free]
 
-    def locate(self, s_m: float, wire: str = "contact", direction: int = 2, section: int = 0) -> WireCoordinate:
+    def locate(self, s_m: float, wire: str = "contact", direction: int | str = "z",
+               section: int = 0) -> WireCoordinate:
         """The coordinate of the `wire` ("contact" or "messenger") of section `section` at
-        the FE node nearest track position s_m [m], in its `direction` (0-2 translations,
-        3-5 rotations, in the node's own frame). A marker on it is made (so call this
-        before Assemble when a sensor or load will use it; the index is known after it).
+        the FE node nearest track position s_m [m]: direction "x", "y" or "z" the global
+        translation (the node's own axis closest to it: a key node's z is exactly the
+        vertical, the others' within the wire's slope), or 0-5 in the node's own frame
+        (0-2 translations, 3-5 rotations). A marker on it is made (so call this before
+        Assemble when a sensor or load will use it; the index is known after it).
 
         Raises ValueError if that node's DOF is not a coordinate of this model (a support,
         or outside a moving window)."""
@@ -169,6 +172,10 @@ class CatenaryPart:
             raise ValueError(f"section {section}: the {wire} wire has sections 0..{len(chains) - 1}")
         nodes = np.asarray(chains[section].nodes)
         fe = int(nodes[np.argmin(np.abs(mesh.node_s_m[nodes] - s_m))])
+        if isinstance(direction, str):
+            if direction not in ("x", "y", "z"):
+                raise ValueError(f"direction {direction!r}; allowed: 'x', 'y', 'z' or 0-5")
+            direction = int(np.argmax(np.abs(self.cat.frames.R[fe][:, "xyz".index(direction)])))
         dof = 6 * fe + int(direction)
         if self.local[dof] < 0:
             raise ValueError(f"the {wire} wire's DOF {direction} at s = {mesh.node_s_m[fe]:.2f} m is held "
