@@ -242,6 +242,27 @@ class RunSpec:
 
 
 @dataclass(frozen=True)
+class SineMotion:
+    """One sine of the pantograph base's motion relative to the track frame (method.md 12),
+    x(t) = amplitude sin(2 pi frequency_hz t + phase_rad): direction "vertical" (along the
+    track normal zeta_t, amplitude [m]), "lateral" (along eta_t, [m]) or "roll" (about the
+    track tangent xi_t through the rail level, [rad]). t counts from the passage's start."""
+
+    direction: str
+    amplitude: float
+    frequency_hz: float
+    phase_rad: float = 0.0
+
+
+@dataclass(frozen=True)
+class BaseExcitation:
+    """The car body's motion under the pantograph: a sum of sines (none: the base follows
+    the track exactly)."""
+
+    sines: tuple[SineMotion, ...] = ()
+
+
+@dataclass(frozen=True)
 class Case:
     name: str
     file: str
@@ -251,6 +272,7 @@ class Case:
     pantograph: PantographSpec
     contact: ContactSpec
     run: RunSpec
+    base_excitation: BaseExcitation = BaseExcitation()
     # the TOML document the case was read from (what `vary` changes and re-validates)
     data: dict | None = field(default=None, repr=False, compare=False)
     # what is allowed but questionable (the command line prints them): one line each
@@ -619,6 +641,25 @@ def _read_run(r: _Reader, line_m: float) -> RunSpec:
     return run
 
 
+def _read_base_excitation(r: _Reader, run: RunSpec) -> BaseExcitation:
+    """[base_excitation] with [[base_excitation.sine]] entries: direction, amplitude_m (or
+    amplitude_deg for roll), frequency_hz, phase_deg."""
+    sines = []
+    for t in r.tables("sine"):
+        d = t.text("direction", choices=("vertical", "lateral", "roll"))
+        if d == "roll":
+            amp = math.radians(t.number("amplitude_deg", min=-10.0, max=10.0, why="car bodies roll by a few degrees"))
+        else:
+            amp = t.number("amplitude_m", min=-0.2, max=0.2, why="car bodies move by tens of millimetres")
+        reach = min(run.filter_hz, 0.05 / run.dt_s)
+        f = t.number("frequency_hz", positive=True, max=reach,
+                     why=f"at most the filter's {run.filter_hz:g} Hz and 20 steps per period at dt_s = {run.dt_s:g} s")
+        sines.append(SineMotion(d, amp, f, math.radians(t.number("phase_deg", 0.0))))
+        t.finish()
+    r.finish()
+    return BaseExcitation(tuple(sines))
+
+
 def _read_dynamic_spans(r: _Reader) -> tuple[int, int] | None:
     """[run] dynamic_spans = [behind, ahead]: whole spans >= 0 (absent: the whole line)."""
     v = r.numbers("dynamic_spans", None, length=2)
@@ -719,6 +760,7 @@ def parse_case(data: dict, file: str = "<case>") -> Case:
     catenary = _read_catenary(r.sub("catenary"), track.length_m)
     case = Case(name, file, description, track, catenary, _read_pantograph(r.sub("pantograph")),
                 ContactSpec(0.0), _read_run(r.sub("run"), track.length_m))
+    case = replace(case, base_excitation=_read_base_excitation(r.sub("base_excitation", {}), case.run))
     c = r.sub("contact")
     case = replace(case, contact=ContactSpec(c.number("stiffness_N_per_m", 2e5, min=1e4, max=2e6,
                                                       why="the strip-wire penalty stiffness: 50-200 kN/m "
@@ -807,8 +849,14 @@ def case_data(case: Case) -> dict:
         r["start_m"] = run.start_m
     if run.dynamic_spans is not None:
         r["dynamic_spans"] = list(run.dynamic_spans)
-    return {"name": case.name, "description": case.description, "track": _track_data(case.track), "catenary": c,
-            "pantograph": asdict(case.pantograph), "contact": asdict(case.contact), "run": r}
+    d = {"name": case.name, "description": case.description, "track": _track_data(case.track), "catenary": c,
+         "pantograph": asdict(case.pantograph), "contact": asdict(case.contact), "run": r}
+    if case.base_excitation.sines:
+        d["base_excitation"] = {"sine": [
+            {"direction": m.direction, "frequency_hz": m.frequency_hz, "phase_deg": math.degrees(m.phase_rad)}
+            | ({"amplitude_deg": math.degrees(m.amplitude)} if m.direction == "roll" else {"amplitude_m": m.amplitude})
+            for m in case.base_excitation.sines]}
+    return d
 
 
 def _lists(d: dict) -> dict:

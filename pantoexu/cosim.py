@@ -358,6 +358,25 @@ class PantographBDF:
     def __init__(self, state: StaticState, pant, pas, start):
         self.pant = pant
         st = state
+        if state.case.base_excitation.sines:
+            self._excited_base(state, pant, pas)
+        else:
+            self._track_base(state, pant, pas)
+        _, A0 = base_pose(st, pant, pas.start_m)
+        z3 = start.z3_m
+        gap = 0.15
+        self.z_ref = np.array([z3 - 2 * gap, z3 - gap, z3])
+        F = start.force_N
+        self.pre = pant.stage_preloads(F, G * A0[2, 2])
+        self.lengths = np.diff(np.concatenate([[0.0], self.z_ref]))
+        self.f_hist = [(0.0, F), (-pas.dt_s, F)]  # (t, force), newest first
+        y0 = np.concatenate([self.z_ref, np.zeros(3)])
+        self.ode = BDF(self._rhs, 0.0, y0, t_bound=pas.duration_s + 2 * pas.dt_s, max_step=pas.dt_s, rtol=1e-8,
+                       atol=1e-10)
+        self.dense = None
+
+    def _track_base(self, st, pant, pas):
+        """r_0'' . zeta + g zeta_z and |zeta'|^2 of a base on the track, in time (splines)."""
         s = np.linspace(pas.start_m, pas.end_m, max(8, int((pas.end_m - pas.start_m) / 0.25) + 1))
         v = pas.speed_mps
         acc, w2, gz = [], [], []
@@ -372,18 +391,20 @@ class PantographBDF:
         t = (s - pas.start_m) / v
         self.base_acc = CubicSpline(t, np.array(acc) + np.array(gz))  # r_0'' . zeta + g zeta_z
         self.omega2 = CubicSpline(t, np.array(w2))
-        _, A0 = base_pose(st, pant, pas.start_m)
-        z3 = start.z3_m
-        gap = 0.15
-        self.z_ref = np.array([z3 - 2 * gap, z3 - gap, z3])
-        F = start.force_N
-        self.pre = pant.stage_preloads(F, G * A0[2, 2])
-        self.lengths = np.diff(np.concatenate([[0.0], self.z_ref]))
-        self.f_hist = [(0.0, F), (-pas.dt_s, F)]  # (t, force), newest first
-        y0 = np.concatenate([self.z_ref, np.zeros(3)])
-        self.ode = BDF(self._rhs, 0.0, y0, t_bound=pas.duration_s + 2 * pas.dt_s, max_step=pas.dt_s, rtol=1e-8,
-                       atol=1e-10)
-        self.dense = None
+
+    def _excited_base(self, st, pant, pas):
+        """The same for an excited base, from its pose in time: splines through it on a grid
+        fine for the track (0.25 m) and for the fastest sine (40 samples per period)."""
+        f_max = max(m.frequency_hz for m in st.case.base_excitation.sines)
+        h = min(0.25 / pas.speed_mps, 1.0 / (40.0 * f_max))
+        t = np.arange(0.0, pas.duration_s + 2 * pas.dt_s + 2 * h, h)
+        s = np.clip(pas.s_at(t), 0.0, st.track.length_m)
+        r0, A = base_pose(st, pant, s)
+        zeta = A[:, :, 2]
+        acc = np.einsum("ij,ij->i", CubicSpline(t, r0)(t, 2), zeta) + G * zeta[:, 2]
+        dzeta = CubicSpline(t, zeta)(t, 1)
+        self.base_acc = CubicSpline(t, acc)
+        self.omega2 = CubicSpline(t, np.einsum("ij,ij->i", dzeta, dzeta))
 
     def _force_at(self, t):
         (t1, f1), (t0, f0) = self.f_hist

@@ -55,6 +55,18 @@ class PantographModel:
             out.flat[i] = np.linalg.solve(Z, np.array([0, 0, 1.0]))[2]
         return out
 
+    def base_transmissibility(self, f_hz: np.ndarray, contact_stiffness: float) -> np.ndarray:
+        """Contact force per vertical base displacement F_c/z_b [N/m] against a rigid wire
+        (the head held by the penalty spring of `contact_stiffness` [N/m]), harmonic at
+        f_hz: (Z + K e3 e3^T) X = (k1 + i w c1) e1 z_b, F_c = K X3."""
+        out = []
+        for w in 2 * np.pi * np.atleast_1d(np.asarray(f_hz, float)):
+            Z = self.dynamic_stiffness(w)
+            Z[2, 2] += contact_stiffness
+            X = np.linalg.solve(Z, np.array([self.k[0] + 1j * w * self.c[0], 0.0, 0.0]))
+            out.append(contact_stiffness * X[2])
+        return np.array(out)
+
     def dynamic_stiffness(self, w: float) -> np.ndarray:
         k, c, m = self.k, self.c, self.m
         kc = k + 1j * w * c

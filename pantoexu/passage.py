@@ -45,8 +45,7 @@ def plan_passage(state: StaticState, dt_s: float | None = None, start_m: float |
     poles = state.layout.pole_s_m
     v = case.run.speed_kmh / 3.6
     dt = dt_s or case.run.dt_s
-    start = start_m if start_m is not None else (case.run.start_m if case.run.start_m is not None
-                                                  else poles[0] + 2.0)
+    start = start_m if start_m is not None else case_start_m(state)
     end = end_m if end_m is not None else poles[-1] - 2.0
     if not (poles[0] < start < end < poles[-1]):
         raise ValueError(f"passage {start:g}..{end:g} m must lie inside the catenary "
@@ -64,9 +63,39 @@ def solver_inputs(state: StaticState, dt_s: float | None = None, uplift_N: float
     return PantographModel.from_spec(case.pantograph), plan_passage(state, dt_s, start_m, end_m)
 
 
-def base_pose(state: StaticState, pant: PantographModel, s: float):
-    """Base position r_0 and frame A at track position s (method.md 7)."""
-    return state.track.pose(s, [0.0, 0.0, pant.roof_height_m])
+def base_pose(state: StaticState, pant: PantographModel, s):
+    """Base position r_0 [m] and frame A (columns xi, eta, zeta; global) at track position s
+    [m] (scalar or array; method.md 7), moved relative to the track frame by the case's
+    base excitation (method.md 12). The excitation's time is the train's: t = (s - s_0) / v
+    with s_0 the case's start position and v its speed, so that every model of a run (a
+    moving window's too) sees one motion."""
+    exc = state.case.base_excitation
+    if not exc.sines:
+        return state.track.pose(s, [0.0, 0.0, pant.roof_height_m])
+    r_t, A_t = state.track.pose(s, [0.0, 0.0, 0.0])
+    t = (np.asarray(s, float) - case_start_m(state)) / (state.case.run.speed_kmh / 3.6)
+    y, z, phi = base_offset(exc, t)
+    c, si = np.cos(phi), np.sin(phi)
+    o, one = np.zeros_like(phi), np.ones_like(phi)
+    R = np.stack([np.stack([one, o, o], -1), np.stack([o, c, -si], -1), np.stack([o, si, c], -1)], -2)  # roll about xi
+    local = np.einsum("...ij,...j->...i", R, np.stack([o, y, pant.roof_height_m + z], -1))
+    return r_t + np.einsum("...ij,...j->...i", A_t, local), A_t @ R
+
+
+def case_start_m(state: StaticState) -> float:
+    """Where the case's passage starts [m]: run.start_m, or 2 m past the first pole."""
+    start = state.case.run.start_m
+    return float(start) if start is not None else float(state.layout.pole_s_m[0]) + 2.0
+
+
+def base_offset(exc, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The base's lateral [m] (along eta_t), vertical [m] (along zeta_t) and roll [rad]
+    (about xi_t) offsets from the track frame at times t [s] (case.BaseExcitation)."""
+    t = np.asarray(t, float)
+    out = {"lateral": np.zeros_like(t), "vertical": np.zeros_like(t), "roll": np.zeros_like(t)}
+    for m in exc.sines:
+        out[m.direction] = out[m.direction] + m.amplitude * np.sin(2 * np.pi * m.frequency_hz * t + m.phase_rad)
+    return out["lateral"], out["vertical"], out["roll"]
 
 
 def strip_ends(r3: np.ndarray, A: np.ndarray, strip_length: float):

@@ -1,9 +1,10 @@
-"""The pantograph base's prescribed motion along the track (method.md 7).
+"""The pantograph base's prescribed motion along the track (method.md 7, 12).
 
 The base is a point that follows the vehicle roof: r_0(s) = r_t(s) + A_t(s) [0, 0, h_roof],
-s = s_0 + v t, its frame the track frame A_t(s). Its pose at every step time is
-tabulated once; between step times (Exudyn evaluates some functions at other times)
-it is evaluated along the track.
+s = s_0 + v t, its frame the track frame A_t(s); the case's base excitation moves it
+relative to that frame (vertical, lateral, roll: passage.base_pose). Its pose at every
+step time is tabulated once; between step times (Exudyn evaluates some functions at
+other times) it is evaluated.
 """
 from __future__ import annotations
 
@@ -30,6 +31,10 @@ class BaseMotion:
     def __init__(self, state: StaticState, pant: PantographModel, passage: Passage, ds_m: float):
         """ds_m: central-difference spacing of the base's velocity along the track [m]."""
         self.state, self.pant, self.passage, self.ds_m = state, pant, passage, ds_m
+        self.excited = bool(state.case.base_excitation.sines)
+        if self.excited:  # the differences resolve the fastest sine: 1e-4 of its period
+            f_max = max(m.frequency_hz for m in state.case.base_excitation.sines)
+            self.ds_m = min(ds_m, 1e-4 * passage.speed_mps / f_max)
         self.start = base_pose(state, pant, passage.start_m)  # (r_0, A) where the passage starts
         steps = np.arange(passage.n_steps + 1) * passage.dt_s
         self.pose_r, self.pose_A = base_pose(state, pant, passage.s_at(steps))
@@ -44,6 +49,20 @@ class BaseMotion:
         hi = np.minimum(s + self.ds_m, self.state.track.length_m)
         dr = base_pose(self.state, self.pant, hi)[0] - base_pose(self.state, self.pant, lo)[0]
         return self.passage.speed_mps * dr / (hi - lo)[..., None]
+
+    def rates_at_start(self) -> tuple[np.ndarray, np.ndarray]:
+        """The base's velocity [m/s] and its frame's angular velocity [rad/s] (global) at the
+        passage's start (the start velocities of the masses that move with it)."""
+        r0, A0 = self.start
+        if not self.excited:
+            dr, _, dA = self.state.track.pose_rates(self.passage.start_m, [0, 0, self.pant.roof_height_m])
+            omega_skew = self.passage.speed_mps * dA @ A0.T
+            return self.passage.speed_mps * dr, np.array([omega_skew[2, 1], omega_skew[0, 2], omega_skew[1, 0]])
+        s = np.array([max(self.passage.start_m - self.ds_m, 0.0), self.passage.start_m + self.ds_m])
+        A_lo, A_hi = base_pose(self.state, self.pant, s)[1]
+        omega_skew = self.passage.speed_mps * (A_hi - A_lo) / (s[1] - s[0]) @ A0.T
+        return self.velocity(np.array([self.passage.start_m]))[0], \
+            np.array([omega_skew[2, 1], omega_skew[0, 2], omega_skew[1, 0]])
 
     def step_at(self, t) -> int | None:
         """The step whose time t is (the tables pose_r, pose_A, pose_v), or None."""

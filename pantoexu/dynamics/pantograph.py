@@ -73,10 +73,7 @@ class PantographPart:
         self.mbs = mbs
         r0, A0 = self.motion.start
         zeta = A0[:, 2]
-        st, pas = self.motion.state, self.passage
-        dr, _, dA = st.track.pose_rates(pas.start_m, [0, 0, self.pant.roof_height_m])
-        omega_skew = pas.speed_mps * dA @ A0.T
-        self._start_rates = (dr, np.array([omega_skew[2, 1], omega_skew[0, 2], omega_skew[1, 0]]))
+        self._start_rates = self.motion.rates_at_start()
         self.base = self._point(0, r0, zeta, 1.0, False)  # its mass does not matter: all prescribed
         self.base_end = (self.ho.chain_r[0] if self.ho is not None else r0).copy()  # where the step ends
         self._aligned_frame = A0
@@ -100,10 +97,10 @@ class PantographPart:
         """Mass point k (0 the base) at the start, or where the handed-over state left it."""
         if self.ho is not None:
             r, vel = self.ho.chain_r[k], self.ho.chain_v[k]
-        else:  # moving with the track frame
-            dr, omega = self._start_rates
+        else:  # moving with the base's frame
+            v_base, omega = self._start_rates
             r = r0 + (0.0 if k == 0 else self.z0[k - 1]) * zeta
-            vel = self.passage.speed_mps * dr + np.cross(omega, r - r0)
+            vel = v_base + np.cross(omega, r - r0)
         if k == 0:  # the base: its velocity is prescribed
             vel = self.motion.pose_v[0]
         return self.mbs.CreateMassPoint(referencePosition=r.tolist(), initialVelocity=vel.tolist(),
