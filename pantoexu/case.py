@@ -263,6 +263,22 @@ class BaseExcitation:
 
 
 @dataclass(frozen=True)
+class WindSpec:
+    """A steady crosswind (method.md 12): mean speed [m/s] (0: none), horizontal direction
+    from the track's left normal [rad] (0: across the track towards its left; positive
+    turns it towards the direction of travel), air density [kg/m^3], the wires' drag
+    coefficients, and the usable half-length of the strip [m] the blown-out contact wire
+    must stay within (EN 50119's permissible lateral deviation)."""
+
+    mean_speed_m_per_s: float = 0.0
+    direction_rad: float = 0.0
+    air_density_kg_per_m3: float = 1.225
+    cw_drag_coefficient: float = 1.0
+    mw_drag_coefficient: float = 1.2
+    usable_half_length_m: float = 0.4
+
+
+@dataclass(frozen=True)
 class Case:
     name: str
     file: str
@@ -273,6 +289,7 @@ class Case:
     contact: ContactSpec
     run: RunSpec
     base_excitation: BaseExcitation = BaseExcitation()
+    wind: WindSpec = WindSpec()
     # the TOML document the case was read from (what `vary` changes and re-validates)
     data: dict | None = field(default=None, repr=False, compare=False)
     # what is allowed but questionable (the command line prints them): one line each
@@ -660,6 +677,28 @@ def _read_base_excitation(r: _Reader, run: RunSpec) -> BaseExcitation:
     return BaseExcitation(tuple(sines))
 
 
+def _read_wind(r: _Reader, strip_half_m: float) -> WindSpec:
+    """[wind]: the steady crosswind (defaults in WindSpec; the drag coefficients' from
+    EN 50119's values for a grooved contact wire and a stranded messenger)."""
+    w = WindSpec(
+        mean_speed_m_per_s=r.number("mean_speed_m_per_s", 0.0, min=0.0, max=60.0,
+                                    why="design winds on overhead lines are up to ~40 m/s"),
+        direction_rad=math.radians(r.number("direction_deg", 0.0, min=-180.0, max=180.0)),
+        air_density_kg_per_m3=r.number("air_density_kg_per_m3", 1.225, min=0.9, max=1.5,
+                                       why="air at ground level: 1.1-1.3 kg/m^3"),
+        cw_drag_coefficient=r.number("cw_drag_coefficient", 1.0, min=0.3, max=2.5, why="round wires: 0.8-1.3"),
+        mw_drag_coefficient=r.number("mw_drag_coefficient", 1.2, min=0.3, max=2.5, why="round wires: 0.8-1.3"),
+        usable_half_length_m=r.number("usable_half_length_m", min(0.4, strip_half_m), positive=True,
+                                      max=strip_half_m, why=f"at most half the strip, {strip_half_m:g} m"),
+    )
+    for key in ("turbulence_intensity", "spectrum", "length_scale_m", "coherence_decay", "seed"):
+        if r.has(key):
+            raise r.fail(key, r.raw(key), "turbulent wind is not implemented yet: only the steady wind "
+                                          "(mean_speed_m_per_s, direction_deg, drag coefficients)")
+    r.finish()
+    return w
+
+
 def _read_dynamic_spans(r: _Reader) -> tuple[int, int] | None:
     """[run] dynamic_spans = [behind, ahead]: whole spans >= 0 (absent: the whole line)."""
     v = r.numbers("dynamic_spans", None, length=2)
@@ -760,7 +799,8 @@ def parse_case(data: dict, file: str = "<case>") -> Case:
     catenary = _read_catenary(r.sub("catenary"), track.length_m)
     case = Case(name, file, description, track, catenary, _read_pantograph(r.sub("pantograph")),
                 ContactSpec(0.0), _read_run(r.sub("run"), track.length_m))
-    case = replace(case, base_excitation=_read_base_excitation(r.sub("base_excitation", {}), case.run))
+    case = replace(case, base_excitation=_read_base_excitation(r.sub("base_excitation", {}), case.run),
+                   wind=_read_wind(r.sub("wind", {}), case.pantograph.strip_length_m / 2))
     c = r.sub("contact")
     case = replace(case, contact=ContactSpec(c.number("stiffness_N_per_m", 2e5, min=1e4, max=2e6,
                                                       why="the strip-wire penalty stiffness: 50-200 kN/m "
@@ -851,6 +891,10 @@ def case_data(case: Case) -> dict:
         r["dynamic_spans"] = list(run.dynamic_spans)
     d = {"name": case.name, "description": case.description, "track": _track_data(case.track), "catenary": c,
          "pantograph": asdict(case.pantograph), "contact": asdict(case.contact), "run": r}
+    if case.wind != WindSpec():
+        w = asdict(case.wind)
+        w["direction_deg"] = math.degrees(w.pop("direction_rad"))
+        d["wind"] = w
     if case.base_excitation.sines:
         d["base_excitation"] = {"sine": [
             {"direction": m.direction, "frequency_hz": m.frequency_hz, "phase_deg": math.degrees(m.phase_rad)}

@@ -47,7 +47,18 @@ def statics_summary(state: StaticState) -> dict:
                      for d, j in enumerate(state.mesh.dropper_layout)],
         "max_cw_deviation_m": state.cw_deviation_m,
         "all_droppers_taut": bool(state.taut.all()),
-    }
+    } | (_wind_summary(state) if state.case.wind.mean_speed_m_per_s > 0 else {})
+
+
+def _wind_summary(state: StaticState) -> dict:
+    """statics.json's wind keys: each span's mid-span blow-out of the contact wire relative
+    to the wind-free state, and the largest lateral distance of the running contact wire
+    from the pantograph's centreline against the usable half-length of the strip."""
+    half = state.case.wind.usable_half_length_m
+    return {"wind_blowout_m": [{"span": k, "s_m": s, "lateral_m": e} for k, s, e in state.wind_blowout_m],
+            "max_lateral_m": state.max_lateral_m,
+            "strip_check": {"usable_half_length_m": half,
+                            "status": "ok" if state.max_lateral_m <= half else "exceeded"}}
 
 
 def describe(case: Case) -> dict:

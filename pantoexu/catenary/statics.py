@@ -24,6 +24,7 @@ from ..case import Case
 from ..constants import G
 from ..errors import SimulationError
 from ..layout import Layout
+from ..wind import wind_loads
 from ..track import Track
 from .assemble import Droppers, assemble_wires, droppers, ground_bars, ground_springs, node_dofs, prune
 from .mesh import Mesh
@@ -68,6 +69,10 @@ class StaticState:
     arm_hinge: np.ndarray  # (A, 3)
     arm_force_N: np.ndarray  # (A,) arm pre-stress
     cw_deviation_m: float  # max distance of the released CW from design at droppers and supports
+    # the steady wind's blow-out: (span, s_m, lateral_m) at each span's middle, along the
+    # track's left normal, relative to the wind-free state (empty: no wind)
+    wind_blowout_m: tuple[tuple[int, float, float], ...] = ()
+    max_lateral_m: float = 0.0  # the running contact wire's largest distance from the track's centreline
 
     @property
     def free(self) -> np.ndarray:
@@ -225,6 +230,12 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh) -> StaticSt
     M = (wm.M + M_arm).tocsr()
     fixed = fixed_dofs(mesh, pinned_supports=False)
     rel = solve_static(K_rel, f_rel, fixed, drop, l0, sol.taut)
+    still, R_poles = rel, R_cw
+    f_wind = wind_loads(case, mesh, track)
+    if f_wind.any():  # installed without wind, then blown out: the arms' forces and angles change
+        f_rel = f_rel + f_wind
+        rel = solve_static(K_rel, f_rel, fixed, drop, l0, rel.taut)
+        R_poles = R_cw - (K_arm @ rel.u)[node_dofs(arm_nodes, range(3))]
 
     design_nodes = np.concatenate([mesh.dropper_nodes[:, 0], arm_nodes])
     dev = rel.u[node_dofs(design_nodes, range(3))]
@@ -234,5 +245,36 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh) -> StaticSt
          + ground_springs(mw_nodes, cat.messenger_support.damping_Ns_per_m, n)).tocsr()
     M, K_full, C = prune(M), prune(K_full), prune(C)
     return StaticState(case, track, layout, mesh, M, K_full, C, f_rel + drop.load(l0, all_taut), fixed, drop,
-                       l0, rel.u, rel.taut, _pole_results(layout, mesh, R_cw), hinge, F_arm,
-                       float(np.max(np.linalg.norm(dev, axis=1))))
+                       l0, rel.u, rel.taut, _pole_results(layout, mesh, R_poles), hinge, F_arm,
+                       float(np.max(np.linalg.norm(dev, axis=1))),
+                       _blowout(case, track, layout, mesh, rel.u - still.u) if f_wind.any() else (),
+                       _max_lateral(case, track, mesh, rel.u))
+
+
+def _blowout(case, track, layout, mesh, du) -> tuple[tuple[int, float, float], ...]:
+    """Each span's mid-span lateral displacement du of the (first section's running) contact
+    wire along the track's horizontal left normal [m]."""
+    out = []
+    chain = mesh.cw_chains()[0]
+    s_nodes = mesh.node_s_m[chain.nodes]
+    for k in range(chain.first_pole, chain.last_pole):
+        mid = 0.5 * (layout.pole_s_m[k] + layout.pole_s_m[k + 1])
+        node = int(chain.nodes[np.argmin(np.abs(s_nodes - mid))])
+        eta = track.frame(mid)[:, 1]
+        n = eta - eta[2] * np.array([0.0, 0.0, 1.0])
+        out.append((k, float(mid), float(du[6 * node:6 * node + 3] @ (n / np.linalg.norm(n)))))
+    return tuple(out)
+
+
+def _max_lateral(case, track, mesh, u) -> float:
+    """The running contact wires' largest distance from the track's centreline along eta_t
+    [m] (the strip's direction), over the nodes at running height (within the uplift
+    allowance: an out-of-running wire is above the strip)."""
+    nodes = np.concatenate([c.nodes for c in mesh.cw_chains()])
+    s = np.clip(mesh.node_s_m[nodes], 0.0, track.length_m)
+    rel = mesh.xyz[nodes] + u.reshape(-1, 6)[nodes, :3] - track.position(s)
+    A = track.frame(s)
+    height = np.einsum("ij,ij->i", rel, A[:, :, 2]) - case.catenary.contact_wire_height_m
+    lateral = np.abs(np.einsum("ij,ij->i", rel, A[:, :, 1]))
+    running = height <= case.run.uplift_allowance_m
+    return float(lateral[running].max()) if running.any() else 0.0
