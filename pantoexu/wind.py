@@ -8,8 +8,8 @@ travel, evaluated in the track frame at each element's track position.
 
 The steady wind is a constant load: catenary.statics blows the wires out with it (the
 static state both dynamic solvers start from and keep as their constant load), so the
-runs carry the mean wind. The turbulent part and the aerodynamic damping (drag on the
-wire's velocity) are not modelled yet.
+runs carry the mean wind. The turbulent part (its field: pantoexu.turbulence) and the
+aerodynamic damping (drag on the wire's velocity) are not applied to the wires yet.
 
 Units: N, m.
 
