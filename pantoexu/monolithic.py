@@ -41,7 +41,6 @@ True
 from __future__ import annotations
 
 import dataclasses
-import math
 import sys
 import time
 
@@ -52,19 +51,18 @@ from . import interrupt
 from .catenary.frames import ModelCatenary, model_catenary, nodal_frames
 from .catenary.statics import StaticState
 from .constants import NEWMARK_BETA, NEWMARK_GAMMA
-from .contact import check_strip
 from .dynamics.base_motion import BaseMotion
 from .dynamics.catenary import CatenaryPart
 from .dynamics.contact_loads import ContactPart
 from .dynamics.droppers import DropperPart, DropperSlotsFull
 from .dynamics.pantograph import PantographHandover, PantographPart
+from .dynamics.record import PassageRecord
 from .dynamics.settings import solver_settings
 from .dynamics.step_loads import StepLoads
 from .dynamics.views import StateViews
 from .errors import SimulationError, UserItemError
 from .options import ModelOptions
-from .passage import (QuasiStaticContact, Recorder, Run, SnapshotRecorder, quasi_static_contact,
-                      rigid_wire_head_height, solver_inputs)
+from .passage import QuasiStaticContact, Run, quasi_static_contact, rigid_wire_head_height, solver_inputs
 from .step_compliance import StepCompliance
 
 __all__ = ["MonolithicModel", "Handover", "DropperSlotsFull"]
@@ -244,10 +242,9 @@ class MonolithicModel:
         """Integrate the passage; returns the time series. Raises SimulationError if the
         run diverges or the wire leaves the strip, errors.Interrupted if a signal stops it."""
         mbs, pas = self.mbs, self.passage
-        self.recorder = Recorder(pas.n_steps + 1, len(self.catenary.arm_gidx), len(pas.wires))
-        self.snapshots = SnapshotRecorder(self.snapshot_every_s, pas.dt_s)
+        self.record = PassageRecord(pas, self.catenary, self.pantograph, self.droppers, self.loads,
+                                    self.snapshot_every_s, self.options.runaway_m)
         self._failure = None
-        self.max_slack = int(self.droppers.slack.sum())
         self._t_wall = self._last_report = time.perf_counter()
         self.views = StateViews(mbs)
         self._record(0.0)
@@ -268,7 +265,7 @@ class MonolithicModel:
             for unset in (mbs.SetPreNewtonResidualUserFunction, mbs.SetPreStepUserFunction,
                           mbs.SetPostNewtonUserFunction):
                 unset(0)
-        t_end = self.recorder.k * pas.dt_s
+        t_end = self.record.recorder.k * pas.dt_s
         interrupt.check(t_end, float(pas.s_at(t_end)))
         if self._failure:
             raise SimulationError(self._failure)
@@ -286,7 +283,7 @@ class MonolithicModel:
         try:
             return self.mbs.SolveDynamic(self.settings, solverType=exu.DynamicSolverType.GeneralizedAlpha)
         except Exception as e:  # Exudyn raises on Newton failure or a user-function error
-            t = self.recorder.k * self.passage.dt_s
+            t = self.record.recorder.k * self.passage.dt_s
             interrupt.check(t, float(self.passage.s_at(t)))
             if self.droppers.full:
                 raise self._slots_full_error() from None
@@ -298,18 +295,18 @@ class MonolithicModel:
             exu.config.printToConsole = console
 
     def _run(self, wall_s: float) -> Run:
-        t, force, lateral, arm, wire_force = self.recorder.trimmed()
+        t, force, lateral, arm, wire_force = self.record.recorder.trimmed()
         case, pas = self.state.case, self.passage
         return Run(case.name, "exudyn", case.run.speed_kmh, pas.dt_s, len(self.mbs.systemData.GetODE2Coordinates()),
                    self.pant.F0, case.run.window_m, case.run.filter_hz, self.catenary.arm_s_m,
                    t, pas.s_at(t), force, lateral, arm, wire_force, wall_s,
                    {"integrator": "Newmark beta=1/4 gamma=1/2, modified Newton",
-                    "max_slack_droppers": self.max_slack, "start_force_N": self.start.force_N},
-                   self.snapshots.result())
+                    "max_slack_droppers": self.record.max_slack, "start_force_N": self.start.force_N},
+                   self.record.snapshots.result())
 
     def _slots_full_error(self) -> DropperSlotsFull:
         return DropperSlotsFull(f"more than {len(self.droppers.slot_loads)} droppers slack at once near t = "
-                                f"{self.recorder.k * self.passage.dt_s:.4f} s (options.DropperOptions.slots)")
+                                f"{self.record.recorder.k * self.passage.dt_s:.4f} s (options.DropperOptions.slots)")
 
     def _pre_step(self, mbs, t) -> bool:
         # t is the end of the step about to be taken: the stored state is at t - dt
@@ -317,7 +314,7 @@ class MonolithicModel:
             return False
         self.views.check()
         dt = self.passage.dt_s
-        if t > dt * 0.5 and self.recorder.k * dt < t - 0.5 * dt:
+        if t > dt * 0.5 and self.record.recorder.k * dt < t - 0.5 * dt:
             try:
                 self._record(t - dt)
             except SimulationError as e:
@@ -328,37 +325,11 @@ class MonolithicModel:
         if self.progress and now - self._last_report > 2.0:
             self._last_report = now
             print(f"  t = {t:6.3f} / {self.passage.duration_s:.3f} s, s = {float(self.passage.s_at(t)):7.1f} m, "
-                  f"{self.recorder.k / (now - self._t_wall):6.0f} steps/s", file=sys.stderr)
+                  f"{self.record.recorder.k / (now - self._t_wall):6.0f} steps/s", file=sys.stderr)
         return True
 
     def _record(self, t):
-        """Record the converged state at t; stop the run if it left the wire or diverged."""
-        q, pas = self.views.q, self.passage
-        pts, r3, zeta = self.loads.converged_contact(q, t)
-        try:
-            on = check_strip(pts, self.pant.strip_length_m / 2)
-        except SimulationError as e:
-            raise type(e)(f"dewirement at t = {t:.4f} s, s = {float(pas.s_at(t)):.2f} m: {e}") from None
-        wire_force = [p.force_N if p is not None else 0.0 for p in pts]
-        force = sum(wire_force)
-        active = [p for p in on if p.force_N > 0] or on
-        lateral = sum(p.lateral_m * p.force_N for p in active) / force if force > 0 else active[0].lateral_m
-        arm, largest = self.catenary.arm_uplift(q)
-        head_dz = self.pantograph.head_rise(r3, t)
-        if not (math.isfinite(force) and math.isfinite(largest)):
-            raise SimulationError(f"the solution is no longer finite at t = {t:.4f} s (s = {float(pas.s_at(t)):.2f} m)")
-        limit = self.options.runaway_m
-        if abs(head_dz) > limit or largest > limit:
-            worst = int(np.argmax(np.abs(arm)))
-            raise SimulationError(
-                f"runaway displacement at t = {t:.4f} s (s = {float(pas.s_at(t)):.2f} m): head moved "
-                f"{head_dz:+.2f} m, steady arm at {self.catenary.arm_s_m[worst]:.0f} m "
-                f"moved {arm[worst]:+.2f} m (limit {limit} m)")
-        if self.snapshots.due(self.recorder.k):
-            u = self.catenary.in_mesh(q, self.cat.u).reshape(-1, 6)[:, :3]
-            self.snapshots.add(t, float(pas.s_at(t)), u, r3)
-        self.recorder.add(t, wire_force, lateral, arm)
-        self.max_slack = max(self.max_slack, np.count_nonzero(self.droppers.slack))
+        self.record.add(self.views.q, t)
 
     def handover_state(self) -> Handover:
         """The current state, for a next model to go on from (after simulate())."""

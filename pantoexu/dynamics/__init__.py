@@ -11,6 +11,7 @@ Newton, and hands its state over to the next model of a moving catenary window:
 - :mod:`.droppers`: the slack set and the compensating loads of slack droppers;
 - :mod:`.contact`: the strip-wire penalty contact on every contact wire.
 
-:class:`pantoexu.monolithic.MonolithicModel` assembles them; :mod:`.views` holds the
-views of Exudyn's state they read.
+:class:`pantoexu.monolithic.MonolithicModel` assembles them; :mod:`.step_loads` couples
+the contact's and the droppers' loads in each Newton iteration, :mod:`.record` keeps each
+step and stops a run that failed, :mod:`.views` holds the views of Exudyn's state they read.
 """
