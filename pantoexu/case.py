@@ -246,7 +246,8 @@ class SineMotion:
     """One sine of the pantograph base's motion relative to the track frame (method.md 12),
     x(t) = amplitude sin(2 pi frequency_hz t + phase_rad): direction "vertical" (along the
     track normal zeta_t, amplitude [m]), "lateral" (along eta_t, [m]) or "roll" (about the
-    track tangent xi_t through the rail level, [rad]). t counts from the passage's start."""
+    track tangent xi_t through the rail level, [rad]). t is the train's time at its
+    position s, (s - s_0) / v from the case's start position (passage.base_pose)."""
 
     direction: str
     amplitude: float
@@ -678,8 +679,9 @@ def _read_base_excitation(r: _Reader, run: RunSpec) -> BaseExcitation:
 
 
 def _read_wind(r: _Reader, strip_half_m: float) -> WindSpec:
-    """[wind]: the steady crosswind (defaults in WindSpec; the drag coefficients' from
-    EN 50119's values for a grooved contact wire and a stranded messenger)."""
+    """[wind]: the steady crosswind (defaults in WindSpec; the drag coefficients are the
+    usual design values for a grooved contact wire, 1.0, and a stranded messenger, 1.2,
+    within the 0.8-1.3 of round conductors: uncertain by about 20 %)."""
     w = WindSpec(
         mean_speed_m_per_s=r.number("mean_speed_m_per_s", 0.0, min=0.0, max=60.0,
                                     why="design winds on overhead lines are up to ~40 m/s"),

@@ -26,13 +26,18 @@ def _load(path: str, args=None) -> Case:
     for option, field, value in (("--dt", "run.dt_s", getattr(args, "dt", None)),
                                  ("--uplift", "pantograph.static_force_N", getattr(args, "uplift", None))):
         if value is not None:
-            try:
-                case = vary(case, {field: value})
-            except CaseError as e:
-                raise UsageError(f"{option} {value:g}: {e}") from None
+            case = _with_option(case, option, field, value)
     for warning in case.warnings:
         print(f"warning: {warning}", file=sys.stderr)
     return case
+
+
+def _with_option(case: Case, option: str, field: str, value: float) -> Case:
+    """The case with `field` set by the command-line `option`, checked as the field is."""
+    try:
+        return vary(case, {field: value})
+    except CaseError as e:
+        raise UsageError(f"{option} {value:g}: {e}") from None
 
 
 def _cmd_check(args) -> int:
@@ -98,7 +103,6 @@ def _cmd_run(args) -> int:
     from .runner import run_case
 
     case = _load(args.case, args)
-    output_folder(args.out)
     t0 = time.perf_counter()
     spans = _dynamic_spans(args, case)
     snapshots = args.snapshots if args.snapshots is not None else (0.0 if spans else 0.1)
@@ -161,10 +165,7 @@ def _cmd_sweep(args) -> int:
     jobs = plan_sweep(args.cases, variations)
     if args.dt is not None:
         for job in jobs:
-            try:
-                vary(job.case, {"run.dt_s": args.dt})
-            except CaseError as e:
-                raise UsageError(f"--dt {args.dt:g}: {e}") from None
+            _with_option(job.case, "--dt", "run.dt_s", args.dt)
     output_folder(args.out)
     for warning in dict.fromkeys(w for job in jobs for w in job.case.warnings):
         print(f"warning: {warning}", file=sys.stderr)

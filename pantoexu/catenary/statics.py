@@ -72,7 +72,8 @@ class StaticState:
     # the steady wind's blow-out: (span, s_m, lateral_m) at each span's middle, along the
     # track's left normal, relative to the wind-free state (empty: no wind)
     wind_blowout_m: tuple[tuple[int, float, float], ...] = ()
-    max_lateral_m: float = 0.0  # the running contact wire's largest distance from the track's centreline
+    # with wind: the running contact wire's largest distance from the track's centreline [m]
+    max_lateral_m: float | None = None
 
     @property
     def free(self) -> np.ndarray:
@@ -232,13 +233,14 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh) -> StaticSt
     rel = solve_static(K_rel, f_rel, fixed, drop, l0, sol.taut)
     still, R_poles = rel, R_cw
     f_wind = wind_loads(case, mesh, track)
-    if f_wind.any():  # installed without wind, then blown out: the arms' forces and angles change
+    windy = bool(f_wind.any())
+    if windy:  # installed without wind, then blown out: the arms' forces and angles change
         f_rel = f_rel + f_wind
         rel = solve_static(K_rel, f_rel, fixed, drop, l0, rel.taut)
         R_poles = R_cw - (K_arm @ rel.u)[node_dofs(arm_nodes, range(3))]
 
     design_nodes = np.concatenate([mesh.dropper_nodes[:, 0], arm_nodes])
-    dev = rel.u[node_dofs(design_nodes, range(3))]
+    dev = still.u[node_dofs(design_nodes, range(3))]  # the line as installed, without wind
     all_taut = np.ones(len(l0), bool)
     K_full = (K_rel + drop.stiffness(l0, all_taut)).tocsr()
     C = (cat.rayleigh_alpha_1ps * M + cat.rayleigh_beta_s * K_full
@@ -247,8 +249,8 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh) -> StaticSt
     return StaticState(case, track, layout, mesh, M, K_full, C, f_rel + drop.load(l0, all_taut), fixed, drop,
                        l0, rel.u, rel.taut, _pole_results(layout, mesh, R_poles), hinge, F_arm,
                        float(np.max(np.linalg.norm(dev, axis=1))),
-                       _blowout(case, track, layout, mesh, rel.u - still.u) if f_wind.any() else (),
-                       _max_lateral(case, track, mesh, rel.u))
+                       _blowout(case, track, layout, mesh, rel.u - still.u) if windy else (),
+                       _max_lateral(case, track, mesh, rel.u) if windy else None)
 
 
 def _blowout(case, track, layout, mesh, du) -> tuple[tuple[int, float, float], ...]:

@@ -54,7 +54,7 @@ class BaseMotion:
         """The base's velocity [m/s] and its frame's angular velocity [rad/s] (global) at the
         passage's start (the start velocities of the masses that move with it)."""
         r0, A0 = self.start
-        if not self.excited:
+        if not self.excited:  # the track's own rates (the path every unexcited run has taken)
             dr, _, dA = self.state.track.pose_rates(self.passage.start_m, [0, 0, self.pant.roof_height_m])
             omega_skew = self.passage.speed_mps * dA @ A0.T
             return self.passage.speed_mps * dr, np.array([omega_skew[2, 1], omega_skew[0, 2], omega_skew[1, 0]])
