@@ -18,7 +18,11 @@ With --dynamic-spans B A each row gets a second one for the moving catenary wind
 (pantoexu.window), case "<case> window B,A": steps/s over two spans mid-line, the
 window's rebuilds at the poles included (the run's one-time start excluded); dofs and
 the limit on the window's DOFs (the same reduced model), and also
-ratio_to_whole_line_limit, against the whole line's limit loop.
+ratio_to_whole_line_limit, against the whole line's limit loop. With --pantographs 2 3
+(and --spacing M, default 200 m) the window also runs with trains of that many
+pantographs, measured alternately with the one-pantograph window: their rows' cost
+ratio_to_one_pantograph is per simulated second (the same steps; the leading pantograph
+where the one-pantograph row's is, the others behind it).
 
 With --repeat N each row's figures are the medians of N measurements of the monolithic
 path and the limit taken alternately, and its ratio the median of the N pairs' ratios
@@ -27,6 +31,7 @@ minutes, notes/performance.md, which a ratio of medians taken minutes
 apart would carry).
 
     pantoexu bench [--spans 5 11 22 44] [--steps 300] [--json FILE] [--dynamic-spans B A] [--dt S] [--repeat N]
+                   [--pantographs 2 3] [--spacing M]
 """
 from __future__ import annotations
 
@@ -38,7 +43,7 @@ import numpy as np
 from scipy.sparse.linalg import splu
 
 from .benchmarks import BENCH_CASES
-from .case import Case, Segment, load_case
+from .case import Case, CaseError, Segment, load_case, with_pantograph_offsets
 from .constants import NEWMARK_BETA, NEWMARK_GAMMA
 from .catenary.assemble import node_dofs
 from .catenary.frames import element_to_nodal, model_catenary, nodal_frames
@@ -141,10 +146,12 @@ def limit_steps_per_s(state, steps: int) -> float:
 
 
 def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None, dynamic_spans: tuple[int, int] | None = None,
-          dt_s: float | None = None, repeat: int = 1) -> list[dict]:
+          dt_s: float | None = None, repeat: int = 1, trains: tuple[int, ...] = (), spacing_m: float = 200.0
+          ) -> list[dict]:
     """The rows of the benchmark (module docstring); dt_s [s] overrides the cases' time
     step; with repeat > 1 each row's steps/s are the medians of that many alternated
-    measurements of the monolithic path and the limit."""
+    measurements of the monolithic path and the limit. trains: with dynamic_spans, also
+    the window with that many pantographs spacing_m [m] apart (counts > 1)."""
     out = out or sys.stdout
     rows = []
     print(f"{'case':10s} {'spans':>5s} {'dofs':>7s} {'dt_s':>8s} {'steps/s':>9s} {'RTF':>7s} "
@@ -168,19 +175,46 @@ def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None, dynamic_spans: tupl
             print(f"{name:10s} {n:5d} {dofs:7d} {dt:8.1e} {mono:9.1f} {mono * dt:7.3f} {limit:9.1f} "
                   f"{ratio:6.2f}", file=out, flush=True)
             if dynamic_spans is not None:
-                windows, w_limits = [], []
-                for _ in range(repeat):
-                    windows.append(windowed_steps_per_s(state, dynamic_spans, steps))
-                    w_limits.append(limit_steps_per_s(windows[-1][2], steps))
-                w_rate, w_limit = float(np.median([w[0] for w in windows])), float(np.median(w_limits))
-                w_ratio = _paired_ratio(w_limits, [w[0] for w in windows])
-                w_dofs = windows[-1][1]
-                label = f"{name} window {dynamic_spans[0]},{dynamic_spans[1]}"
-                rows.append({"case": label, "spans": n, "dofs": w_dofs, "dt_s": dt, "steps_per_s": w_rate,
-                             "realtime_factor": w_rate * dt, "limit_steps_per_s": w_limit, "ratio": w_ratio,
-                             "ratio_to_whole_line_limit": limit / w_rate})
-                print(f"{label:10s} {n:5d} {w_dofs:7d} {dt:8.1e} {w_rate:9.1f} {w_rate * dt:7.3f} {w_limit:9.1f} "
-                      f"{w_ratio:6.2f}  (whole-line limit / window: {limit / w_rate:.2f})", file=out, flush=True)
+                rows += _window_rows(name, state, n, dynamic_spans, steps, repeat, limit, trains, spacing_m, out)
+    return rows
+
+
+def _window_rows(name, state, n, dynamic_spans, steps, repeat, limit, trains, spacing_m, out) -> list[dict]:
+    """The moving window's row and, for each train of `trains` pantographs (counts > 1)
+    spacing_m [m] apart that fits on the line, its row: measured alternately with the
+    one-pantograph window, ratio_to_one_pantograph the median of the pairs' cost ratios
+    per simulated second."""
+    states = {1: state}
+    for k in trains:
+        try:
+            states[k] = initialise(with_pantograph_offsets(state.case, [i * spacing_m for i in range(k)]))
+        except CaseError as e:
+            print(f"  ({k} pantographs {spacing_m:g} m apart do not fit on {n} spans: {e.allowed})", file=out)
+    windows = {k: [] for k in states}
+    w_limits = []
+    for _ in range(repeat):
+        for k, st in states.items():
+            windows[k].append(windowed_steps_per_s(st, dynamic_spans, steps))
+        w_limits.append(limit_steps_per_s(windows[1][-1][2], steps))
+    dt = state.case.run.dt_s
+    one = [w[0] for w in windows[1]]
+    rows = []
+    for k, measured in windows.items():
+        rate = float(np.median([w[0] for w in measured]))
+        w_dofs = measured[-1][1]
+        label = f"{name} window {dynamic_spans[0]},{dynamic_spans[1]}" + (f" x{k} at {spacing_m:g} m" if k > 1 else "")
+        row = {"case": label, "spans": n, "dofs": w_dofs, "dt_s": dt, "steps_per_s": rate,
+               "realtime_factor": rate * dt}
+        if k == 1:
+            w_limit = float(np.median(w_limits))
+            row |= {"limit_steps_per_s": w_limit, "ratio": _paired_ratio(w_limits, one),
+                    "ratio_to_whole_line_limit": limit / rate}
+            note = f"{w_limit:9.1f} {row['ratio']:6.2f}  (whole-line limit / window: {limit / rate:.2f})"
+        else:
+            row |= {"pantographs": k, "ratio_to_one_pantograph": _paired_ratio(one, [w[0] for w in measured])}
+            note = f"{'':9s} {'':6s}  (cost per simulated second / one pantograph's: {row['ratio_to_one_pantograph']:.2f})"
+        rows.append(row)
+        print(f"{label:10s} {n:5d} {w_dofs:7d} {dt:8.1e} {rate:9.1f} {rate * dt:7.3f} {note}", file=out, flush=True)
     return rows
 
 

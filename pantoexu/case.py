@@ -26,6 +26,8 @@ from .rules import rule_names
 
 # the largest compression of a pantograph stage under its static force [m]
 MAX_STAGE_STROKE_M = 0.1
+# the least distance between two raised pantographs [m]: a head is ~0.5 m long along the track
+MIN_PANTOGRAPH_SPACING_M = 1.0
 # EN 50119: the speed should not exceed 70 % of the contact wire's wave speed
 WAVE_SPEED_WARNING_FRACTION = 0.7
 
@@ -217,6 +219,9 @@ class PantographSpec:
     static_force_N: float
     strip_length_m: float
     roof_height_m: float
+    # distance behind the leading pantograph along the track [m] (a train's [[pantographs]];
+    # 0 for the leading one and for the one [pantograph] of a case)
+    offset_m: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -286,7 +291,8 @@ class Case:
     description: str
     track: TrackSpec
     catenary: CatenarySpec
-    pantograph: PantographSpec
+    # the raised pantographs, the leading one first (offset_m 0), then by increasing offset
+    pantographs: tuple[PantographSpec, ...]
     contact: ContactSpec
     run: RunSpec
     base_excitation: BaseExcitation = BaseExcitation()
@@ -296,8 +302,25 @@ class Case:
     # what is allowed but questionable (the command line prints them): one line each
     warnings: tuple[str, ...] = field(default=(), compare=False)
 
-    def with_uplift(self, static_force_N: float) -> "Case":
-        return replace(self, pantograph=replace(self.pantograph, static_force_N=static_force_N))
+    @property
+    def pantograph(self) -> PantographSpec:
+        """The leading pantograph (a one-pantograph case's only one)."""
+        return self.pantographs[0]
+
+    @property
+    def max_offset_m(self) -> float:
+        """How far the last pantograph runs behind the leading one [m] (0: one pantograph)."""
+        return self.pantographs[-1].offset_m
+
+    def with_uplift(self, static_force_N) -> "Case":
+        """The case with the static force static_force_N [N] on every pantograph, or, a
+        sequence, on each in order."""
+        forces = [static_force_N] * len(self.pantographs) if not hasattr(static_force_N, "__len__") \
+            else list(static_force_N)
+        if len(forces) != len(self.pantographs):
+            raise ValueError(f"{len(forces)} static forces for {len(self.pantographs)} pantographs")
+        return replace(self, pantographs=tuple(replace(p, static_force_N=float(f))
+                                               for p, f in zip(self.pantographs, forces)))
 
 
 # ------------------------------------------------------------------------- reading
@@ -392,7 +415,7 @@ class _Reader:
         v = self.raw(key, [])
         if not isinstance(v, list):
             raise self.fail(key, v, "expected an array of tables ([[...]])")
-        return [_Reader(self.file, t, f"{self._name(key)}[{i}]") for i, t in enumerate(v)]
+        return [_Reader(self.file, t, f"{self._name(key)}.{i}") for i, t in enumerate(v)]  # the --vary path
 
     def finish(self) -> None:
         """Unknown keys are faults too: a misspelt field must not be silently ignored."""
@@ -611,6 +634,29 @@ def _read_catenary(r: _Reader, n_line_m: float) -> CatenarySpec:
     return spec
 
 
+def _read_pantographs(r: _Reader) -> tuple[PantographSpec, ...]:
+    """[pantograph] (one) or [[pantographs]] (a train's, each with offset_m), not both."""
+    if r.has("pantograph") and r.has("pantographs"):
+        raise r.fail("pantographs", "an array of tables", "give either [pantograph] (one pantograph) or "
+                                                           "[[pantographs]] (several, with offset_m), not both")
+    if not r.has("pantographs"):
+        return (_read_pantograph(r.sub("pantograph")),)
+    tables = r.tables("pantographs")
+    if not tables:
+        raise r.fail("pantographs", [], "at least one pantograph")
+    specs = []
+    for k, t in enumerate(tables):
+        offset = t.number("offset_m", min=0.0, max=5000.0, why="a train is at most a few hundred metres long")
+        if k == 0 and offset != 0.0:
+            raise t.fail("offset_m", offset, "the leading pantograph's offset is 0 (the others' are measured from it)")
+        if k > 0 and offset < specs[-1].offset_m + MIN_PANTOGRAPH_SPACING_M:
+            raise t.fail("offset_m", offset, f"offsets increase along the train by at least "
+                                             f"{MIN_PANTOGRAPH_SPACING_M:g} m (the last was {specs[-1].offset_m:g} m; "
+                                             f"closer heads would overlap)")
+        specs.append(replace(_read_pantograph(t), offset_m=offset))
+    return tuple(specs)
+
+
 def _read_pantograph(r: _Reader) -> PantographSpec:
     mass = dict(min=0.1, max=200.0, why="the masses of a lumped pantograph model are 1-30 kg")
     stage = dict(min=10.0, max=1e7, why="the stage springs of a lumped pantograph model: 1e2-1e6 N/m")
@@ -741,7 +787,7 @@ def _check_consistency(case: Case) -> tuple[str, ...]:
             if st.from_pole > n_poles - 1:
                 raise CaseError(f, "catenary.stagger_ranges.from_pole", st.from_pole,
                                 f"poles are numbered 0..{n_poles - 1}")
-    half = case.pantograph.strip_length_m / 2
+    half = min(p.strip_length_m for p in case.pantographs) / 2
     for st in cat.staggers:
         for b in (st.b1_mm, st.b2_mm):
             if abs(b) / 1000 >= half:
@@ -761,11 +807,28 @@ def _check_consistency(case: Case) -> tuple[str, ...]:
 
 
 def check_start(case: Case, first_pole_m: float, last_pole_m: float) -> None:
-    """run.start_m must put the pantograph on the wire: past the first pole, before the last."""
+    """run.start_m must put the pantograph on the wire: past the first pole, before the last.
+    With several pantographs the last one starts there and the leading one offset_m ahead,
+    which must still be on the wire; and the last one must pass the whole window before the
+    leading one reaches the passage's end (2 m before the last pole)."""
     start = case.run.start_m
     if start is not None and not first_pole_m < start < last_pole_m - 2.0:
         raise CaseError(case.file, "run.start_m", start, f"the pantograph must start on the catenary, after its "
                                                          f"first pole at {first_pole_m:g} m and before the window")
+    if len(case.pantographs) == 1:
+        return
+    k, last = len(case.pantographs) - 1, case.max_offset_m
+    start = start if start is not None else first_pole_m + 2.0
+    end = last_pole_m - 2.0
+    if start + last >= end:
+        raise CaseError(case.file, f"pantographs.{k}.offset_m", last,
+                        f"the last pantograph starts at {start:g} m, so the leading one would start at "
+                        f"{start + last:g} m, past the passage's end at {end:g} m")
+    if case.run.window_m[1] > end - last:
+        raise CaseError(case.file, f"pantographs.{k}.offset_m", last,
+                        f"the run ends when the leading pantograph reaches {end:g} m; the last one is then at "
+                        f"{end - last:g} m and has not passed the window's end at {case.run.window_m[1]:g} m "
+                        f"(at most {end - case.run.window_m[1]:g} m)")
 
 
 def wave_speed_mps(case: Case) -> float:
@@ -799,10 +862,10 @@ def parse_case(data: dict, file: str = "<case>") -> Case:
     description = r.text("description", "")
     track = _read_track(r.sub("track"))
     catenary = _read_catenary(r.sub("catenary"), track.length_m)
-    case = Case(name, file, description, track, catenary, _read_pantograph(r.sub("pantograph")),
+    case = Case(name, file, description, track, catenary, _read_pantographs(r),
                 ContactSpec(0.0), _read_run(r.sub("run"), track.length_m))
     case = replace(case, base_excitation=_read_base_excitation(r.sub("base_excitation", {}), case.run),
-                   wind=_read_wind(r.sub("wind", {}), case.pantograph.strip_length_m / 2))
+                   wind=_read_wind(r.sub("wind", {}), min(p.strip_length_m for p in case.pantographs) / 2))
     c = r.sub("contact")
     case = replace(case, contact=ContactSpec(c.number("stiffness_N_per_m", 2e5, min=1e4, max=2e6,
                                                       why="the strip-wire penalty stiffness: 50-200 kN/m "
@@ -891,8 +954,12 @@ def case_data(case: Case) -> dict:
         r["start_m"] = run.start_m
     if run.dynamic_spans is not None:
         r["dynamic_spans"] = list(run.dynamic_spans)
-    d = {"name": case.name, "description": case.description, "track": _track_data(case.track), "catenary": c,
-         "pantograph": asdict(case.pantograph), "contact": asdict(case.contact), "run": r}
+    d = {"name": case.name, "description": case.description, "track": _track_data(case.track), "catenary": c}
+    if len(case.pantographs) == 1:
+        d["pantograph"] = {k: v for k, v in asdict(case.pantograph).items() if k != "offset_m"}
+    else:
+        d["pantographs"] = [asdict(p) for p in case.pantographs]
+    d |= {"contact": asdict(case.contact), "run": r}
     if case.wind != WindSpec():
         w = asdict(case.wind)
         w["direction_deg"] = math.degrees(w.pop("direction_rad"))
@@ -956,6 +1023,30 @@ def vary(case: Case, overrides: dict[str, Any]) -> Case:
     for path, value in overrides.items():
         set_field(data, path, value, case.file)
     return parse_case(data, case.file)
+
+
+def with_pantograph_offsets(case: Case, offsets_m) -> Case:
+    """A one-pantograph case with copies of its pantograph at offsets_m [m] behind the
+    leading one (the first 0), validated as [[pantographs]] would be.
+
+    >>> case = load_case("tests/data/short_straight.toml")
+    >>> [p.offset_m for p in with_pantograph_offsets(case, [0, 40]).pantographs]
+    [0.0, 40.0]
+    """
+    return parse_case(train_data(document(case), offsets_m, case.file), case.file)
+
+
+def train_data(data: dict, offsets_m, file: str) -> dict:
+    """A copy of a one-pantograph case's TOML document with its [pantograph] made a train's
+    [[pantographs]] at offsets_m [m] (not validated: parse_case does that)."""
+    if "pantograph" not in data or "pantographs" in data:
+        raise CaseError(file, "pantographs", "an array of tables",
+                        "pantograph offsets are for a case with one [pantograph]; change offset_m in its "
+                        "[[pantographs]] instead")
+    data = copy.deepcopy(data)
+    one = data.pop("pantograph")
+    data["pantographs"] = [dict(one, offset_m=o) for o in offsets_m]
+    return data
 
 
 def load_case(path: str | Path) -> Case:

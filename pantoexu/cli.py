@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 from . import interrupt
-from .case import Case, CaseError, load_case, vary
+from .case import Case, CaseError, load_case, vary, with_pantograph_offsets
 from .constants import STD_LIMIT_FRACTION
 from .errors import Interrupted, SimulationError
 from .output import OutputError, output_file, output_folder
@@ -23,13 +23,25 @@ def _load(path: str, args=None) -> Case:
     """The case, with the options that change it (--dt, --uplift) applied and validated as
     its fields would be; its warnings printed."""
     case = load_case(path)
-    for option, field, value in (("--dt", "run.dt_s", getattr(args, "dt", None)),
-                                 ("--uplift", "pantograph.static_force_N", getattr(args, "uplift", None))):
+    offsets = getattr(args, "pantograph_offsets", None)
+    if offsets is not None:
+        try:
+            case = with_pantograph_offsets(case, offsets)
+        except CaseError as e:
+            raise UsageError(f"--pantograph-offsets {' '.join(f'{o:g}' for o in offsets)}: {e}") from None
+    uplift = getattr(args, "uplift", None)
+    for option, field, value in [("--dt", "run.dt_s", getattr(args, "dt", None))] + [
+            ("--uplift", _pantograph_field(case, k, "static_force_N"), uplift) for k in range(len(case.pantographs))]:
         if value is not None:
             case = _with_option(case, option, field, value)
     for warning in case.warnings:
         print(f"warning: {warning}", file=sys.stderr)
     return case
+
+
+def _pantograph_field(case: Case, k: int, name: str) -> str:
+    """The dotted path of pantograph k's field `name`: [pantograph] or [[pantographs]]."""
+    return f"pantograph.{name}" if "pantograph" in (case.data or {}) else f"pantographs.{k}.{name}"
 
 
 def _with_option(case: Case, option: str, field: str, value: float) -> Case:
@@ -51,6 +63,10 @@ def _cmd_check(args) -> int:
           + " ".join(f"[{s['first_pole']}-{s['last_pole']}]" for s in d["sections"]))
     print(f"  droppers   {d['droppers']}  steady arms {d['steady_arms']}")
     print(f"  mesh       {d['nodes']} nodes, {d['beam_elements']} beam elements, {d['dofs']} DOFs")
+    offsets = d["pantograph_offsets_m"]
+    if len(offsets) > 1:
+        print(f"  train      {len(offsets)} pantographs, at " + ", ".join(f"{o:g}" for o in offsets)
+              + " m behind the leading one")
     return 0
 
 
@@ -94,6 +110,13 @@ def _print_window(label: str, summary) -> None:
     print(f"  limits: F_max <= {lim.fmax_N:g} N {'OK' if lim.fmax_ok else 'EXCEEDED'}, std <= {STD_LIMIT_FRACTION:g} F_m "
           f"{'OK' if lim.std_ok else 'EXCEEDED'}; uplift at arms: "
           + ", ".join(f"{a.pole_s_m:.0f} m {a.uplift_m * 1000:.1f} mm" for a in summary.steady_arm_uplift_m))
+    if len(summary.pantographs) > 1:  # a train: the lines above are the leading pantograph's
+        for k, p in enumerate(summary.pantographs):
+            cf, lim = p.contact_force_N, p.limits
+            up = max((a.uplift_m for a in p.steady_arm_uplift_m), default=float("nan"))
+            print(f"  pantograph {k} (+{p.offset_m:g} m): mean {cf.mean:.1f} N, std {cf.std:.1f} N, max {cf.max:.1f} N, "
+                  f"min {cf.min:.1f} N, loss {p.contact_loss_percent:.2f} %, largest uplift as it passes "
+                  f"{up * 1000:.1f} mm; limits {'OK' if lim.fmax_ok and lim.std_ok else 'EXCEEDED'}")
 
 
 def _cmd_run(args) -> int:
@@ -162,7 +185,7 @@ def _cmd_sweep(args) -> int:
         if value is not None and any(v.field == field for v in variations):
             raise UsageError(f"{option} and --vary {field}: give {what} either for all jobs or as a variation")
     spans = None if args.whole_line else (tuple(args.dynamic_spans) if args.dynamic_spans else "case")
-    jobs = plan_sweep(args.cases, variations)
+    jobs = plan_sweep(args.cases, variations, args.pantograph_offsets)
     if args.dt is not None:
         for job in jobs:
             _with_option(job.case, "--dt", "run.dt_s", args.dt)
@@ -193,10 +216,18 @@ def _cmd_tune(args) -> int:
 
     case = _load(args.case, args)
     state = initialise(case)
-    F0, stats = tune_uplift(state, args.mean_force, args.solver, progress=True)
-    print(f"{F0:.2f}")
-    print(f"static uplift {F0:.2f} N gives mean contact force {stats.contact_force_N.mean:.2f} N "
-          f"in {stats.window_m[0]:g}-{stats.window_m[1]:g} m", file=sys.stderr)
+    F0, stats = tune_uplift(state, args.mean_force, args.solver, progress=True, all_pantographs=args.all_pantographs)
+    if not args.all_pantographs:
+        print(f"{F0:.2f}")
+        print(f"static uplift {F0:.2f} N gives mean contact force {stats.contact_force_N.mean:.2f} N "
+              f"in {stats.window_m[0]:g}-{stats.window_m[1]:g} m" +
+              (" (the leading pantograph; the others keep their static force)" if len(case.pantographs) > 1 else ""),
+              file=sys.stderr)
+        return 0
+    print(" ".join(f"{f:.2f}" for f in F0))
+    for k, (f, p) in enumerate(zip(F0, stats.pantographs)):
+        print(f"pantograph {k}: static uplift {f:.2f} N gives mean contact force {p.contact_force_N.mean:.2f} N "
+              f"in {stats.window_m[0]:g}-{stats.window_m[1]:g} m", file=sys.stderr)
     return 0
 
 
@@ -220,10 +251,14 @@ def _cmd_bench(args) -> int:
     for n in args.spans:
         if n < 3:
             raise UsageError(f"--spans {n}: a bench catenary has at least 3 spans")
+    if any(k > 1 for k in args.pantographs) and not args.dynamic_spans:
+        raise UsageError(f"--pantographs {' '.join(map(str, args.pantographs))}: trains are measured with the "
+                         f"moving window; add --dynamic-spans B A")
     if args.json:
         output_file(args.json, "--json")
     rows = bench(tuple(args.spans), args.steps, dynamic_spans=tuple(args.dynamic_spans) if args.dynamic_spans else None,
-                 dt_s=args.dt, repeat=args.repeat)
+                 dt_s=args.dt, repeat=args.repeat, trains=tuple(k for k in args.pantographs if k > 1),
+                 spacing_m=args.spacing)
     if args.json:
         atomic_write_json(args.json, {"rows": rows})
     return 0
@@ -305,6 +340,7 @@ def _add_run(sub) -> None:
     r.add_argument("--solver", choices=("exudyn", "cosim"), default="exudyn")
     r.add_argument("--uplift", type=_positive("--uplift"), help="static uplift force F0 [N] (overrides the case)")
     r.add_argument("--dt", type=_positive("--dt"), help="time step [s] (overrides the case)")
+    _add_offsets(r)
     r.add_argument("--snapshots", type=_non_negative("--snapshots"),
                    help="keep the deformed catenary every this many seconds for 'pantoexu render' "
                         "(snapshots.npz; 0: none; default 0.1, none with the moving window)")
@@ -324,17 +360,29 @@ def _add_sweep(sub) -> None:
     sw.add_argument("--jobs", type=_positive_int("--jobs"), help="processes at a time (default: one per core)")
     sw.add_argument("--solver", choices=("exudyn", "cosim"), default="exudyn")
     sw.add_argument("--dt", type=_positive("--dt"), help="time step [s] (overrides the cases)")
+    _add_offsets(sw)
     _add_dynamic_spans(sw, "only these spans around the pantograph dynamic (overrides the cases)")
     sw.add_argument("--whole-line", action="store_true", help="the whole catenary dynamic, whatever the cases say")
     sw.set_defaults(func=_cmd_sweep)
 
 
+def _add_offsets(p) -> None:
+    p.add_argument("--pantograph-offsets", nargs="+", type=float, metavar="M",
+                   help="run a one-pantograph case as a train: copies of its pantograph at these distances "
+                        "behind the leading one [m], the first 0 (e.g. 0 200)")
+
+
 def _add_other(sub) -> None:
-    t = sub.add_parser("tune", help="find the static uplift that gives a mean contact force")
+    t = sub.add_parser("tune", help="find the static uplift that gives a mean contact force (of a train's "
+                                    "leading pantograph alone, unless --all-pantographs)")
     t.add_argument("case")
     t.add_argument("--mean-force", type=_positive("--mean-force"), required=True, help="target mean force [N]")
     t.add_argument("--solver", choices=("exudyn", "cosim"), default="exudyn")
     t.add_argument("--dt", type=_positive("--dt"), help="time step [s]")
+    _add_offsets(t)
+    t.add_argument("--all-pantographs", action="store_true",
+                   help="tune every pantograph's static force for its own mean force (default: the leading "
+                        "pantograph's alone, the others keep theirs)")
     t.set_defaults(func=_cmd_tune)
     rp = sub.add_parser("report", help="gather run directories into one table and figures")
     rp.add_argument("dirs", nargs="+")
@@ -358,6 +406,10 @@ def _add_other(sub) -> None:
     b.add_argument("--dt", type=_positive("--dt"), help="time step [s] (default: the cases' 1 ms)")
     b.add_argument("--repeat", type=_positive_int("--repeat"), default=1,
                    help="medians of this many alternated measurements per row (default 1)")
+    b.add_argument("--pantographs", type=_positive_int("--pantographs"), nargs="+", default=[1],
+                   help="with --dynamic-spans, also trains of these many pantographs (e.g. 2 3)")
+    b.add_argument("--spacing", type=_positive("--spacing"), default=200.0,
+                   help="the trains' pantograph spacing [m] (default 200)")
     b.set_defaults(func=_cmd_bench)
 
 

@@ -17,7 +17,8 @@ variable-order BDF with max_step = the catenary step.
 Coupling (explicit, staggered): strip ends interpolated from the pantograph's dense
 output at t_{n+1}; catenary step with contact; the force returned; the pantograph
 integrates to t_{n+2} with the force extrapolated linearly from the last two catenary
-steps and clipped at zero. The transport moment of the contact force loads only the
+steps and clipped at zero. A train's pantographs are each their own BDF system, coupled
+to the catenary in the same way; the catenary step solves all their contacts together. The transport moment of the contact force loads only the
 joints, so it does not enter the reduced pantograph equations.
 """
 from __future__ import annotations
@@ -37,7 +38,7 @@ from .catenary.statics import StaticState
 from .constants import G, NEWMARK_BETA, NEWMARK_GAMMA
 from . import interrupt
 from .passage import (Recorder, Run, SimulationError, SnapshotRecorder, base_pose, quasi_static_contact, solver_inputs,
-                      strip_ends)
+                      strip_ends, train_run)
 
 BETA, GAMMA = NEWMARK_BETA, NEWMARK_GAMMA
 TOL_M = 1e-7  # dropper elongation change that ends the slack iteration
@@ -98,12 +99,16 @@ class CoSimulation:
                  start_m: float | None = None, end_m: float | None = None, progress: bool = False,
                  snapshot_every_s: float = 0.0):
         self.state = state
-        self.pant, self.passage = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
+        self.pants, self.passage = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
+        self.pant = self.pants[0]
+        self.passages = [self.passage.for_pantograph(k) for k in range(len(self.pants))]
         self.progress = progress
         self.snapshot_every_s = snapshot_every_s
-        self.start = quasi_static_contact(state, self.pant, self.passage, self.passage.start_m)
+        self.start = quasi_static_contact(state, self.pants, self.passage, self.passage.start_m)
         self._setup_catenary()
-        self.pantograph = PantographBDF(state, self.pant, self.passage, self.start)
+        self.pantographs = [PantographBDF(state, p, pas, float(self.start.z3s_m[k]), float(self.start.forces_N[k]))
+                            for k, (p, pas) in enumerate(zip(self.pants, self.passages))]
+        self.pantograph = self.pantographs[0]
 
     # ------------------------------------------------------------------ catenary
     def _setup_catenary(self):
@@ -124,7 +129,9 @@ class CoSimulation:
         self.k = st.droppers.k(st.l0_m)
         self.N0 = st.droppers.N0(st.l0_m)
         self.beta_r = st.case.catenary.rayleigh_beta_s
-        self.wires = [_Wire(c.nodes, st.mesh.xyz) for c in st.mesh.cw_chains()]
+        # each pantograph's own copy of the wires (their contact searches start where its last ended)
+        self.wires_of = [[_Wire(c.nodes, st.mesh.xyz) for c in st.mesh.cw_chains()] for _ in self.pants]
+        self.wires = self.wires_of[0]
         arm_nodes = np.array([a.cw_node for a in st.mesh.arms], int)
         self.arm_pos = self.pos[6 * arm_nodes + 2]
         self.arm_static = st.u[6 * arm_nodes + 2]
@@ -138,13 +145,13 @@ class CoSimulation:
         out[self.free] = u
         return out
 
-    def _contact_geometry(self, u_free, ra, rb, zeta, r_w):
-        """Per wire crossing the strip: (wire, element, xi, N). A wire crossing the strip's
-        line beyond its ends is left out if it is above the strip (an overlap's
-        out-of-running wire) and is a dewirement if not."""
+    def _contact_geometry(self, u_free, ra, rb, zeta, r_w, wires):
+        """Per wire of `wires` (a pantograph's) crossing the strip: (wire, element, xi, N).
+        A wire crossing the strip's line beyond its ends is left out if it is above the
+        strip (an overlap's out-of-running wire) and is a dewirement if not."""
         u = self._full(u_free)
         hits = []
-        for w in self.wires:
+        for w in wires:
             c = w.cross(u, ra, rb)
             if c is None:
                 continue
@@ -159,18 +166,23 @@ class CoSimulation:
             hits.append((w, e, xi, N))
         return hits
 
-    def _catenary_step(self, ra, rb, zeta, r_w, Kp):
-        """Advance u, v, a to t_{n+1} with contact against the strip a-b. Returns the total
-        contact force and the lateral position of the contact point on the strip."""
+    def _catenary_step(self, strips, r_w, Kp):
+        """Advance u, v, a to t_{n+1} with contact against each pantograph's strip
+        (ra, rb, zeta) of `strips`. Returns per pantograph the contact force of each wire,
+        the lateral position of the contact point on the strip and the number of wires
+        crossing the strip."""
         h = self.passage.dt_s
         M, C = self.M, self.C
         u, v, a = self.u, self.v, self.a
         rhs = self.f0 + M @ (u / (BETA * h * h) + v / (BETA * h) + (0.5 / BETA - 1) * a) \
             + C @ (GAMMA / (BETA * h) * u + (GAMMA / BETA - 1) * v + h * (0.5 * GAMMA / BETA - 1) * a)
-        hits = self._contact_geometry(u, ra, rb, zeta, r_w)
-        # dynamic compliance of each contact point (load along the strip normal)
+        of = [self._contact_geometry(u, ra, rb, zeta, r_w, wires) for (ra, rb, zeta), wires in
+              zip(strips, self.wires_of)]
+        hits = [hit for pant_hits in of for hit in pant_hits]
+        strip_of = [strips[k] for k, pant_hits in enumerate(of) for _ in pant_hits]
+        # dynamic compliance of each contact point (load along its strip's normal)
         loads, cols = [], []
-        for w, e, xi, N in hits:
+        for (w, e, xi, N), (_, _, zeta) in zip(hits, strip_of):
             b = np.zeros(len(self.pos))
             b[w.dofs(e)] = N.T @ zeta
             b = b[self.free]
@@ -182,10 +194,19 @@ class CoSimulation:
         def solve(f_d):
             u_lin = self.lu.solve(rhs + f_d)
             # penalty contact, exact for the linear step: gap_i = gap_lin_i + sum_j c_ij f_j
-            gap_lin = np.array([self._gap(x0[i], hits[i], u_lin, ra, zeta, r_w) for i in range(len(hits))])
+            gap_lin = np.array([self._gap(x0[i], hits[i], u_lin, strip_of[i][0], strip_of[i][2], r_w)
+                                for i in range(len(hits))])
             f = self._penalty(gap_lin, Cm, Kp)
             return (u_lin + sum(fj * cj for fj, cj in zip(f, cols))) if len(hits) else u_lin, f
 
+        u_new, f = self._settle_droppers(solve, u, v, a)
+        self.a, self.v = self._newmark(u_new, u, v, a)
+        self.u = u_new
+        return self._per_pantograph(of, f, u_new, strips)
+
+    def _settle_droppers(self, solve, u, v, a):
+        """The step's displacement and contact forces, solve(f_d) -> (u_new, f) iterated
+        with the slack droppers' compensating forces f_d until the slack set is stable."""
         u_new, f = solve(self._slack_load(u, u, v, a))
         for outer in range(30):
             # compensating forces of this slack set, iterated to convergence
@@ -206,13 +227,21 @@ class CoSimulation:
             self.slack = new_slack
         else:
             raise SimulationError("the set of slack droppers did not settle in 30 iterations")
-        self.a, self.v = self._newmark(u_new, u, v, a)
-        self.u = u_new
-        wire_force = np.zeros(len(self.wires))
-        for (w, *_), fi in zip(hits, f):
-            wire_force[self.wires.index(w)] += fi
-        lateral = self._lateral(hits, f, u_new, ra, rb) if len(hits) else 0.0
-        return wire_force, lateral, len(hits)
+        return u_new, f
+
+    def _per_pantograph(self, of, f, u_new, strips):
+        """Each pantograph's (force per wire, lateral contact position, wires crossing)
+        from the hits `of` per pantograph and their forces f in that order."""
+        out, i = [], 0
+        for pant_hits, wires, (ra, rb, _) in zip(of, self.wires_of, strips):
+            fk = f[i:i + len(pant_hits)]
+            i += len(pant_hits)
+            wire_force = np.zeros(len(wires))
+            for (w, *_), fi in zip(pant_hits, fk):
+                wire_force[wires.index(w)] += fi
+            lateral = self._lateral(pant_hits, fk, u_new, ra, rb) if len(pant_hits) else 0.0
+            out.append((wire_force, lateral, len(pant_hits)))
+        return out
 
     def _gap(self, x0, hit, u, ra, zeta, r_w):
         w, e, xi, N = hit
@@ -271,49 +300,34 @@ class CoSimulation:
 
     # -------------------------------------------------------------------- the run
     def simulate(self) -> Run:
-        st, pas, pant = self.state, self.passage, self.pant
+        st, pas = self.state, self.passage
         h, n = pas.dt_s, pas.n_steps
         Kp, r_w = pas.contact_stiffness, pas.wire_radius_m
-        # initial accelerations of the catenary from its equations (static start: ~0)
-        b = np.zeros(len(self.u))
-        bdf = self.pantograph
-        ra, rb, zeta = self._strip(0.0, bdf.z_ref[2])
-        hits = self._contact_geometry(self.u, ra, rb, zeta, r_w)
-        wire_force0 = np.zeros(len(self.wires))
-        for w, e, xi, N in hits:
-            bb = np.zeros(len(self.pos))
-            bb[w.dofs(e)] = N.T @ zeta
-            b += bb[self.free] * self.start.force_N / len(hits)
-            wire_force0[self.wires.index(w)] += self.start.force_N / len(hits)
-        r = self.f0 + b + self._slack_load_static() - self.K @ self.u - self.C @ self.v
-        self.a = splu(self.M.tocsc()).solve(r)
-        rec = Recorder(n + 1, len(self.arm_pos), len(self.wires))
-        rec.add(0.0, wire_force0, 0.0, self.u[self.arm_pos] - self.arm_static)
+        n_wires = len(self.wires)
+        rec = Recorder(n + 1, len(self.arm_pos), n_wires, len(self.pants))
+        rec.add(0.0, self._start_loads(r_w), [0.0] * len(self.pants), self.u[self.arm_pos] - self.arm_static)
         snaps = SnapshotRecorder(self.snapshot_every_s, h)
-        self._snapshot(snaps, 0, 0.0, bdf.z_ref[2])
+        self._snapshot(snaps, 0, 0.0, self.pantograph.z_ref[2])
         self.max_slack = int(self.slack.sum())
         wall0 = last = time.perf_counter()
-        bdf.advance(h)
+        for bdf in self.pantographs:
+            bdf.advance(h)
         for k in range(n):
             t1 = (k + 1) * h
             interrupt.check(k * h, float(pas.s_at(k * h)))
-            z3 = bdf.head_at(t1)
-            ra, rb, zeta = self._strip(t1, z3)
-            wire_force, lateral, n_hits = self._catenary_step(ra, rb, zeta, r_w, Kp)
-            force = float(wire_force.sum())
-            if n_hits == 0:
-                raise SimulationError(f"no contact wire crosses the strip at t = {t1:.4f} s "
-                                      f"(s = {float(pas.s_at(t1)):.2f} m)")
+            z3 = [bdf.head_at(t1) for bdf in self.pantographs]
+            strips = [self._strip(j, t1, z) for j, z in enumerate(z3)]
+            contacts = self._catenary_step(strips, r_w, Kp)
             arm = self.u[self.arm_pos] - self.arm_static
-            if not np.isfinite(force) or np.abs(arm).max() > RUNAWAY_M or abs(z3 - bdf.z_ref[2]) > RUNAWAY_M:
-                raise SimulationError(f"runaway or non-finite solution at t = {t1:.4f} s "
-                                      f"(s = {float(pas.s_at(t1)):.2f} m)")
-            rec.add(t1, wire_force, lateral, arm)
-            self._snapshot(snaps, k + 1, t1, z3)
+            for j, ((wire_force, _, n_hits), bdf) in enumerate(zip(contacts, self.pantographs)):
+                self._check(j, t1, float(wire_force.sum()), n_hits, arm, z3[j] - bdf.z_ref[2])
+            rec.add(t1, [c[0] for c in contacts], [c[1] for c in contacts], arm)
+            self._snapshot(snaps, k + 1, t1, z3[0])
             self.max_slack = max(self.max_slack, int(self.slack.sum()))
-            bdf.f_hist = [(t1, force), bdf.f_hist[0]]
-            if k + 1 < n:
-                bdf.advance(t1 + h)
+            for bdf, (wire_force, _, _) in zip(self.pantographs, contacts):
+                bdf.f_hist = [(t1, float(wire_force.sum())), bdf.f_hist[0]]
+                if k + 1 < n:
+                    bdf.advance(t1 + h)
             now = time.perf_counter()
             if self.progress and now - last > 2.0:
                 last = now
@@ -322,12 +336,42 @@ class CoSimulation:
         wall = time.perf_counter() - wall0
         t, force, lateral, arm, wire_force = rec.trimmed()
         case = st.case
-        return Run(case.name, "cosim", case.run.speed_kmh, h, len(self.u) + 3, pant.F0, case.run.window_m,
-                   case.run.filter_hz, st.layout.pole_s_m[[a.pole for a in st.mesh.arms]],
-                   t, pas.s_at(t), force, lateral, arm, wire_force, wall,
-                   {"integrator": "Newmark beta=1/4 gamma=1/2 (catenary) + scipy BDF (pantograph)",
-                    "max_slack_droppers": self.max_slack, "start_force_N": self.start.force_N},
-                   snaps.result())
+        return train_run(pas, [p.F0 for p in self.pants], t, force, lateral, wire_force, case=case.name,
+                         solver="cosim", speed_kmh=case.run.speed_kmh, dt_s=h, dofs=len(self.u) + 3 * len(self.pants),
+                         window_m=case.run.window_m, filter_hz=case.run.filter_hz,
+                         arm_s_m=st.layout.pole_s_m[[a.pole for a in st.mesh.arms]], arm_dz=arm, wall_time_s=wall,
+                         info={"integrator": "Newmark beta=1/4 gamma=1/2 (catenary) + scipy BDF (pantograph)",
+                               "max_slack_droppers": self.max_slack, "start_force_N": self.start.force_N},
+                         snapshots=snaps.result())
+
+    def _start_loads(self, r_w) -> list[np.ndarray]:
+        """The catenary's initial accelerations from its equations with the static start's
+        contact forces (a static start: ~0); returns each pantograph's force per wire."""
+        b = np.zeros(len(self.u))
+        forces = []
+        for j, (bdf, wires) in enumerate(zip(self.pantographs, self.wires_of)):
+            ra, rb, zeta = self._strip(j, 0.0, bdf.z_ref[2])
+            hits = self._contact_geometry(self.u, ra, rb, zeta, r_w, wires)
+            wire_force0 = np.zeros(len(wires))
+            F = float(self.start.forces_N[j])
+            for w, e, xi, N in hits:
+                bb = np.zeros(len(self.pos))
+                bb[w.dofs(e)] = N.T @ zeta
+                b += bb[self.free] * F / len(hits)
+                wire_force0[wires.index(w)] += F / len(hits)
+            forces.append(wire_force0)
+        r = self.f0 + b + self._slack_load_static() - self.K @ self.u - self.C @ self.v
+        self.a = splu(self.M.tocsc()).solve(r)
+        return forces
+
+    def _check(self, j: int, t1: float, force: float, n_hits: int, arm: np.ndarray, head_dz: float) -> None:
+        """Stop the run if pantograph j lost every wire or the solution ran away."""
+        s = float(self.passages[j].s_at(t1))
+        who = f" (pantograph {j})" if j else ""
+        if n_hits == 0:
+            raise SimulationError(f"no contact wire crosses the strip at t = {t1:.4f} s (s = {s:.2f} m){who}")
+        if not np.isfinite(force) or np.abs(arm).max() > RUNAWAY_M or abs(head_dz) > RUNAWAY_M:
+            raise SimulationError(f"runaway or non-finite solution at t = {t1:.4f} s (s = {s:.2f} m){who}")
 
     def _snapshot(self, snaps, step, t, z3):
         if snaps.due(step):
@@ -342,9 +386,11 @@ class CoSimulation:
         Bs = self.B[s]
         return Bs.T @ (self.N0[s] + self.k[s] * (Bs @ self.u))
 
-    def _strip(self, t, z3):
-        r0, A = base_pose(self.state, self.pant, float(self.passage.s_at(t)))
-        ra, rb = strip_ends(r0 + z3 * A[:, 2], A, self.pant.strip_length_m)
+    def _strip(self, j, t, z3):
+        """Pantograph j's strip ends and normal at t with its head z3 [m] above its base."""
+        pant = self.pants[j]
+        r0, A = base_pose(self.state, pant, float(self.passages[j].s_at(t)))
+        ra, rb = strip_ends(r0 + z3 * A[:, 2], A, pant.strip_length_m)
         return ra, rb, A[:, 2]
 
 
@@ -355,7 +401,8 @@ class PantographBDF:
     linearly from the last two catenary steps (f_hist: (t, force) newest first), clipped
     at zero."""
 
-    def __init__(self, state: StaticState, pant, pas, start):
+    def __init__(self, state: StaticState, pant, pas, z3_m: float, force_N: float):
+        """pas: the pantograph's own passage; z3_m [m], force_N [N]: its static start."""
         self.pant = pant
         st = state
         if state.case.base_excitation.sines:
@@ -363,10 +410,10 @@ class PantographBDF:
         else:
             self._track_base(state, pant, pas)
         _, A0 = base_pose(st, pant, pas.start_m)
-        z3 = start.z3_m
+        z3 = z3_m
         gap = 0.15
         self.z_ref = np.array([z3 - 2 * gap, z3 - gap, z3])
-        F = start.force_N
+        F = force_N
         self.pre = pant.stage_preloads(F, G * A0[2, 2])
         self.lengths = np.diff(np.concatenate([[0.0], self.z_ref]))
         self.f_hist = [(0.0, F), (-pas.dt_s, F)]  # (t, force), newest first

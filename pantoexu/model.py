@@ -69,4 +69,5 @@ def describe(case: Case) -> dict:
         "spans": layout.n_spans, "sections": [asdict(s) for s in layout.sections],
         "droppers": layout.n_droppers, "steady_arms": len(mesh.arms), "nodes": mesh.n_nodes,
         "beam_elements": len(mesh.beam_nodes), "dofs": mesh.n_dofs,
+        "pantograph_offsets_m": [p.offset_m for p in case.pantographs],
     }

@@ -62,7 +62,7 @@ from .dynamics.step_loads import StepLoads
 from .dynamics.views import StateViews
 from .errors import SimulationError, UserItemError
 from .options import ModelOptions
-from .passage import QuasiStaticContact, Run, quasi_static_contact, rigid_wire_head_height, solver_inputs
+from .passage import QuasiStaticContact, Run, quasi_static_contact, rigid_wire_head_height, solver_inputs, train_run
 from .step_compliance import StepCompliance
 
 __all__ = ["MonolithicModel", "Handover", "DropperSlotsFull"]
@@ -75,21 +75,22 @@ class Handover:
 
     u, v, a (n_dofs,): the catenary's displacement [m], velocity [m/s] and acceleration
     [m/s^2] in mesh numbering, global axes (DOFs a model did not have: static, at rest);
-    pantograph: its chain's state and set-up; slack (D,), drop_applied: the slack set and
-    the loads it had; elements, applied_force: per contact wire, the last element and
-    force [N]; start_force_N: the run's static start force; patch_reach: how far the step
-    solve's influences reach [m] per kind of load (None: not known); ae: the constraints'
-    multipliers (None with a None: the next model has Exudyn compute its accelerations)."""
+    pantographs: each one's chain state and set-up; slack (D,), drop_applied: the slack
+    set and the loads it had; elements, applied_force: per pantograph and contact wire,
+    the last element and force [N]; start_forces_N: the run's static start forces per
+    pantograph; patch_reach: how far the step solve's influences reach [m] per kind of
+    load (None: not known); ae: the constraints' multipliers (None with a None: the next
+    model has Exudyn compute its accelerations)."""
 
     u: np.ndarray
     v: np.ndarray
     a: np.ndarray | None
-    pantograph: PantographHandover
+    pantographs: list[PantographHandover]
     slack: np.ndarray
     drop_applied: dict
-    elements: list
-    applied_force: list
-    start_force_N: float
+    elements: list[list]
+    applied_force: list[list]
+    start_forces_N: np.ndarray
     patch_reach: dict | None = None
     ae: np.ndarray | None = None
 
@@ -98,8 +99,9 @@ class MonolithicModel:
     """Build the Exudyn system for a static state; `simulate()` runs the passage.
 
     Attributes users may touch before simulating: `mbs`, `SC`, `settings`
-    (exu.SimulationSettings), `passage`, and the parts `catenary`, `pantograph`,
-    `droppers`, `contact`. After it: `residual_calls` and `jacobian_refreshes`."""
+    (exu.SimulationSettings), `passage`, and the parts `catenary`, `pantographs` and their
+    `contacts` (one each, the leading one first; `pantograph` and `contact` are the
+    leading one's), `droppers`. After it: `residual_calls` and `jacobian_refreshes`."""
 
     def __init__(self, state: StaticState, dt_s: float | None = None, uplift_N: float | None = None,
                  start_m: float | None = None, end_m: float | None = None, progress: bool = False,
@@ -121,7 +123,9 @@ class MonolithicModel:
         (sensors, loads) — the parts' locators give their markers and nodes. An error
         Exudyn raises for such an item is a errors.UserItemError."""
         self.state, self.options = state, options if options is not None else ModelOptions()
-        self.pant, self.passage = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
+        self.pants, self.passage = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
+        self.pant = self.pants[0]
+        self.passages = [self.passage.for_pantograph(k) for k in range(len(self.pants))]
         self.progress, self.snapshot_every_s = progress, snapshot_every_s
         self.rigid_wire, self.head_load, self.handover = rigid_wire, head_load, handover
         self.start = self._static_start(start)
@@ -131,18 +135,18 @@ class MonolithicModel:
         self._make_parts(preload_force_N)
         self.SC = exu.SystemContainer()
         self.mbs = self.SC.AddSystem()
-        for part in (self.catenary, self.pantograph, self.contact, self.droppers):
+        for part in (self.catenary, *self.pantographs, *self.contacts, self.droppers):
             part.add_to(self.mbs)
         self._user_items = self._add_user_items(on_build)
         self._assemble()
         self._index()
         self.settings = solver_settings(self.passage, self.options.newton, self._continued)
         # the loads' step solve in the Newton iteration (not with a rigid wire or a head load)
-        self.compliance = (StepCompliance(self.cat, self.pant, self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA,
+        self.compliance = (StepCompliance(self.cat, self.pants, self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA,
                                           handover.patch_reach if handover is not None else None,
                                           self.options.step_solve)
                            if self._solving_loads else None)
-        self.loads = StepLoads(self.passage, self.pantograph, self.contact, self.droppers, self.compliance,
+        self.loads = StepLoads(self.passage, self.pantographs, self.contacts, self.droppers, self.compliance,
                                self.options, head_load)
 
     def _add_user_items(self, on_build) -> int:
@@ -170,25 +174,32 @@ class MonolithicModel:
     def _static_start(self, start: QuasiStaticContact | None) -> QuasiStaticContact:
         """The static equilibrium of pantograph and elastic (or rigid) catenary it starts in."""
         ho, st = self.handover, self.state
+        n = len(self.pants)
         if ho is not None:
-            return QuasiStaticContact(ho.start_force_N, 0.0, ho.u, float(ho.pantograph.z0[2]), ~ho.slack)
+            return QuasiStaticContact(np.asarray(ho.start_forces_N, float), np.zeros(n), ho.u,
+                                      np.array([float(p.z0[2]) for p in ho.pantographs]), ~ho.slack)
         if start is not None:
             return start
         if self.rigid_wire or self.head_load is not None:
-            z3, _, _, _ = rigid_wire_head_height(st, self.pant, self.passage, self.passage.start_m)
-            return QuasiStaticContact(self.pant.F0, 0.0, st.u, z3, st.taut)
-        return quasi_static_contact(st, self.pant, self.passage, self.passage.start_m)
+            z3 = [rigid_wire_head_height(st, p, pas, pas.start_m)[0] for p, pas in zip(self.pants, self.passages)]
+            return QuasiStaticContact(np.array([p.F0 for p in self.pants]), np.zeros(n), st.u, np.array(z3), st.taut)
+        return quasi_static_contact(st, self.pants, self.passage, self.passage.start_m)
 
     def _make_parts(self, preload_force_N: float) -> None:
         st, ho, o = self.state, self.handover, self.options
         self.catenary = CatenaryPart(st, self.cat, self.start.u, ho.v if ho is not None else None, o.node_group)
-        motion = BaseMotion(st, self.pant, self.passage, o.base_velocity_ds_m)
-        first = self.start.force_N if self.head_load is None else 0.0
-        self.pantograph = PantographPart(self.pant, motion, self.start.z3_m, (first, preload_force_N),
-                                         ho.pantograph if ho is not None else None, o.jacobian, o.stage_gap_m)
-        self.contact = ContactPart(st, self.passage, self.catenary, o.marker_margin_m, o.marker_reach_m,
-                                   self.rigid_wire, not self._solving_loads,
-                                   (ho.elements, ho.applied_force) if ho is not None else None)
+        self.pantographs, self.contacts = [], []
+        for k, (pant, pas) in enumerate(zip(self.pants, self.passages)):
+            motion = BaseMotion(st, pant, pas, o.base_velocity_ds_m)
+            first = float(self.start.forces_N[k]) if self.head_load is None else 0.0
+            preload = preload_force_N if k == 0 else first  # a disturbed start is the leading one's
+            self.pantographs.append(PantographPart(pant, motion, float(self.start.z3s_m[k]), (first, preload),
+                                                   ho.pantographs[k] if ho is not None else None, o.jacobian,
+                                                   o.stage_gap_m))
+            self.contacts.append(ContactPart(st, pas, self.catenary, o.marker_margin_m, o.marker_reach_m,
+                                             self.rigid_wire, not self._solving_loads,
+                                             (ho.elements[k], ho.applied_force[k]) if ho is not None else None))
+        self.pantograph, self.contact = self.pantographs[0], self.contacts[0]
         self.droppers = DropperPart(st, self.catenary, o.droppers, ~self.start.taut,
                                     ho.drop_applied if ho is not None else None)
 
@@ -196,8 +207,9 @@ class MonolithicModel:
         """The parts' coordinate indices, after Assemble; the handed-over accelerations."""
         mbs = self.mbs
         self.catenary.index(mbs)
-        self.pantograph.index(mbs)
-        self.contact.index()
+        for pantograph, contact in zip(self.pantographs, self.contacts):
+            pantograph.index(mbs)
+            contact.index()
         self.droppers.index(self.passage.dt_s)
         self.n_cat = self.catenary.n
         self.residual_calls = 0
@@ -213,7 +225,8 @@ class MonolithicModel:
             return False
         a = np.zeros(len(sd.GetODE2Coordinates()))
         a[:self.n_cat] = self.catenary.initial_accelerations(ho.a)
-        a[self.pantograph.chain_xyz] = ho.pantograph.chain_a
+        for pantograph, handed in zip(self.pantographs, ho.pantographs):
+            a[pantograph.chain_xyz] = handed.chain_a
         sd.SetODE2Coordinates_tt(a, configuration=exu.ConfigurationType.Initial)
         sd.SetAECoordinates(np.asarray(ho.ae, float), configuration=exu.ConfigurationType.Initial)
         return True
@@ -231,7 +244,7 @@ class MonolithicModel:
 
     @property
     def jacobian_refreshes(self) -> int:
-        return self.pantograph.jacobian_refreshes
+        return sum(p.jacobian_refreshes for p in self.pantographs)
 
     @property
     def slot_loads(self) -> list:
@@ -242,7 +255,7 @@ class MonolithicModel:
         """Integrate the passage; returns the time series. Raises SimulationError if the
         run diverges or the wire leaves the strip, errors.Interrupted if a signal stops it."""
         mbs, pas = self.mbs, self.passage
-        self.record = PassageRecord(pas, self.catenary, self.pantograph, self.droppers, self.loads,
+        self.record = PassageRecord(pas, self.catenary, self.pantographs, self.droppers, self.loads,
                                     self.snapshot_every_s, self.options.runaway_m)
         self._failure = None
         self._t_wall = self._last_report = time.perf_counter()
@@ -297,12 +310,14 @@ class MonolithicModel:
     def _run(self, wall_s: float) -> Run:
         t, force, lateral, arm, wire_force = self.record.recorder.trimmed()
         case, pas = self.state.case, self.passage
-        return Run(case.name, "exudyn", case.run.speed_kmh, pas.dt_s, len(self.mbs.systemData.GetODE2Coordinates()),
-                   self.pant.F0, case.run.window_m, case.run.filter_hz, self.catenary.arm_s_m,
-                   t, pas.s_at(t), force, lateral, arm, wire_force, wall_s,
-                   {"integrator": "Newmark beta=1/4 gamma=1/2, modified Newton",
-                    "max_slack_droppers": self.record.max_slack, "start_force_N": self.start.force_N},
-                   self.record.snapshots.result())
+        return train_run(pas, [p.F0 for p in self.pants], t, force, lateral, wire_force, case=case.name,
+                         solver="exudyn", speed_kmh=case.run.speed_kmh, dt_s=pas.dt_s,
+                         dofs=len(self.mbs.systemData.GetODE2Coordinates()), window_m=case.run.window_m,
+                         filter_hz=case.run.filter_hz, arm_s_m=self.catenary.arm_s_m, arm_dz=arm, wall_time_s=wall_s,
+                         info={"integrator": "Newmark beta=1/4 gamma=1/2, modified Newton",
+                               "max_slack_droppers": self.record.max_slack, "start_force_N": self.start.force_N}
+                         | ({"start_forces_N": self.start.forces_N.tolist()} if len(self.pants) > 1 else {}),
+                         snapshots=self.record.snapshots.result())
 
     def _slots_full_error(self) -> DropperSlotsFull:
         return DropperSlotsFull(f"more than {len(self.droppers.slot_loads)} droppers slack at once near t = "
@@ -320,7 +335,8 @@ class MonolithicModel:
             except SimulationError as e:
                 self._failure = str(e)
                 return False
-        self.pantograph.before_step(self.views, t, int(round(t / dt)))
+        for pantograph in self.pantographs:
+            pantograph.before_step(self.views, t, int(round(t / dt)))
         now = time.perf_counter()
         if self.progress and now - self._last_report > 2.0:
             self._last_report = now
@@ -336,9 +352,10 @@ class MonolithicModel:
         sd = self.mbs.systemData
         q, v, a = sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt()
         u_all, v_all, a_all = self.catenary.handover(q, v, a)
-        return Handover(u_all, v_all, a_all, self.pantograph.handover(q, v, a), self.droppers.slack.copy(),
-                        dict(self.droppers.applied), list(self.contact.elements), list(self.contact.applied_force),
-                        self.start.force_N, dict(self.compliance.reach) if self.compliance is not None else None,
+        return Handover(u_all, v_all, a_all, [p.handover(q, v, a) for p in self.pantographs],
+                        self.droppers.slack.copy(), dict(self.droppers.applied),
+                        [list(c.elements) for c in self.contacts], [list(c.applied_force) for c in self.contacts],
+                        self.start.forces_N.copy(), dict(self.compliance.reach) if self.compliance is not None else None,
                         np.array(sd.GetAECoordinates()))
 
 

@@ -29,13 +29,14 @@ class PantographModel:
     uplift_N: float  # constant force on m1 along zeta_0
     strip_length_m: float
     roof_height_m: float
+    offset_m: float = 0.0  # behind the train's leading pantograph along the track [m]
 
     @classmethod
     def from_spec(cls, p: PantographSpec) -> "PantographModel":
         m = np.array([p.m1_kg, p.m2_kg, p.m3_kg])
         return cls(m, np.array([p.k1_N_per_m, p.k2_N_per_m, p.k3_N_per_m]),
                    np.array([p.c1_Ns_per_m, p.c2_Ns_per_m, p.c3_Ns_per_m]),
-                   p.static_force_N, p.static_force_N + G * m.sum(), p.strip_length_m, p.roof_height_m)
+                   p.static_force_N, p.static_force_N + G * m.sum(), p.strip_length_m, p.roof_height_m, p.offset_m)
 
     def stage_preloads(self, contact_force_N: float, g_zeta: float = G) -> np.ndarray:
         """Compressive forces [N] in the three stage springs in static equilibrium with

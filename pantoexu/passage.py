@@ -1,12 +1,14 @@
-"""What both dynamic solvers share: the passage of the pantograph over the static catenary.
+"""What both dynamic solvers share: the passage of the pantographs over the static catenary.
 
-Time t [s] maps to track position s = start_m + v t. The pantograph starts in contact,
-its head placed on the static wire with the penetration F0 / K of its static force, and
-runs at constant speed to end_m. Both solvers fill the same :class:`Run`.
+Time t [s] maps to the leading pantograph's track position s = start_m + v t; a train's
+pantograph k runs offset_m[k] behind it, at s - offset_m[k] (Passage.for_pantograph
+gives its own passage). Every pantograph starts in contact, its head placed on the
+static wire with the penetration F0 / K of its static force, and runs at constant speed
+until the leading one reaches end_m. Both solvers fill the same :class:`Run`.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -28,39 +30,52 @@ class Passage:
     contact_stiffness: float
     wire_radius_m: float
     wires: tuple[WireGeometry, ...]  # contact wires, one per section
+    offsets_m: tuple[float, ...] = (0.0,)  # each pantograph's distance behind the leading one [m]
 
     @property
     def duration_s(self) -> float:
         return self.n_steps * self.dt_s
 
     def s_at(self, t):
+        """The leading pantograph's position [m] at times t [s]."""
         return self.start_m + self.speed_mps * np.asarray(t)
+
+    def for_pantograph(self, k: int) -> "Passage":
+        """Pantograph k's own passage: the same times, its positions offset_m[k] behind."""
+        if k == 0 and len(self.offsets_m) == 1:
+            return self
+        off = self.offsets_m[k]
+        return replace(self, start_m=self.start_m - off, end_m=self.end_m - off, offsets_m=(0.0,))
 
 
 def plan_passage(state: StaticState, dt_s: float | None = None, start_m: float | None = None,
                  end_m: float | None = None) -> Passage:
-    """Speed, step and extent of a run. Default extent: the whole catenary, 2 m clear of
-    the end poles (the pantograph must start on the wire, not at an anchor)."""
+    """Speed, step and extent of a run; start_m and end_m are the leading pantograph's.
+    Default extent: the whole catenary, 2 m clear of the end poles (every pantograph must
+    start on the wire, not at an anchor: the last one where the case starts)."""
     case = state.case
     poles = state.layout.pole_s_m
     v = case.run.speed_kmh / 3.6
     dt = dt_s or case.run.dt_s
-    start = start_m if start_m is not None else case_start_m(state)
+    offsets = tuple(p.offset_m for p in case.pantographs)
+    start = start_m if start_m is not None else lead_start_m(state)
     end = end_m if end_m is not None else poles[-1] - 2.0
-    if not (poles[0] < start < end < poles[-1]):
-        raise ValueError(f"passage {start:g}..{end:g} m must lie inside the catenary "
+    if not (poles[0] < start - offsets[-1] and start < end < poles[-1]):
+        last = f" (the last pantograph from {start - offsets[-1]:g} m)" if offsets[-1] > 0 else ""
+        raise ValueError(f"passage {start:g}..{end:g} m{last} must lie inside the catenary "
                          f"{poles[0]:g}..{poles[-1]:g} m")
     n = int(round((end - start) / v / dt))
     wires = tuple(wire_geometry(c.nodes, state.mesh.xyz) for c in state.mesh.cw_chains())
     return Passage(v, dt, start, start + n * v * dt, n, case.contact.stiffness_N_per_m,
-                   case.catenary.contact_wire.radius_m, wires)
+                   case.catenary.contact_wire.radius_m, wires, offsets)
 
 
-def solver_inputs(state: StaticState, dt_s: float | None = None, uplift_N: float | None = None,
+def solver_inputs(state: StaticState, dt_s: float | None = None, uplift_N=None,
                   start_m: float | None = None, end_m: float | None = None):
-    """The pantograph (with the uplift override) and the passage both solvers run."""
+    """The pantographs (tuple, the leading one first; with the uplift override: one force
+    for every pantograph, or a sequence of one each) and the passage both solvers run."""
     case = state.case if uplift_N is None else state.case.with_uplift(uplift_N)
-    return PantographModel.from_spec(case.pantograph), plan_passage(state, dt_s, start_m, end_m)
+    return tuple(PantographModel.from_spec(p) for p in case.pantographs), plan_passage(state, dt_s, start_m, end_m)
 
 
 def base_pose(state: StaticState, pant: PantographModel, s):
@@ -73,7 +88,7 @@ def base_pose(state: StaticState, pant: PantographModel, s):
     if not exc.sines:
         return state.track.pose(s, [0.0, 0.0, pant.roof_height_m])
     r_t, A_t = state.track.pose(s, [0.0, 0.0, 0.0])
-    t = (np.asarray(s, float) - case_start_m(state)) / (state.case.run.speed_kmh / 3.6)
+    t = (np.asarray(s, float) + pant.offset_m - lead_start_m(state)) / (state.case.run.speed_kmh / 3.6)
     y, z, phi = base_offset(exc, t)
     c, si = np.cos(phi), np.sin(phi)
     o, one = np.zeros_like(phi), np.ones_like(phi)
@@ -83,9 +98,15 @@ def base_pose(state: StaticState, pant: PantographModel, s):
 
 
 def case_start_m(state: StaticState) -> float:
-    """Where the case's passage starts [m]: run.start_m, or 2 m past the first pole."""
+    """Where the case's passage starts [m]: run.start_m, or 2 m past the first pole (the
+    last pantograph's start)."""
     start = state.case.run.start_m
     return float(start) if start is not None else float(state.layout.pole_s_m[0]) + 2.0
+
+
+def lead_start_m(state: StaticState) -> float:
+    """Where the case's leading pantograph starts [m]: the last one's start plus its offset."""
+    return case_start_m(state) + state.case.max_offset_m
 
 
 def base_offset(exc, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -125,45 +146,75 @@ def rigid_wire_head_height(state: StaticState, pant: PantographModel, passage: P
 
 @dataclass(frozen=True)
 class QuasiStaticContact:
-    """The pantograph pressing on the elastic static catenary at one position.
+    """The pantographs pressing on the elastic static catenary at one position.
 
-    force_N = F0 - k1 * rise, rise the head's static rise against the elastic wire
-    relative to a rigid one (wire deflection under the contact force plus the change of
-    penetration); u: catenary displacement with that force applied; z3: head position.
+    Per pantograph (P,), the leading one first: forces_N = F0 - k1 * rise, rise the head's
+    static rise against the elastic wire relative to a rigid one (wire deflection under
+    the contact forces plus the change of penetration), z3s_m the head's position above
+    its base; u: catenary displacement with those forces applied; taut: the droppers'
+    state. force_N, rise_m, z3_m: the leading pantograph's.
     """
 
-    force_N: float
-    rise_m: float
+    forces_N: np.ndarray
+    rises_m: np.ndarray
     u: np.ndarray
-    z3_m: float
+    z3s_m: np.ndarray
     taut: np.ndarray
 
+    @property
+    def force_N(self) -> float:
+        return float(self.forces_N[0])
 
-def quasi_static_contact(state: StaticState, pant: PantographModel, passage: Passage, s: float,
+    @property
+    def rise_m(self) -> float:
+        return float(self.rises_m[0])
+
+    @property
+    def z3_m(self) -> float:
+        return float(self.z3s_m[0])
+
+
+def quasi_static_contact(state: StaticState, pants, passage: Passage, s: float,
                          iterations: int = 8) -> QuasiStaticContact:
-    """Static equilibrium of pantograph and catenary at s (droppers may slacken)."""
-    z3_rigid, wire, cp, zeta = rigid_wire_head_height(state, pant, passage, s)
-    dofs = node_dofs(wire.nodes[cp.element:cp.element + 2])
-    b = np.zeros(len(state.u))
-    b[dofs.ravel()] = nodal_load(wire, cp.element, cp.xi, zeta)
+    """Static equilibrium of the pantographs (one PantographModel or a sequence, each at
+    its offset_m behind s, the leading one's position [m]) and the catenary (droppers may
+    slacken)."""
+    pants = (pants,) if isinstance(pants, PantographModel) else tuple(pants)
+    b, z3_rigid = [], []
+    for pant in pants:
+        z3, wire, cp, zeta = rigid_wire_head_height(state, pant, passage, s - pant.offset_m)
+        dofs = node_dofs(wire.nodes[cp.element:cp.element + 2])
+        bk = np.zeros(len(state.u))
+        bk[dofs.ravel()] = nodal_load(wire, cp.element, cp.xi, zeta)
+        b.append(bk)
+        z3_rigid.append(z3)
     drop = state.droppers
     all_taut = np.ones(len(state.l0_m), bool)
     K_wires = state.K - drop.stiffness(state.l0_m, all_taut)
     f_wires = state.f0 - drop.load(state.l0_m, all_taut)
     K_pen = passage.contact_stiffness
-    F, taut = pant.F0, state.taut
+    F0 = np.array([p.F0 for p in pants])
+    k1 = np.array([p.k[0] for p in pants])
+    F, taut = F0.copy(), state.taut
     factors = {}  # the stiffness' LU per taut set: only the load changes between iterations
+
+    def solved(F, taut):
+        load = F[0] * b[0]
+        for Fk, bk in zip(F[1:], b[1:]):
+            load = load + Fk * bk
+        sol = solve_static(K_wires, f_wires + load, state.fixed, drop, state.l0_m, taut, factors=factors)
+        rise = np.array([float(bk @ (sol.u - state.u)) for bk in b]) + (F0 - F) / K_pen
+        return sol, rise
+
     for _ in range(iterations):
-        sol = solve_static(K_wires, f_wires + F * b, state.fixed, drop, state.l0_m, taut, factors=factors)
-        rise = float(b @ (sol.u - state.u)) + (pant.F0 - F) / K_pen
-        F_new = pant.F0 - pant.k[0] * rise
-        done = abs(F_new - F) < 1e-9 * pant.F0
+        sol, rise = solved(F, taut)
+        F_new = F0 - k1 * rise
+        done = bool(np.all(np.abs(F_new - F) < 1e-9 * F0))
         F, taut = F_new, sol.taut
         if done:
             break
-    sol = solve_static(K_wires, f_wires + F * b, state.fixed, drop, state.l0_m, taut, factors=factors)
-    rise = float(b @ (sol.u - state.u)) + (pant.F0 - F) / K_pen
-    return QuasiStaticContact(F, rise, sol.u, z3_rigid + rise, sol.taut)
+    sol, rise = solved(F, taut)
+    return QuasiStaticContact(F, rise, sol.u, np.array(z3_rigid) + rise, sol.taut)
 
 
 @dataclass(frozen=True)
@@ -190,6 +241,10 @@ class Run:
     (T, A): vertical displacement of the CW at each steady arm relative to static;
     wire_force [N] (T, W): the contact force of each contact wire (one per section, in
     section order; more than one is non-zero only in an overlap).
+
+    A train's run describes its leading pantograph so (offset_m 0); `followers` holds the
+    others' runs, in order, each with its own s, force, lateral and wire_force, its
+    offset_m and the same t and arm_dz. `pantographs`: all of them, the leading first.
     """
 
     case: str
@@ -210,24 +265,47 @@ class Run:
     wall_time_s: float = 0.0
     info: dict = field(default_factory=dict)
     snapshots: Snapshots | None = None
+    offset_m: float = 0.0
+    followers: tuple["Run", ...] = ()
+
+    @property
+    def pantographs(self) -> tuple["Run", ...]:
+        return (self,) + tuple(self.followers)
+
+
+def train_run(passage: Passage, uplift_N, t, force, lateral, wire_force, **fields) -> Run:
+    """A Run of every pantograph of `passage` from a Recorder's arrays (force, lateral
+    (T, P), wire_force (T, P, W)): the leading one's with the others as its followers.
+    uplift_N (P,): each one's static uplift; fields: Run's other fields."""
+    def one(k, **extra):
+        off = passage.offsets_m[k]
+        return Run(t=t, s=passage.s_at(t) - off if off else passage.s_at(t), force=force[:, k],
+                   lateral=lateral[:, k], wire_force=wire_force[:, k], uplift_force_N=float(uplift_N[k]),
+                   offset_m=off, **fields, **extra)
+    lead = one(0)
+    if len(passage.offsets_m) > 1:
+        lead.followers = tuple(replace(one(k), info={}, snapshots=None) for k in range(1, len(passage.offsets_m)))
+    return lead
 
 
 class Recorder:
-    """Preallocated arrays filled step by step."""
+    """Preallocated arrays filled step by step: force, lateral (n, P), wire_force (n, P, W)
+    of P pantographs, arm_dz (n, A)."""
 
-    def __init__(self, n: int, n_arms: int, n_wires: int):
+    def __init__(self, n: int, n_arms: int, n_wires: int, n_pantographs: int = 1):
         self.t = np.full(n, np.nan)
-        self.force = np.full(n, np.nan)
-        self.lateral = np.full(n, np.nan)
+        self.force = np.full((n, n_pantographs), np.nan)
+        self.lateral = np.full((n, n_pantographs), np.nan)
         self.arm_dz = np.full((n, n_arms), np.nan)
-        self.wire_force = np.full((n, n_wires), np.nan)
+        self.wire_force = np.full((n, n_pantographs, n_wires), np.nan)
         self.k = 0
 
     def add(self, t, wire_force, lateral, arm_dz):
+        """wire_force (P, W) [N], lateral (P,) [m] of each pantograph, arm_dz (A,) [m]."""
         k = self.k
         self.t[k], self.lateral[k] = t, lateral
         self.wire_force[k] = wire_force
-        self.force[k] = sum(wire_force)
+        self.force[k] = [sum(w) for w in wire_force]
         self.arm_dz[k] = arm_dz
         self.k += 1
 

@@ -64,10 +64,17 @@ def plot_statics(state: StaticState, path) -> None:
 
 
 def plot_contact_force(run, filtered, summary, path) -> None:
-    """Raw and filtered contact force against track position, window and limits drawn."""
+    """Raw and filtered contact force against track position, window and limits drawn;
+    a train's pantographs each against its own position (filtered: the list of each
+    one's filtered force, or the leading one's alone)."""
     fig, ax = plt.subplots(figsize=(11, 4.5))
-    ax.plot(run.s, run.force, color="0.7", lw=0.6, label="raw")
-    ax.plot(run.s, filtered, color="C0", lw=1.2, label=f"filtered 0-{run.filter_hz:g} Hz")
+    pants = run.pantographs
+    filtered = filtered if isinstance(filtered, (list, tuple)) else [filtered]
+    for k, (p, ff) in enumerate(zip(pants, filtered)):
+        who = "" if len(pants) == 1 else f"pantograph {k} ({p.offset_m:g} m behind), "
+        ax.plot(p.s, p.force, color="0.7" if len(pants) == 1 else f"C{k}", lw=0.6, alpha=1.0 if k == 0 else 0.35,
+                label=f"{who}raw")
+        ax.plot(p.s, ff, color=f"C{k}", lw=1.2, label=f"{who}filtered 0-{run.filter_hz:g} Hz")
     a, b = run.window_m
     ax.axvspan(a, b, color="C2", alpha=0.12, label=f"analysis window {a:g}-{b:g} m")
     cf = summary.contact_force_N
@@ -76,8 +83,13 @@ def plot_contact_force(run, filtered, summary, path) -> None:
     ax.axhline(0.0, color="k", lw=0.5)
     ax.set_xlabel("pantograph position s [m]")
     ax.set_ylabel("contact force [N]")
-    ax.set_title(f"{run.case} ({run.solver}, {run.speed_kmh:g} km/h): sigma = {cf.std:.1f} N, "
-                 f"max {cf.max:.0f} N, loss {summary.contact_loss_percent:.2f} %")
+    title = f"{run.case} ({run.solver}, {run.speed_kmh:g} km/h): "
+    if len(pants) == 1:
+        title += f"sigma = {cf.std:.1f} N, max {cf.max:.0f} N, loss {summary.contact_loss_percent:.2f} %"
+    else:
+        title += ", ".join(f"#{k} sigma {p.contact_force_N.std:.1f} N, max {p.contact_force_N.max:.0f} N"
+                           for k, p in enumerate(summary.pantographs))
+    ax.set_title(title, fontsize=10)
     ax.legend(loc="upper right", fontsize=8, ncol=2)
     fig.tight_layout()
     atomic_save_figure(fig, path, dpi=110)
@@ -92,6 +104,8 @@ def plot_report_forces(runs, path) -> None:
         s = r["summary"]
         a, b = s.window_m
         ax.plot(r["s"], r["filtered"], lw=0.9, color="C0")
+        for k, (s_k, f_k) in enumerate(r.get("followers", []), start=1):  # a train's others, by their positions
+            ax.plot(s_k, f_k, lw=0.9, color=f"C{k}", label=f"pantograph {k}")
         ax.axvspan(a, b, color="C2", alpha=0.12)
         ax.axhline(s.limits.fmax_N, color="C3", ls="--", lw=0.8)
         ax.axhline(s.contact_force_N.mean, color="C0", ls=":", lw=0.8)

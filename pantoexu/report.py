@@ -33,6 +33,8 @@ def load_run_dir(d: Path) -> dict:
     data = {"dir": d, "summary": Summary.from_json(json.loads(s.read_text()))}
     csv = np.genfromtxt(d / "contact_force.csv", delimiter=",", names=True)
     data["s"], data["filtered"], data["lateral"] = csv["s_m"], csv["force_filtered_N"], csv["strip_lateral_m"]
+    data["followers"] = [(csv[f"pantograph{k}_s_m"], csv[f"pantograph{k}_force_filtered_N"])
+                         for k in range(1, len(data["summary"].pantographs))]
     wires = [n for n in csv.dtype.names if n.startswith("wire") and n.endswith("_force_raw_N")]
     data["wire_forces"] = (np.column_stack([csv[n] for n in wires]) if wires
                            else np.asarray(csv["force_raw_N"])[:, None])
@@ -53,21 +55,33 @@ def label_runs(runs: list[dict]) -> None:
 
 
 def table(runs: list[dict]) -> str:
-    """One row per run and analysis window (the case's window, then any named windows)."""
+    """One row per run and analysis window (the case's window, then any named windows);
+    for a train's run one row per pantograph (its statistics as it passes the window,
+    the steady-arm uplift it causes as it passes each arm)."""
     head = ("| case | solver | window [m] | F_m [N] | σ [N] | max [N] | min [N] | amplitude [N] | F_m+3σ [N] "
             "| F_m−3σ [N] | loss [%] | steady-arm uplift [mm] | limits |")
     rows = [head, "|" + "---|" * 13]
     entries = [e for r in runs for e in [(r, r["summary"], "")] + [(r, w, name) for name, w in r["windows"].items()]]
     for r, s, name in entries:
-        c, lim = s.contact_force_N, s.limits
-        up = ", ".join(f"{a.pole_s_m:.0f} m: {a.uplift_m * 1000:.1f}" for a in s.steady_arm_uplift_m)
-        ok = ("F_max ok" if lim.fmax_ok else f"**F_max > {lim.fmax_N:g} N**") + ", " + \
-             ("σ ok" if lim.std_ok else f"**σ > {STD_LIMIT_FRACTION:g} F_m**")
         w = f"{s.window_m[0]:g}–{s.window_m[1]:g}" + (f" ({name})" if name else "")
-        rows.append(f"| {r['label']} | {s.solver} | {w} | {c.mean:.1f} | {c.std:.1f} | {c.max:.1f} | "
-                    f"{c.min:.1f} | {c.amplitude:.1f} | {c.stat_max:.1f} | {c.stat_min:.1f} | "
-                    f"{s.contact_loss_percent:.2f} | {up} | {ok} |")
+        if len(s.pantographs) <= 1:
+            rows.append(_row(r["label"], s.solver, w, s, s.steady_arm_uplift_m))
+            continue
+        for k, p in enumerate(s.pantographs):  # a train: a row per pantograph, as it passes
+            who = f"{r['label']}, pantograph {k}" + (f" (+{p.offset_m:g} m)" if k else " (leading)")
+            rows.append(_row(who, s.solver, w, p, p.steady_arm_uplift_m))
     return "\n".join(rows) + "\n"
+
+
+def _row(label: str, solver: str, window: str, s, uplift) -> str:
+    """A table row of statistics s (a Summary or PantographSummary)."""
+    c, lim = s.contact_force_N, s.limits
+    up = ", ".join(f"{a.pole_s_m:.0f} m: {a.uplift_m * 1000:.1f}" for a in uplift)
+    ok = ("F_max ok" if lim.fmax_ok else f"**F_max > {lim.fmax_N:g} N**") + ", " + \
+         ("σ ok" if lim.std_ok else f"**σ > {STD_LIMIT_FRACTION:g} F_m**")
+    return (f"| {label} | {solver} | {window} | {c.mean:.1f} | {c.std:.1f} | {c.max:.1f} | "
+            f"{c.min:.1f} | {c.amplitude:.1f} | {c.stat_max:.1f} | {c.stat_min:.1f} | "
+            f"{s.contact_loss_percent:.2f} | {up} | {ok} |")
 
 
 def write_report(dirs: list[str | Path], out: str | Path) -> Path:

@@ -25,7 +25,7 @@ from scipy.signal import butter, sosfiltfilt
 from .constants import FMAX_LIMIT_N, STD_LIMIT_FRACTION
 from .output import atomic_write_bytes, atomic_write_json, atomic_write_text
 from .passage import Run, Snapshots
-from .summary import ArmUplift, ForceStatistics, Limits, StripSweep, Summary
+from .summary import ArmUplift, ForceStatistics, Limits, PantographSummary, StripSweep, Summary
 
 
 
@@ -48,26 +48,62 @@ def window_mask(run: Run) -> np.ndarray:
 
 def statistics(run: Run, window_m: tuple[float, float] | None = None) -> Summary:
     """The summary of a run in its window, or in `window_m` [m] (summary.Summary; its
-    to_json() is summary.json)."""
+    to_json() is summary.json): the leading pantograph's statistics, the steady-arm
+    uplift over the whole passage, and each pantograph's own as it passes the window."""
     if window_m is not None:
-        run = replace(run, window_m=(float(window_m[0]), float(window_m[1])))
+        run = replace(run, window_m=(float(window_m[0]), float(window_m[1])),
+                      followers=tuple(replace(f, window_m=(float(window_m[0]), float(window_m[1])))
+                                      for f in run.followers))
+    a, b = run.window_m
+    arms = tuple(ArmUplift(float(s), float(np.max(run.arm_dz[:, i])))
+                 for i, s in enumerate(run.arm_s_m) if a - 1e-6 <= s <= b + 1e-6)
+    each = tuple(pantograph_statistics(p) for p in run.pantographs)
+    lead = each[0]
+    return Summary(
+        run.case, run.solver, float(run.speed_kmh), float(run.dt_s), int(run.dofs), float(run.uplift_force_N),
+        (float(a), float(b)), lead.contact_force_N, lead.contact_loss_percent, arms, lead.strip_sweep_m, lead.limits,
+        float(run.t[-1] - run.t[0]), float(run.wall_time_s), each)
+
+
+def pantograph_statistics(run: Run) -> PantographSummary:
+    """One pantograph's statistics in the run's window as it passes it (run: that
+    pantograph's, Run.pantographs): the filtered force, the contact loss, the strip
+    sweep, the limits and the steady-arm uplift while it passes each arm (passing_uplift)."""
     ff = filtered_force(run)
     w = window_mask(run)
     f = ff[w]
     mean, std = float(f.mean()), float(f.std())
-    a, b = run.window_m
-    arms = tuple(ArmUplift(float(s), float(np.max(run.arm_dz[:, i])))
-                 for i, s in enumerate(run.arm_s_m) if a - 1e-6 <= s <= b + 1e-6)
-    return Summary(
-        run.case, run.solver, float(run.speed_kmh), float(run.dt_s), int(run.dofs), float(run.uplift_force_N),
-        (float(a), float(b)),
+    return PantographSummary(
+        float(run.offset_m), float(run.uplift_force_N),
         ForceStatistics(mean, std, float(f.max()), float(f.min()), float(f.max() - f.min()), mean + 3 * std,
                         mean - 3 * std),
-        float(100.0 * np.mean(run.force[w] <= 0.0)), arms,
+        float(100.0 * np.mean(run.force[w] <= 0.0)), passing_uplift(run),
         StripSweep(float(run.lateral[w].min()), float(run.lateral[w].max())),
         Limits(FMAX_LIMIT_N, bool(f.max() <= FMAX_LIMIT_N), STD_LIMIT_FRACTION * mean,
-               bool(std <= STD_LIMIT_FRACTION * mean)),
-        float(run.t[-1] - run.t[0]), float(run.wall_time_s))
+               bool(std <= STD_LIMIT_FRACTION * mean)))
+
+
+def passing_uplift(run: Run) -> tuple[ArmUplift, ...]:
+    """The steady-arm uplift [m] as the pantograph of `run` passes each arm in the window:
+    the largest displacement of the contact wire at the arm while the pantograph is
+    between the middles of the spans on either side of it (half a span of the line's
+    first or last arm). With one pantograph this is the uplift it causes; with a train,
+    each pantograph's share at the arm rather than the largest over the passage."""
+    a, b = run.window_m
+    poles = np.unique(np.asarray(run.arm_s_m, float))
+    mids = 0.5 * (poles[1:] + poles[:-1])
+    half = np.diff(poles) / 2
+    lo = np.concatenate([[poles[0] - half[0]], mids]) if len(poles) > 1 else poles - np.inf
+    hi = np.concatenate([mids, [poles[-1] + half[-1]]]) if len(poles) > 1 else poles + np.inf
+    out = []
+    for i, s in enumerate(run.arm_s_m):
+        if not a - 1e-6 <= s <= b + 1e-6:
+            continue
+        j = int(np.searchsorted(poles, s - 1e-6))
+        passing = (run.s >= lo[j]) & (run.s <= hi[j])
+        if passing.any():
+            out.append(ArmUplift(float(s), float(np.max(run.arm_dz[passing, i]))))
+    return tuple(out)
 
 
 def time_series(run: Run) -> dict[str, np.ndarray]:
@@ -76,12 +112,20 @@ def time_series(run: Run) -> dict[str, np.ndarray]:
     t_s [s], s_m [m] the pantograph's position, force_raw_N and force_filtered_N [N],
     strip_lateral_m [m] the contact point on the strip (left +), arm_<s>m_dz_m [m] the
     contact wire's vertical displacement at each steady arm, and with several contact
-    wires (an overlap) wire<i>_force_raw_N [N]."""
+    wires (an overlap) wire<i>_force_raw_N [N]. These are the leading pantograph's; a
+    train's others follow as pantograph<k>_s_m, _force_raw_N, _force_filtered_N,
+    _strip_lateral_m (and _wire<i>_force_raw_N), k = 1, 2, ... in order."""
     cols = {"t_s": run.t, "s_m": run.s, "force_raw_N": run.force, "force_filtered_N": filtered_force(run),
             "strip_lateral_m": run.lateral}
     cols.update({f"arm_{s:.0f}m_dz_m": run.arm_dz[:, i] for i, s in enumerate(run.arm_s_m)})
     if run.wire_force.shape[1] > 1:
         cols.update({f"wire{i}_force_raw_N": run.wire_force[:, i] for i in range(run.wire_force.shape[1])})
+    for k, p in enumerate(run.followers, start=1):
+        pre = f"pantograph{k}_"
+        cols.update({pre + "s_m": p.s, pre + "force_raw_N": p.force, pre + "force_filtered_N": filtered_force(p),
+                     pre + "strip_lateral_m": p.lateral})
+        if p.wire_force.shape[1] > 1:
+            cols.update({f"{pre}wire{i}_force_raw_N": p.wire_force[:, i] for i in range(p.wire_force.shape[1])})
     return cols
 
 
@@ -104,7 +148,7 @@ def write_run(run: Run, out: str | Path, windows=()) -> Summary:
     out.mkdir(parents=True, exist_ok=True)
     summary = statistics(run)
     atomic_write_text(out / "contact_force.csv", time_series_csv(run))
-    plot_contact_force(run, filtered_force(run), summary, out / "contact_force.png")
+    plot_contact_force(run, [filtered_force(p) for p in run.pantographs], summary, out / "contact_force.png")
     if windows:
         atomic_write_json(out / "windows.json", {name: statistics(run, w).to_json() for name, w in windows})
     if run.snapshots is not None:

@@ -31,6 +31,8 @@ def simulate(state: StaticState, solver: str = "exudyn", dt_s: float | None = No
              window_options: WindowOptions | None = None, on_build=None) -> Run:
     """Simulate the passage with the monolithic Exudyn model or the co-simulation reference.
 
+    uplift_N: the static force [N] of every pantograph instead of the case's, or a sequence of
+    one per pantograph (a train's, the leading one first).
     snapshot_every_s > 0 keeps the deformed catenary that often (Run.snapshots, for images).
     dynamic_spans (behind, ahead): the monolithic model with only those spans around the
     pantograph dynamic (pantoexu.window); None: the whole catenary; "case": the case's
@@ -84,34 +86,44 @@ def _simulate(state, solver, dt_s, uplift_N, start_m, end_m, progress, snapshot_
 
 
 def tune_uplift(state: StaticState, mean_force_N: float, solver: str = "exudyn", tol_N: float = 0.5,
-                dt_s: float | None = None, max_runs: int = 6, progress: bool = False) -> tuple[float, dict]:
+                dt_s: float | None = None, max_runs: int = 6, progress: bool = False,
+                all_pantographs: bool = False) -> tuple:
     """Static uplift F0 whose run gives mean contact force `mean_force_N` in the window.
 
     Secant iteration on F0 (the mean force is close to linear in F0). Each run starts
-    where a full run starts and stops two spans after the window: the window's forces
-    do not depend on what comes later (causality; the zero-phase filter's end effect
-    dies out within a span). Returns F0 and the statistics of the last run.
+    where a full run starts and stops two spans after the window (for a train: after the
+    last pantograph has passed it): the window's forces do not depend on what comes later
+    (causality; the zero-phase filter's end effect dies out within a span). Returns F0
+    and the statistics of the last run.
+
+    A train's leading pantograph is tuned alone (the others keep the case's static force);
+    all_pantographs: each pantograph's F0 for its own mean force (a secant per pantograph:
+    each mean depends on the others' F0 only through the waves they leave), returned as a
+    list, the leading one first.
     """
     from .results import statistics
 
     poles = state.layout.pole_s_m
-    end_m = min(state.case.run.window_m[1] + 2.0 * float(np.median(np.diff(poles))), poles[-1] - 2.0)
-    F0 = state.case.pantograph.static_force_N
+    end_m = min(state.case.run.window_m[1] + state.case.max_offset_m + 2.0 * float(np.median(np.diff(poles))),
+                poles[-1] - 2.0)
+    F = np.array([p.static_force_N for p in state.case.pantographs])
+    tuned = slice(None) if all_pantographs else slice(0, 1)
     history = []
     for k in range(max_runs):
-        stats = statistics(simulate(state, solver, dt_s, F0, end_m=end_m))
-        mean = stats.contact_force_N.mean
-        history.append((F0, mean))
+        stats = statistics(simulate(state, solver, dt_s, F.tolist(), end_m=end_m))
+        means = np.array([p.contact_force_N.mean for p in stats.pantographs])
+        history.append((F.copy(), means))
         if progress:
-            print(f"  tune run {k + 1}: uplift {F0:.3f} N -> mean {mean:.3f} N", file=sys.stderr)
-        if abs(mean - mean_force_N) <= tol_N:
-            return F0, stats
+            print(f"  tune run {k + 1}: uplift " + ", ".join(f"{f:.3f}" for f in F[tuned]) + " N -> mean "
+                  + ", ".join(f"{m:.3f}" for m in means[tuned]) + " N", file=sys.stderr)
+        if np.all(np.abs(means[tuned] - mean_force_N) <= tol_N):
+            return (F.tolist() if all_pantographs else float(F[0])), stats
+        slope = np.ones(len(F))
         if len(history) >= 2:
             (a, fa), (b, fb) = history[-2], history[-1]
-            slope = (fb - fa) / (b - a) if b != a else 1.0
-        else:
-            slope = 1.0
-        F0 = F0 + (mean_force_N - mean) / slope
-    tried = ", ".join(f"{f:.2f} N -> {m:.2f} N" for f, m in history)
+            moved = b != a
+            slope[moved] = (fb[moved] - fa[moved]) / (b[moved] - a[moved])
+        F[tuned] = F[tuned] + (mean_force_N - means[tuned]) / slope[tuned]
+    tried = ", ".join(f"{f[0]:.2f} N -> {m[0]:.2f} N" for f, m in history)
     raise SimulationError(f"uplift tuning did not reach a mean force of {mean_force_N:g} +/- {tol_N:g} N in "
-                          f"{max_runs} runs (uplift -> mean: {tried})")
+                          f"{max_runs} runs (leading pantograph's uplift -> mean: {tried})")

@@ -174,6 +174,7 @@ class ContactLoad:
     applied_N: float
     element: ElementLoad
     xi: float
+    pantograph: int = 0  # whose head it pushes (contacts of one head are coupled through it)
 
 
 @dataclass
@@ -194,9 +195,11 @@ class DropperLoads:
 class StepCompliance:
     """The catenary's step matrix, local influences of the loads, and their coupled solve."""
 
-    def __init__(self, cat: ModelCatenary, pant: PantographModel, h: float, beta: float, gamma: float,
+    def __init__(self, cat: ModelCatenary, pants, h: float, beta: float, gamma: float,
                  reach: dict | None = None, options: StepSolveOptions | None = None):
-        """cat: the catenary in the monolithic model's coordinates (nodal frames); reach:
+        """cat: the catenary in the monolithic model's coordinates (nodal frames); pants:
+        the pantograph (PantographModel), or a train's (a sequence, as ContactLoad.pantograph
+        numbers them); reach:
         the patches' reach [m] per kind of load found by an earlier model of the same
         catenary (a window's predecessor), instead of growing them from options.reach_m again;
         options: the patches' policy (pantoexu.options.StepSolveOptions)."""
@@ -211,7 +214,9 @@ class StepCompliance:
         self.pos = np.full(cat.n_dofs, -1)
         self.pos[free] = np.arange(len(free))
         self.dof_xyz = cat.xyz[free // 6]
-        self.head = float(np.linalg.inv(pant.step_matrix(h, beta, gamma))[2, 2])
+        pants = (pants,) if isinstance(pants, PantographModel) else tuple(pants)
+        # each head's compliance within a step [m/N]
+        self.heads = [float(np.linalg.inv(p.step_matrix(h, beta, gamma))[2, 2]) for p in pants]
         self._elements = Recent(o.elements_kept)
         self._droppers = Recent(o.droppers_kept)
         # per kind of load ("element", "dropper"): a dropper's response reaches about twice
@@ -298,10 +303,11 @@ class StepCompliance:
         for k, ck in enumerate(contacts):
             infl = ck.element.influence
             for j, cj in enumerate(contacts):
+                head = self.heads[ck.pantograph] if cj.pantograph == ck.pantograph else 0.0
                 if j == k:  # phi^T (W^T S^-1 W) phi
-                    C[k, k] = phi[k] @ infl.own @ phi[k] + self.head
+                    C[k, k] = phi[k] @ infl.own @ phi[k] + head
                 else:
-                    C[j, k] = (cj.element.W @ phi[j]) @ infl.values(phi[k], cj.element.dofs) + self.head
+                    C[j, k] = (cj.element.W @ phi[j]) @ infl.values(phi[k], cj.element.dofs) + head
             if p:
                 C[m:, k] = C[k, m:] = at_droppers(infl, phi[k])
         for i in range(p):

@@ -66,8 +66,39 @@ class Limits:
 
 
 @dataclass(frozen=True)
+class PantographSummary:
+    """One pantograph of a train in the window, as it passes it: offset_m [m] behind the
+    leading one, its static uplift [N], its contact force statistics, contact loss [%], the steady-arm uplift as
+    it passes each arm (the largest while it is within half a span of the arm), its
+    strip sweep and the EN 50367 checks."""
+
+    offset_m: float
+    uplift_force_N: float
+    contact_force_N: ForceStatistics
+    contact_loss_percent: float
+    steady_arm_uplift_m: tuple[ArmUplift, ...]
+    strip_sweep_m: StripSweep
+    limits: Limits
+
+    def to_json(self) -> dict:
+        d = asdict(self)
+        d["steady_arm_uplift_m"] = [asdict(a) for a in self.steady_arm_uplift_m]
+        return d
+
+    @classmethod
+    def from_json(cls, d: dict) -> "PantographSummary":
+        return cls(float(d["offset_m"]), float(d["uplift_force_N"]), ForceStatistics(**d["contact_force_N"]), float(d["contact_loss_percent"]),
+                   tuple(ArmUplift(**a) for a in d["steady_arm_uplift_m"]), StripSweep(**d["strip_sweep_m"]),
+                   Limits(**d["limits"]))
+
+
+@dataclass(frozen=True)
 class Summary:
-    """The statistics of one run in one window (method.md 10), and what the run was."""
+    """The statistics of one run in one window (method.md 10), and what the run was.
+
+    The top-level statistics are the leading pantograph's; the steady-arm uplift is the
+    largest over the passage (of every pantograph). `pantographs`: each pantograph's own
+    (PantographSummary), the leading one first (empty when read from an older summary)."""
 
     case: str
     solver: str
@@ -83,6 +114,7 @@ class Summary:
     limits: Limits
     simulated_time_s: float
     wall_time_s: float
+    pantographs: tuple[PantographSummary, ...] = ()
 
     @property
     def max_uplift_m(self) -> float | None:
@@ -94,6 +126,7 @@ class Summary:
         d = asdict(self)
         d["window_m"] = list(self.window_m)
         d["steady_arm_uplift_m"] = [asdict(a) for a in self.steady_arm_uplift_m]
+        d["pantographs"] = [p.to_json() for p in self.pantographs]
         return d
 
     @classmethod
@@ -103,4 +136,5 @@ class Summary:
                    float(d["uplift_force_N"]), (float(d["window_m"][0]), float(d["window_m"][1])),
                    ForceStatistics(**d["contact_force_N"]), float(d["contact_loss_percent"]),
                    tuple(ArmUplift(**a) for a in d["steady_arm_uplift_m"]), StripSweep(**d["strip_sweep_m"]),
-                   Limits(**d["limits"]), float(d["simulated_time_s"]), float(d["wall_time_s"]))
+                   Limits(**d["limits"]), float(d["simulated_time_s"]), float(d["wall_time_s"]),
+                   tuple(PantographSummary.from_json(p) for p in d.get("pantographs", [])))

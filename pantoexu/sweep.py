@@ -46,7 +46,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .case import Case, parse_case, read_case_data, set_field
+from .case import Case, parse_case, read_case_data, set_field, train_data
 from .summary import Summary
 
 RESULTS_JSON = "sweep_results.json"
@@ -98,13 +98,18 @@ def _label(overrides) -> str:
     return "".join(c if c.isascii() and (c.isalnum() or c in "._+-") else "_" for c in text)
 
 
-def plan_sweep(case_files: list[str | Path], variations: list[Variation]) -> list[SweepJob]:
+def plan_sweep(case_files: list[str | Path], variations: list[Variation],
+               pantograph_offsets_m=None) -> list[SweepJob]:
     """Every case file with every combination of the variations' values, each varied case
-    validated (CaseError names the file, the field and the value)."""
+    validated (CaseError names the file, the field and the value). pantograph_offsets_m:
+    run each (one-pantograph) case as a train with copies of its pantograph at these
+    offsets [m] (case.with_pantograph_offsets), before the variations apply."""
     jobs, names = [], set()
     for case_file in case_files:
         file = str(case_file)
         base = read_case_data(case_file)
+        if pantograph_offsets_m is not None:
+            base = train_data(base, pantograph_offsets_m, file)
         for values in itertools.product(*(v.values for v in variations)):
             data = copy.deepcopy(base)
             overrides = tuple((v.field, value) for v, value in zip(variations, values))

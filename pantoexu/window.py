@@ -85,15 +85,20 @@ def _window(state: StaticState, lo_m: float, hi_m: float, sponge_lo_m: float, sp
 
 
 def span_window(state: StaticState, k: int, behind: int, ahead: int,
-                options: WindowOptions = WindowOptions()) -> StaticState:
-    """window_state for the pantograph in span k (pole k to k + 1)."""
-    return _window(state, *_span_bounds(state, k, behind, ahead, options.sponge_spans), options.sponge_1ps)[0]
+                options: WindowOptions = WindowOptions(), k_last: int | None = None) -> StaticState:
+    """window_state for the pantograph in span k (pole k to k + 1); for a train, the
+    leading pantograph in span k and the last one in span k_last."""
+    return _window(state, *_span_bounds(state, k, behind, ahead, options.sponge_spans, k_last),
+                   options.sponge_1ps)[0]
 
 
-def _span_bounds(state: StaticState, k: int, behind: int, ahead: int, sponge: int) -> tuple[float, ...]:
-    """window_state's (lo_m, hi_m, sponge_lo_m, sponge_hi_m) for the pantograph in span k."""
+def _span_bounds(state: StaticState, k: int, behind: int, ahead: int, sponge: int,
+                 k_last: int | None = None) -> tuple[float, ...]:
+    """window_state's (lo_m, hi_m, sponge_lo_m, sponge_hi_m) for the leading pantograph in
+    span k and the last in span k_last (None: k, one pantograph): `behind` spans behind
+    the last one to `ahead` spans ahead of the leading one."""
     poles = state.layout.pole_s_m
-    lo_i, hi_i = k - behind - sponge, k + 1 + ahead + sponge
+    lo_i, hi_i = (k if k_last is None else k_last) - behind - sponge, k + 1 + ahead + sponge
     lo, s_lo = (-math.inf, 0.0) if lo_i <= 0 else (poles[lo_i], poles[lo_i + sponge] - poles[lo_i])
     hi, s_hi = (math.inf, 0.0) if hi_i >= len(poles) - 1 else (poles[hi_i], poles[hi_i] - poles[hi_i - sponge])
     return lo, hi, s_lo, s_hi
@@ -113,8 +118,8 @@ def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float |
             raise ValueError(f"dynamic_spans {name} = {val!r}; allowed: a whole number of spans >= 0")
     options = options if options is not None else WindowOptions()
     t_wall = time.perf_counter()
-    pant, pas = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
-    start = quasi_static_contact(state, pant, pas, pas.start_m)
+    pants, pas = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
+    start = quasi_static_contact(state, pants, pas, pas.start_m)
     line = model_catenary(state, nodal_frames(state.mesh))  # rotated once: each window takes its part
     setup_s = time.perf_counter() - t_wall  # the whole line's start, once per run
     poles, step = state.layout.pole_s_m, pas.speed_mps * pas.dt_s
@@ -124,8 +129,9 @@ def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float |
     for j, (a, b) in enumerate(zip(cuts[:-1], cuts[1:])):
         s_a, s_b = float(pas.s_at(a * pas.dt_s)), float(pas.s_at(b * pas.dt_s))
         k = int(np.searchsorted(poles, s_a + 0.5 * step)) - 1
-        window, sponge = _window(state, *_span_bounds(state, k, int(behind), int(ahead), options.sponge_spans),
-                                 options.sponge_1ps, with_damping=False)
+        k_last = int(np.searchsorted(poles, s_a - pas.offsets_m[-1] + 0.5 * step)) - 1
+        window, sponge = _window(state, *_span_bounds(state, k, int(behind), int(ahead), options.sponge_spans,
+                                                      k_last), options.sponge_1ps, with_damping=False)
         catenary = restricted_catenary(line, window, sponge)
         interrupt.check(a * pas.dt_s, s_a)
         while True:
@@ -156,9 +162,12 @@ def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float |
 
 
 def _cuts(poles: np.ndarray, pas) -> list[int]:
-    """The steps at which the window moves: the first step on or after each pole."""
+    """The steps at which the window moves: the first step on or after each pole, of the
+    leading pantograph and (a train's) of the last one."""
     step = pas.speed_mps * pas.dt_s
-    moves = {int(math.ceil((p - pas.start_m) / step - 1e-9)) for p in poles if pas.start_m < p < pas.end_m}
+    starts = {pas.start_m, pas.start_m - pas.offsets_m[-1]}
+    moves = {int(math.ceil((p - s) / step - 1e-9)) for s in starts for p in poles
+             if s < p < s + (pas.end_m - pas.start_m)}
     return sorted({0, pas.n_steps} | {m for m in moves if 0 < m < pas.n_steps})
 
 
@@ -167,14 +176,19 @@ def _joined(runs: list[Run], cuts: list[int], dt: float, dofs: int, wall: float,
     """One Run from the windows' runs (each starts where the last ended: drop its first sample)."""
     parts = [runs[0]] + [dataclasses.replace(r, t=r.t + a * dt) for r, a in zip(runs[1:], cuts[1:-1])]
 
-    def cat(name):
-        arrays = [getattr(r, name) for r in parts]
+    def cat(name, k=None):
+        arrays = [getattr(r if k is None else r.followers[k], name) for r in parts]
         return np.concatenate([arrays[0]] + [x[1:] for x in arrays[1:]])
+
+    t, arm_dz = cat("t"), cat("arm_dz")
+    followers = tuple(dataclasses.replace(f, dofs=dofs, t=t, s=cat("s", k), force=cat("force", k),
+                                          lateral=cat("lateral", k), arm_dz=arm_dz, wire_force=cat("wire_force", k),
+                                          wall_time_s=wall) for k, f in enumerate(runs[0].followers))
 
     info = dict(runs[0].info)
     info["max_slack_droppers"] = max(r.info["max_slack_droppers"] for r in runs)
     info["dynamic_spans"] = {"behind": spans[0], "ahead": spans[1], "sponge": options.sponge_spans,
                              "sponge_1ps": options.sponge_1ps, "windows": len(runs), "setup_s": setup_s}
-    return dataclasses.replace(runs[0], dofs=dofs, t=cat("t"), s=cat("s"), force=cat("force"), lateral=cat("lateral"),
-                               arm_dz=cat("arm_dz"), wire_force=cat("wire_force"), wall_time_s=wall, info=info,
-                               snapshots=None)
+    return dataclasses.replace(runs[0], dofs=dofs, t=t, s=cat("s"), force=cat("force"), lateral=cat("lateral"),
+                               arm_dz=arm_dz, wire_force=cat("wire_force"), wall_time_s=wall, info=info,
+                               snapshots=None, followers=followers)

@@ -20,17 +20,17 @@ FAULTS = {
                             "catenary.stagger_rule"),
     "unknown rule": ([(r"^stagger_mm = \[200.0, -200.0\]", 'stagger_rule = "Z"')], "catenary.stagger_rule"),
     "misspelt field": ([(r"^encumbrance_m = 1.2", "encumbrance_m = 1.2\nencumberance_m = 1.2")], "catenary.encumberance_m"),
-    "unknown segment type": ([(r'^type = "straight"', 'type = "spiral"')], "track.segments[0].type"),
+    "unknown segment type": ([(r'^type = "straight"', 'type = "spiral"')], "track.segments.0.type"),
     "cant out of range": ([(r'^type = "straight"\nlength_m = 1210.0',
                             'type = "circular"\nlength_m = 1210.0\nradius_m = 4000.0\ncant_mm = 300.0')],
-                          "track.segments[0].cant_mm"),
+                          "track.segments.0.cant_mm"),
     "negative time step": ([(r"^dt_s = 0.001", "dt_s = -0.001")], "run.dt_s"),
     "bad presag shape": ([(r'^presag_shape = "end_droppers"', 'presag_shape = "cosine"')], "catenary.droppers.presag_shape"),
     "dropper outside the span": ([(r"^positions_m = \[4.5,", "positions_m = [-4.5,")], "catenary.droppers.positions_m"),
     "no elements between droppers": ([(r"^elements_between_droppers = 6", "elements_between_droppers = 0")],
                                      "catenary.elements_between_droppers"),
     "zero radius": ([(r'^type = "straight"\nlength_m = 1210.0', 'type = "circular"\nlength_m = 1210.0\nradius_m = 0.0')],
-                    "track.segments[0].radius_m"),
+                    "track.segments.0.radius_m"),
     "chord leaves the strip on a tight curve": (
         [(r'^type = "straight"\nlength_m = 1210.0', 'type = "circular"\nlength_m = 1210.0\nradius_m = 400.0')],
         "catenary.stagger_mm"),
@@ -42,7 +42,7 @@ FAULTS = {
     "support override outside its section": (
         [(r"^\[catenary.contact_wire\]", "[[catenary.sections]]\nfirst_pole = 0\nlast_pole = 22\n"
           "[[catenary.sections.supports]]\npole = 23\nlateral_mm = 100.0\n\n[catenary.contact_wire]")],
-        "catenary.sections[0].supports[0].pole"),
+        "catenary.sections.0.supports.0.pole"),
     "overlapping sections with coinciding wires": (
         [(r"^\[catenary.contact_wire\]", "[[catenary.sections]]\nfirst_pole = 0\nlast_pole = 12\n"
           "[[catenary.sections]]\nfirst_pole = 10\nlast_pole = 22\n\n[catenary.contact_wire]")],

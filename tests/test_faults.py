@@ -139,7 +139,7 @@ def test_a_case_built_in_code_is_checked_as_a_case_file_would_be():
     with pytest.raises(CaseError, match="'catenary.contact_wire.tension_N' = 100: must be >= 2000"):
         initialise(dataclasses.replace(case, catenary=dataclasses.replace(case.catenary, contact_wire=wire)))
     state = initialise(case)
-    pushed = dataclasses.replace(case, pantograph=dataclasses.replace(case.pantograph, static_force_N=1e7))
+    pushed = dataclasses.replace(case, pantographs=(dataclasses.replace(case.pantograph, static_force_N=1e7),))
     with pytest.raises(SimulationError, match=r"^dewirement at t = 0.0000 s, s = [0-9.]+ m: ") as e:
         simulate(dataclasses.replace(state, case=pushed))
     assert "\n" not in str(e.value)

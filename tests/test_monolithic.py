@@ -25,7 +25,7 @@ def _state(path, speed_kmh=None, **pant):
     if speed_kmh is not None:
         case = dataclasses.replace(case, run=dataclasses.replace(case.run, speed_kmh=speed_kmh))
     if pant:
-        case = dataclasses.replace(case, pantograph=dataclasses.replace(case.pantograph, **pant))
+        case = dataclasses.replace(case, pantographs=(dataclasses.replace(case.pantograph, **pant),))
     return initialise(case)
 
 

@@ -100,7 +100,7 @@ def test_shared_poles_need_separate_supports():
 def test_support_override_faults():
     doc = load_case_doc()
     doc["catenary"]["sections"][1]["supports"][1]["pole"] = 0
-    with pytest.raises(CaseError, match=r"sections\[1\].supports\[1\].pole.*= 0.*>= 1"):
+    with pytest.raises(CaseError, match=r"sections\.1\.supports\.1\.pole.*= 0.*>= 1"):
         parse_case(doc, "overlap.toml")
     doc = load_case_doc()
     doc["catenary"]["sections"][1]["supports"][1]["raise"] = 0.2

@@ -56,7 +56,7 @@ def test_write_run_keys(tmp_path):
     assert Summary.from_json(data) == summary
     assert set(data) == {"case", "solver", "speed_kmh", "dt_s", "dofs", "uplift_force_N", "window_m",
                          "contact_force_N", "contact_loss_percent", "steady_arm_uplift_m", "strip_sweep_m",
-                         "limits", "simulated_time_s", "wall_time_s"}
+                         "limits", "simulated_time_s", "wall_time_s", "pantographs"}
     assert set(data["contact_force_N"]) == {"mean", "std", "max", "min", "amplitude", "stat_max", "stat_min"}
     assert set(data["limits"]) == {"fmax_N", "fmax_ok", "std_max_N", "std_ok"}
     header = (tmp_path / "contact_force.csv").read_text().splitlines()[0]
@@ -75,7 +75,7 @@ def test_a_run_that_diverges_stops_with_a_message_that_says_when_and_where():
     from pantoexu.errors import SimulationError
 
     state = initialise(load_case(ROOT / "tests" / "data" / "short_straight.toml"))
-    case = dataclasses.replace(state.case, pantograph=dataclasses.replace(state.case.pantograph, static_force_N=5e4))
+    case = dataclasses.replace(state.case, pantographs=(dataclasses.replace(state.case.pantograph, static_force_N=5e4),))
     with pytest.raises(SimulationError, match=r"runaway displacement at t = [0-9.]+ s \(s = [0-9.]+ m\)"):
         simulate(dataclasses.replace(state, case=case))
 

@@ -91,7 +91,7 @@ def test_step_solve_converges_in_one_newton_solve_to_the_plain_iterations_state(
     almost every step needs one solve (two residuals) where the plain fixed-point iteration
     needs three or more; both converge to the same states. The uplift is raised so that
     droppers next to the contact slacken (the coupled case)."""
-    case = dataclasses.replace(state.case, pantograph=dataclasses.replace(state.case.pantograph, static_force_N=250.0))
+    case = dataclasses.replace(state.case, pantographs=(dataclasses.replace(state.case.pantograph, static_force_N=250.0),))
     st = initialise(case)
     runs, calls = {}, {}
     for solve in (True, False):
@@ -225,7 +225,7 @@ def test_slack_set_predicted_in_the_step_solve(state):
     """The step solve predicts which taut droppers near the pantograph slacken (and which
     slack ones tighten), so that the post-Newton check rarely has to repeat a step for a
     changed slack set; the converged states are the same as with the check alone."""
-    case = dataclasses.replace(state.case, pantograph=dataclasses.replace(state.case.pantograph, static_force_N=250.0))
+    case = dataclasses.replace(state.case, pantographs=(dataclasses.replace(state.case.pantograph, static_force_N=250.0),))
     st = initialise(case)
     default = DropperOptions().candidate_N
     runs, calls = {}, {}

@@ -74,6 +74,7 @@ class CatenaryPart:
         self.state, self.cat, self.node_group = state, cat, int(node_group)
         self.u0, self.v0 = u0, v0
         self.mbs = None
+        self._markers: dict[int, int] = {}  # mesh DOF -> its NodeCoordinate marker
 
     def add_to(self, mbs) -> None:
         """One Exudyn node per node_group consecutive FE nodes with free DOFs, and the
@@ -112,9 +113,14 @@ class CatenaryPart:
             dampingMatrix=sparse_container(cat.C), forceVector=cat.f0.tolist(), jacobianUserFunction=jacobian))
 
     def marker(self, dof: int) -> int:
-        """A NodeCoordinate marker on mesh DOF `dof` (which must be free)."""
-        node = self.nodes[self.node_of[dof // 6]]
-        return self.mbs.AddMarker({"markerType": "NodeCoordinate", "nodeNumber": node, "coordinate": int(self.local[dof])})
+        """A NodeCoordinate marker on mesh DOF `dof` (which must be free): one per DOF,
+        shared by every part that asks (each pantograph's contact)."""
+        markers = self._markers
+        if dof not in markers:
+            node = self.nodes[self.node_of[dof // 6]]
+            markers[dof] = self.mbs.AddMarker({"markerType": "NodeCoordinate", "nodeNumber": node,
+                                               "coordinate": int(self.local[dof])})
+        return markers[dof]
 
     def index(self, mbs) -> None:
         """The ODE2 index of every mesh DOF, after Assemble; the steady arms' coordinates."""

@@ -89,13 +89,18 @@ class DropperPart:
         coordinates q, v (droppers idx; default all)."""
         return _total_forces(self.N0, self.k, self.cw, self.mw, self.beta, q, v, self._all if idx is None else idx)
 
-    def candidates(self, q, v, s_m: float) -> tuple[np.ndarray, np.ndarray]:
-        """Taut droppers that may slacken in the step with the pantograph at s_m: from
-        behind_m behind it to ahead_m ahead, their force below candidate_N in the iterate;
-        and those forces [N]."""
+    def candidates(self, q, v, s_m) -> tuple[np.ndarray, np.ndarray]:
+        """Taut droppers that may slacken in the step with the pantograph at s_m [m] (or
+        the pantographs at each of a sequence of positions): from behind_m behind it to
+        ahead_m ahead, their force below candidate_N in the iterate; and those forces [N]."""
         o = self.options
-        return _candidates(self._s_sorted, self._order, self.slack, self.live, s_m - o.behind_m, s_m + o.ahead_m,
-                           self.N0, self.k, self.cw, self.mw, self.beta, q, v, o.candidate_N)
+        found = [_candidates(self._s_sorted, self._order, self.slack, self.live, s - o.behind_m, s + o.ahead_m,
+                             self.N0, self.k, self.cw, self.mw, self.beta, q, v, o.candidate_N)
+                 for s in np.atleast_1d(s_m).tolist()]
+        if len(found) == 1:
+            return found[0]
+        idx, at = np.unique(np.concatenate([f[0] for f in found]), return_index=True)
+        return idx, np.concatenate([f[1] for f in found])[at]
 
     def apply(self, idx: np.ndarray, comp: np.ndarray) -> None:
         """Set the slack droppers' loads `comp` on their pool slots; free the slots of

@@ -25,39 +25,52 @@ class PassageRecord:
     """The time series of a run (`recorder`, `snapshots`) and the largest number of
     droppers slack at once (`max_slack`)."""
 
-    def __init__(self, passage: Passage, catenary: CatenaryPart, pantograph: PantographPart, droppers: DropperPart,
-                 loads: StepLoads, snapshot_every_s: float, runaway_m: float):
-        self.passage, self.catenary, self.pantograph = passage, catenary, pantograph
+    def __init__(self, passage: Passage, catenary: CatenaryPart, pantographs: list[PantographPart],
+                 droppers: DropperPart, loads: StepLoads, snapshot_every_s: float, runaway_m: float):
+        self.passage, self.catenary, self.pantographs = passage, catenary, pantographs
         self.droppers, self.loads, self.runaway_m = droppers, loads, runaway_m
-        self.recorder = Recorder(passage.n_steps + 1, len(catenary.arm_gidx), len(passage.wires))
+        self.recorder = Recorder(passage.n_steps + 1, len(catenary.arm_gidx), len(passage.wires), len(pantographs))
         self.snapshots = SnapshotRecorder(snapshot_every_s, passage.dt_s)
         self.max_slack = int(droppers.slack.sum())
 
     def add(self, q, t: float) -> None:
         """Record the converged state q at t; stop the run if it left the wire or diverged."""
         pas = self.passage
-        pts, r3, zeta = self.loads.converged_contact(q, t)
+        contacts = self.loads.converged_contact(q, t)
+        wire_forces, laterals = [], []
+        for k, (pant, (pts, r3, zeta)) in enumerate(zip(self.pantographs, contacts)):
+            wire_force, lateral = self._contact(k, pant, pts, t)
+            wire_forces.append(wire_force)
+            laterals.append(lateral)
+        arm, largest = self.catenary.arm_uplift(q)
+        if not (all(math.isfinite(sum(w)) for w in wire_forces) and math.isfinite(largest)):
+            raise SimulationError(f"the solution is no longer finite at t = {t:.4f} s (s = {float(pas.s_at(t)):.2f} m)")
+        for pant, (_, r3, _) in zip(self.pantographs, contacts):
+            self._check_runaway(pant.head_rise(r3, t), arm, largest, t)
+        if self.snapshots.due(self.recorder.k):
+            u = self.catenary.in_mesh(q, self.catenary.cat.u).reshape(-1, 6)[:, :3]
+            self.snapshots.add(t, float(pas.s_at(t)), u, contacts[0][1])
+        self.recorder.add(t, wire_forces, laterals, arm)
+        self.max_slack = max(self.max_slack, np.count_nonzero(self.droppers.slack))
+
+    def _contact(self, k: int, pant: PantographPart, pts, t: float) -> tuple[list, float]:
+        """Pantograph k's contact force per wire [N] and contact point on the strip [m]."""
         try:
-            on = check_strip(pts, self.pantograph.pant.strip_length_m / 2)
+            on = check_strip(pts, pant.pant.strip_length_m / 2)
         except SimulationError as e:
-            raise type(e)(f"dewirement at t = {t:.4f} s, s = {float(pas.s_at(t)):.2f} m: {e}") from None
+            who = f" (pantograph {k}, {pant.pant.offset_m:g} m behind the leading one)" if k else ""
+            raise type(e)(f"dewirement at t = {t:.4f} s, s = {float(pant.passage.s_at(t)):.2f} m{who}: {e}") from None
         wire_force = [p.force_N if p is not None else 0.0 for p in pts]
         force = sum(wire_force)
         active = [p for p in on if p.force_N > 0] or on
         lateral = sum(p.lateral_m * p.force_N for p in active) / force if force > 0 else active[0].lateral_m
-        arm, largest = self.catenary.arm_uplift(q)
-        head_dz = self.pantograph.head_rise(r3, t)
-        if not (math.isfinite(force) and math.isfinite(largest)):
-            raise SimulationError(f"the solution is no longer finite at t = {t:.4f} s (s = {float(pas.s_at(t)):.2f} m)")
-        limit = self.runaway_m
+        return wire_force, lateral
+
+    def _check_runaway(self, head_dz: float, arm: np.ndarray, largest: float, t: float) -> None:
+        limit, pas = self.runaway_m, self.passage
         if abs(head_dz) > limit or largest > limit:
             worst = int(np.argmax(np.abs(arm)))
             raise SimulationError(
                 f"runaway displacement at t = {t:.4f} s (s = {float(pas.s_at(t)):.2f} m): head moved "
                 f"{head_dz:+.2f} m, steady arm at {self.catenary.arm_s_m[worst]:.0f} m "
                 f"moved {arm[worst]:+.2f} m (limit {limit} m)")
-        if self.snapshots.due(self.recorder.k):
-            u = self.catenary.in_mesh(q, self.catenary.cat.u).reshape(-1, 6)[:, :3]
-            self.snapshots.add(t, float(pas.s_at(t)), u, r3)
-        self.recorder.add(t, wire_force, lateral, arm)
-        self.max_slack = max(self.max_slack, np.count_nonzero(self.droppers.slack))

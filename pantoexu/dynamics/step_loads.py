@@ -1,5 +1,9 @@
 """The loads the model sets from the Newton iterate: contact forces and slack droppers' loads.
 
+Every pantograph's contacts and the droppers are solved together: they are coupled
+through the catenary (a train's pantographs far apart only through the dropper loads
+between them, in practice not at all) and each head's contacts through that head.
+
 In Exudyn's pre-Newton residual function the contact (dynamics.contact_loads) and the
 slack droppers' compensating loads (dynamics.droppers) are evaluated from the current
 iterate, so they are implicit. With the step solve (step_compliance) they are solved
@@ -27,36 +31,43 @@ from .pantograph import PantographPart
 
 
 class StepLoads:
-    """The pre- and post-Newton work on the contact and the droppers' loads.
+    """The pre- and post-Newton work on the contacts (one ContactPart per pantograph) and
+    the droppers' loads.
 
     `predictions_refused`: steps repeated because the converged state did not confirm the
     loads predicted in their first iteration. `last_contact`: the last evaluation, (t, its
-    coordinates' key, (points, head position, strip normal)), which the record reuses."""
+    coordinates' key, [(points, head position, strip normal) per pantograph]), which the
+    record reuses."""
 
-    def __init__(self, passage: Passage, pantograph: PantographPart, contact: ContactPart, droppers: DropperPart,
-                 compliance: StepCompliance | None, options: ModelOptions, head_load=None):
-        self.passage, self.pantograph, self.contact, self.droppers = passage, pantograph, contact, droppers
+    def __init__(self, passage: Passage, pantographs: list[PantographPart], contacts: list[ContactPart],
+                 droppers: DropperPart, compliance: StepCompliance | None, options: ModelOptions, head_load=None):
+        self.passage, self.pantographs, self.contacts, self.droppers = passage, pantographs, contacts, droppers
         self.compliance, self.options, self.head_load = compliance, options, head_load
         self.predictions_refused = 0
         self.last_contact = None
         self._predicted = False  # the last pre-Newton call solved the loads from a predictor
         self._kept_prediction = False  # the iterate Exudyn checks has the predicted loads
 
-    def evaluate_contact(self, q, t, converged: bool = False):
-        """Contact points of every wire the strip crosses, the head's position and the
-        strip normal, from coordinates q at time t."""
-        pant = self.pantograph
-        A = pant.motion.frame_at(t)
-        r3 = pant.head(q)
-        return self.contact.evaluate(q, t, A, r3, pant.pant.strip_length_m, converged), r3, A[:, 2]
+    def evaluate_contact(self, q, t, converged: bool = False) -> list[tuple]:
+        """Per pantograph: the contact points of every wire its strip crosses, the head's
+        position and the strip normal, from coordinates q at time t."""
+        out = []
+        for pant, contact in zip(self.pantographs, self.contacts):
+            A = pant.motion.frame_at(t)
+            r3 = pant.head(q)
+            out.append((contact.evaluate(q, t, A, r3, pant.pant.strip_length_m, converged), r3, A[:, 2]))
+        return out
+
+    def _key(self, q, evaluated) -> bytes:
+        return b"".join(c.key(q, e[0], p.head_xyz) for c, e, p in zip(self.contacts, evaluated, self.pantographs))
 
     def _evaluated(self, q, t):
-        pts, r3, zeta = self.evaluate_contact(q, t)
-        self.last_contact = (t, self.contact.key(q, pts, self.pantograph.head_xyz), (pts, r3, zeta))
-        return pts, r3, zeta
+        evaluated = self.evaluate_contact(q, t)
+        self.last_contact = (t, self._key(q, evaluated), evaluated)
+        return evaluated
 
     def pre_newton(self, views, t, newton_it: int, disc_it: int) -> None:
-        """Set the droppers' and the contact's loads for the residual of iterate `views`."""
+        """Set the droppers' and the contacts' loads for the residual of iterate `views`."""
         if newton_it == 1 and disc_it == 0 and self._predicted:
             # the convergence check of a predicted step: the loads stay; post_newton
             # checks them against the converged state
@@ -67,51 +78,60 @@ class StepLoads:
         idx, comp = self.droppers.loads(q, v)
         if self.head_load is not None:
             self.droppers.apply(idx, comp)
-            f = float(self.head_load(t)) * self.pantograph.motion.frame_at(t)[:, 2]
-            self.pantograph.mbs.SetLoadParameter(self.pantograph.head_force, 'loadVector', f.tolist())
+            for pant in self.pantographs:
+                f = float(self.head_load(t)) * pant.motion.frame_at(t)[:, 2]
+                pant.mbs.SetLoadParameter(pant.head_force, 'loadVector', f.tolist())
             return
         # an iterate off the strip carries no contact force there; a converged state off
         # the strip stops the run (the model's record)
-        pts, r3, zeta = self._evaluated(q, t)
+        evaluated = self._evaluated(q, t)
         self._predicted = self.compliance is not None and newton_it == 0
         if self.compliance is not None:
             # first iteration: the predictor has not responded to any load yet
-            pts, idx, comp = self._solve(views, pts, zeta, idx, comp, t, predictor=newton_it == 0)
+            evaluated, idx, comp = self._solve(views, evaluated, idx, comp, t, predictor=newton_it == 0)
         self.droppers.apply(idx, comp)
-        self.contact.apply(pts, zeta, self.pantograph.head_force)
+        for contact, pant, (pts, _, zeta) in zip(self.contacts, self.pantographs, evaluated):
+            contact.apply(pts, zeta, pant.head_force)
 
-    def _solve(self, views, pts: list, zeta, idx, comp, t, predictor: bool):
+    def _solve(self, views, evaluated: list, idx, comp, t, predictor: bool):
         """Contact forces, the slack set and the slack droppers' loads of the step's linear
         model, the slack set predicted among the slack droppers and the candidates (the
         post-Newton check still decides it). predictor: the iterate has not responded to
-        any load (a step's first iteration). Returns the points with their loads, the
-        slack droppers and their loads."""
+        any load (a step's first iteration). Returns the evaluations with their points'
+        loads, the slack droppers and their loads."""
         q, v, a = views.q, views.v, views.a
-        cand, cand_forces = self.droppers.candidates(q, v, float(self.passage.s_at(t)))
+        s = float(self.passage.s_at(t))
+        cand, cand_forces = self.droppers.candidates(q, v, s if len(self.pantographs) == 1 else
+                                                     [s - off for off in self.passage.offsets_m])
         both, drops = self.droppers.step_loads(idx, comp, cand, cand_forces)
         wires = self.passage.wires
-        on = [w for w, cp in enumerate(pts) if cp is not None and cp.on_strip]
-        contacts = [ContactLoad(pts[w].gap_m, self.contact.applied_force[w],
-                                self.compliance.element(w, wires[w], pts[w].element, zeta), pts[w].xi) for w in on]
+        on, contacts = [], []
+        for p, ((pts, _, zeta), contact) in enumerate(zip(evaluated, self.contacts)):
+            for w, cp in enumerate(pts):
+                if cp is not None and cp.on_strip:
+                    on.append((p, w))
+                    contacts.append(ContactLoad(cp.gap_m, contact.applied_force[w],
+                                                self.compliance.element(w, wires[w], cp.element, zeta), cp.xi, p))
         state = None
         if predictor:
             n = self.droppers.catenary.n
             state = (q[:n], v[:n], a[:n])
-            head = self.pantograph.head_step(views, zeta)
+            heads = [pant.head_step(views, ev[2]) for pant, ev in zip(self.pantographs, evaluated)]
             for c in contacts:  # the predictor's own step, without the contact loads
-                c.gap_m -= head
+                c.gap_m -= heads[c.pantograph]
                 c.applied_N = 0.0
         forces, loads, slack = self.compliance.solve(contacts, drops, self.passage.contact_stiffness,
                                                      self.options.droppers.slack_tol_N, state)
         self.droppers.slack[both] = slack
-        pts = list(pts)  # the evaluated points stay as they were
-        for w, f in zip(on, forces.tolist()):
-            cp = pts[w]
-            pts[w] = cp.loaded(f, nodal_load(wires[w], cp.element, cp.xi, f * zeta))
-        for w, cp in enumerate(pts):  # off the strip: no load
-            if cp is not None and cp.node_forces is None:
-                pts[w] = cp.loaded(cp.force_N, np.zeros(12))
-        return pts, both[slack], loads[slack]
+        points = [list(pts) for pts, _, _ in evaluated]  # the evaluated points stay as they were
+        for (p, w), f in zip(on, forces.tolist()):
+            cp = points[p][w]
+            points[p][w] = cp.loaded(f, nodal_load(wires[w], cp.element, cp.xi, f * evaluated[p][2]))
+        for pts in points:  # off the strip: no load
+            for w, cp in enumerate(pts):
+                if cp is not None and cp.node_forces is None:
+                    pts[w] = cp.loaded(cp.force_N, np.zeros(12))
+        return [(pts, r3, zeta) for pts, (_, r3, zeta) in zip(points, evaluated)], both[slack], loads[slack]
 
     def post_newton(self, views, t) -> float:
         """After a converged step: 1.0 to repeat it (a predicted load the converged state
@@ -129,21 +149,21 @@ class StepLoads:
         """Largest difference [N] between the loads set from the first iteration's
         prediction and the converged state's (contact forces and their shift along the
         element, slack droppers' loads)."""
-        pts, _, _ = self._evaluated(q, t)
-        off = self.contact.mismatch(pts)
+        evaluated = self._evaluated(q, t)
+        off = max(c.mismatch(e[0]) for c, e in zip(self.contacts, evaluated))
         for d, c in self.droppers.applied.items():
             off = max(off, abs(float(N[d]) - c))
         return off
 
-    def converged_contact(self, q, t):
-        """The contact at the accepted state of the step ending at t: the last residual's
+    def converged_contact(self, q, t) -> list[tuple]:
+        """The contacts at the accepted state of the step ending at t: the last residual's
         evaluation when the coordinates are unchanged since (Exudyn accepts the iterate of
-        its last residual), else evaluated again."""
+        its last residual), else evaluated again. Per pantograph (points, r3, zeta)."""
         last = self.last_contact
-        if last is not None and last[0] == t and last[1] == self.contact.key(q, last[2][0], self.pantograph.head_xyz):
-            pts, r3, zeta = last[2]
-            for w_i, cp in enumerate(pts):
-                if cp is not None:
-                    self.contact.elements[w_i] = cp.element
-            return pts, r3, zeta
+        if last is not None and last[0] == t and last[1] == self._key(q, last[2]):
+            for contact, (pts, _, _) in zip(self.contacts, last[2]):
+                for w_i, cp in enumerate(pts):
+                    if cp is not None:
+                        contact.elements[w_i] = cp.element
+            return last[2]
         return self.evaluate_contact(q, t, converged=True)

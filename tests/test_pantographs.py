@@ -1,0 +1,176 @@
+"""Trains with several raised pantographs: case files, the static start, both solvers, the
+moving window and the outputs.
+
+The short case (4 spans of 55 m, 300 km/h) with a second pantograph 40 m or 110 m behind.
+The physics checks: the static start's balance of forces, causality (a pantograph cannot
+feel the other's waves before they can have reached it: c - v ahead, c + v behind), the
+co-simulation reference per pantograph with the one-pantograph tolerances, and the
+moving window against the whole line.
+"""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from pantoexu import initialise, load_case, simulate, statistics
+from pantoexu.case import CaseError, parse_case, read_case_data, vary, wave_speed_mps, with_pantograph_offsets
+from pantoexu.catenary.assemble import assemble_wires
+from pantoexu.passage import base_pose, quasi_static_contact, solver_inputs
+from conftest import ROOT, assert_solvers_agree
+
+SHORT = ROOT / "tests" / "data" / "short_straight.toml"
+
+
+@pytest.fixture(scope="module")
+def short():
+    return load_case(SHORT)
+
+
+@pytest.fixture(scope="module")
+def train_40(short):
+    return initialise(with_pantograph_offsets(short, [0, 40]))
+
+
+# ------------------------------------------------------------------ case files
+
+def test_pantographs_table_reads_and_round_trips(short):
+    data = read_case_data(SHORT)
+    one = data.pop("pantograph")
+    data["pantographs"] = [dict(one, offset_m=0.0), dict(one, offset_m=40.0, static_force_N=140.0)]
+    case = parse_case(data, "train.toml")
+    assert [p.offset_m for p in case.pantographs] == [0.0, 40.0]
+    assert case.pantograph is case.pantographs[0] and case.pantographs[1].static_force_N == 140.0
+    assert vary(case, {"pantographs.1.offset_m": 45}).pantographs[1].offset_m == 45.0
+    from pantoexu.case import case_data
+    assert parse_case(case_data(case), "train.toml") == case
+
+
+@pytest.mark.parametrize("offsets, field, words", [
+    ([0, -5], "pantographs.1.offset_m", "must be >= 0"),
+    ([0, 40, 30], "pantographs.2.offset_m", "increase along the train"),
+    ([0, 0.5], "pantographs.1.offset_m", "overlap"),
+    ([10, 40], "pantographs.0.offset_m", "leading pantograph's offset is 0"),
+    ([0, 230], "pantographs.1.offset_m", "past the passage's end"),
+    ([0, 100], "pantographs.1.offset_m", "has not passed the window's end"),
+])
+def test_bad_offsets_name_the_field(short, offsets, field, words):
+    with pytest.raises(CaseError) as e:
+        with_pantograph_offsets(short, offsets)
+    assert e.value.field == field and words in str(e.value)
+
+
+def test_both_forms_in_one_file_is_an_error():
+    data = read_case_data(SHORT)
+    data["pantographs"] = [dict(data["pantograph"], offset_m=0.0)]
+    with pytest.raises(CaseError, match="not both"):
+        parse_case(data, "both.toml")
+
+
+def test_command_line_offsets_fault_is_one_line_exit_2(tmp_path):
+    p = subprocess.run([sys.executable, "-m", "pantoexu.cli", "run", str(SHORT), "--out", str(tmp_path / "o"),
+                        "--pantograph-offsets", "0", "40", "30"], capture_output=True, text=True)
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1
+    assert "--pantograph-offsets 0 40 30" in p.stderr and "pantographs.2.offset_m" in p.stderr
+
+
+# ------------------------------------------------------------------ the static start
+
+def test_static_start_balances_the_support_reactions(train_40):
+    """Every pantograph presses with F0 - k1 rise, and the supports (steady arms, messenger
+    springs, anchors) lose exactly the pantographs' vertical push."""
+    st = train_40
+    pants, pas = solver_inputs(st)
+    start = quasi_static_contact(st, pants, pas, pas.start_m)
+    assert start.taut.all()  # the balance below is that of the all-taut linear system
+    for p, F, rise in zip(pants, start.forces_N, start.rises_m):
+        assert F == pytest.approx(p.F0 - p.k[0] * rise, rel=1e-9)
+    du = start.u - st.u
+    K_supports = st.K - assemble_wires(st.case, st.mesh).K - st.droppers.stiffness(st.l0_m, np.ones(len(st.l0_m), bool))
+    z = np.arange(st.mesh.n_dofs) % 6 == 2
+    on_springs = -(K_supports @ du)[z & ~st.fixed].sum()  # springs and arms pull the wire back
+    at_anchors = (st.K @ du)[z & st.fixed].sum()
+    push = sum(float(F) * base_pose(st, p, pas.start_m - p.offset_m)[1][2, 2] for p, F in zip(pants, start.forces_N))
+    assert on_springs + at_anchors == pytest.approx(-push, rel=1e-6)
+
+
+# ------------------------------------------------------------------ causality
+
+def test_each_pantograph_feels_the_other_only_once_its_waves_arrive(short):
+    """A pantograph 110 m behind the leading one. The trailing one's force is that of a
+    pantograph alone (from its start) until the leading one's backward transverse waves
+    arrive, 110 m / (c + v) = 0.52 s, and differs by tens of N from then on. The leading
+    one would hear the trailing one's forward waves only after 110 m / (c - v) = 2.5 s,
+    after the run's end: its force stays within a quarter of that difference of one alone
+    (what remains are the model's fast couplings, the same in the co-simulation reference:
+    axial waves of the sagged wires, dispersive bending waves; notes/validation.md)."""
+    offset = 110.0
+    st = initialise(with_pantograph_offsets(vary(short, {"run.window_m": [30.0, 100.0]}), [0, offset]))
+    train = simulate(st, dynamic_spans=None)
+    alone = initialise(short)
+    lead = simulate(alone, start_m=train.s[0], end_m=train.s[-1], dynamic_spans=None)
+    trail = simulate(alone, start_m=train.followers[0].s[0], end_m=train.followers[0].s[-1], dynamic_spans=None)
+    c, v = wave_speed_mps(short), train.speed_kmh / 3.6
+    arrive = offset / (c + v)
+    assert train.t[-1] < offset / (c - v)
+    d_trail = np.abs(train.followers[0].force - trail.force)
+    before, after = train.t < 0.9 * arrive, (train.t > 1.0 * arrive) & (train.t < 1.2 * arrive)
+    assert d_trail[before].max() < 2.0 and d_trail[after].max() > 20.0
+    d_lead = np.abs(train.force - lead.force)
+    assert d_lead[before].max() < 2.0 and d_lead.max() < 0.25 * d_trail[after].max()
+
+
+# ------------------------------------------------------------------ both solvers, window
+
+@pytest.fixture(scope="module")
+def pair(train_40):
+    return simulate(train_40, "exudyn", dynamic_spans=None), simulate(train_40, "cosim")
+
+
+def test_reference_agrees_per_pantograph(pair):
+    mono, ref = pair
+    assert len(mono.pantographs) == len(ref.pantographs) == 2
+    for a, b in zip(mono.pantographs, ref.pantographs):
+        assert a.offset_m == b.offset_m and np.allclose(a.s, b.s, rtol=0, atol=1e-9)
+        assert_solvers_agree(a, b)
+
+
+def test_window_agrees_with_the_whole_line_per_pantograph(train_40, pair):
+    whole, _ = pair
+    win = simulate(train_40, dynamic_spans=(1, 1))
+    assert win.info["dynamic_spans"]["windows"] > 1
+    for a, b in zip(win.pantographs, whole.pantographs):
+        sa, sb = statistics(a).contact_force_N, statistics(b).contact_force_N
+        assert sa.mean == pytest.approx(sb.mean, rel=0.01) and sa.std == pytest.approx(sb.std, rel=0.03)
+
+
+# ------------------------------------------------------------------ outputs
+
+def test_outputs_have_every_pantograph(tmp_path):
+    from pantoexu.runner import run_case
+    from pantoexu.report import write_report
+
+    case = with_pantograph_offsets(load_case(SHORT), [0, 40])
+    run, summary = run_case(case, tmp_path / "run", dynamic_spans=(1, 1))
+    d = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert [p["offset_m"] for p in d["pantographs"]] == [0.0, 40.0]
+    assert d["contact_force_N"] == d["pantographs"][0]["contact_force_N"]  # the top level: the leading one
+    trailing = statistics(run.followers[0])
+    assert d["pantographs"][1]["contact_force_N"]["std"] == pytest.approx(trailing.contact_force_N.std)
+    # the top-level uplift is the largest over the passage, each pantograph's its own as it passes
+    for i, arm in enumerate(d["steady_arm_uplift_m"]):
+        assert arm["uplift_m"] >= max(p["steady_arm_uplift_m"][i]["uplift_m"] for p in d["pantographs"]) - 1e-12
+    head = (tmp_path / "run" / "contact_force.csv").read_text().splitlines()[0].split(",")
+    assert {"s_m", "force_raw_N", "pantograph1_s_m", "pantograph1_force_filtered_N"} <= set(head)
+    md = write_report([tmp_path / "run"], tmp_path / "report").read_text()
+    assert "pantograph 0 (leading)" in md and "pantograph 1 (+40 m)" in md
+
+
+def test_tune_leading_alone_keeps_the_others(train_40):
+    from pantoexu.simulate import tune_uplift
+
+    F0, stats = tune_uplift(train_40, 150.0, tol_N=1.0, max_runs=4)
+    assert abs(stats.pantographs[0].contact_force_N.mean - 150.0) <= 1.0
+    assert stats.pantographs[0].uplift_force_N == pytest.approx(F0) != train_40.case.pantograph.static_force_N
+    assert stats.pantographs[1].uplift_force_N == train_40.case.pantographs[1].static_force_N
