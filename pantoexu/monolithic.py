@@ -10,7 +10,8 @@ droppers' loads, Assemble, set the solver, solve. The parts:
   supports; a moving window holds the DOFs outside it at their static values);
 - the pantograph (dynamics.pantograph, dynamics.base_motion): the base's prescribed
   motion along the track, three point masses on prismatic joints along the base normal,
-  the stage spring-dampers, the uplift, gravity;
+  the stage spring-dampers, the uplift, gravity; a train has one such part per raised
+  pantograph, each at its own offset behind the leading one, with its own contact;
 - the droppers (dynamics.droppers): compensating loads f^d = N0 + k (e + beta e') on
   slack droppers (method.md 4);
 - the contact (dynamics.contact_loads): the strip-wire penalty contact (method.md 8).

@@ -276,8 +276,11 @@ def _results(jobs, rows, workers, wall_s) -> dict:
             "rows": [rows[j.name] for j in jobs if j.name in rows]}
 
 
+# the leading pantograph's statistics, then a train's last pantograph's (empty for one)
 CSV_COLUMNS = ("name", "status", "overrides", "mean_N", "std_N", "max_N", "min_N", "stat_max_N", "stat_min_N",
-               "loss_percent", "max_arm_uplift_mm", "fmax_ok", "std_ok", "simulated_s", "run_wall_s", "message")
+               "loss_percent", "max_arm_uplift_mm", "fmax_ok", "std_ok", "last_pantograph_offset_m",
+               "last_pantograph_mean_N", "last_pantograph_std_N", "last_pantograph_max_N",
+               "last_pantograph_loss_percent", "simulated_s", "run_wall_s", "message")
 
 
 def _csv_row(r: dict) -> list:
@@ -286,9 +289,12 @@ def _csv_row(r: dict) -> list:
         return [r["name"], r["status"], over] + [""] * (len(CSV_COLUMNS) - 4) + [r["message"]]
     s = Summary.from_json(r["summary"])
     cf, uplift = s.contact_force_N, s.max_uplift_m
+    last = s.pantographs[-1] if len(s.pantographs) > 1 else None
+    train = ([last.offset_m, last.contact_force_N.mean, last.contact_force_N.std, last.contact_force_N.max,
+              last.contact_loss_percent] if last is not None else [""] * 5)
     return [r["name"], "ok", over, cf.mean, cf.std, cf.max, cf.min, cf.stat_max, cf.stat_min,
             s.contact_loss_percent, 1000 * uplift if uplift is not None else "", s.limits.fmax_ok,
-            s.limits.std_ok, s.simulated_time_s, s.wall_time_s, ""]
+            s.limits.std_ok] + train + [s.simulated_time_s, s.wall_time_s, ""]
 
 
 def _finish(out: Path, rows: list[dict]) -> None:

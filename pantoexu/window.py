@@ -9,6 +9,10 @@ sigma(d) M_ii with sigma = sponge_1ps (d / sponge)^2, d the depth into the layer
 (options.WindowOptions). Where
 the window reaches an end of the line, the line's own anchors bound it (no sponge).
 
+A train's pantographs share one window: from `behind` spans behind the last pantograph
+to `ahead` spans ahead of the leading one (so its cost grows with their spacing), moved
+whenever either of them passes a pole.
+
 At every pole the window moves: the monolithic model is built for the new window and
 goes on from the state the last one ended in (monolithic.Handover): DOFs kept keep their
 displacement, velocity and acceleration, new ones start static and at rest; the

@@ -113,3 +113,15 @@ def test_bench_runs_from_a_plain_install_outside_the_checkout(tmp_path):
     assert done.returncode == 0, done.stderr[-2000:]
     assert done.stdout.splitlines()[0].startswith(str(target))
     assert "r4000" in done.stdout
+
+
+def test_bench_train_rows(tmp_path):
+    """With --pantographs the window rows get a train's row each, measured against the
+    one-pantograph window; without the window it is a usage error."""
+    out = tmp_path / "bench.json"
+    assert main(["bench", "--spans", "5", "--steps", "15", "--dynamic-spans", "0", "0", "--pantographs", "2",
+                 "--spacing", "20", "--json", str(out)]) == 0
+    rows = json.loads(out.read_text())["rows"]
+    trains = [r for r in rows if r.get("pantographs") == 2]
+    assert len(trains) == 2 and all(r["ratio_to_one_pantograph"] > 0 and "x2 at 20 m" in r["case"] for r in trains)
+    assert main(["bench", "--spans", "3", "--pantographs", "2"]) == 2

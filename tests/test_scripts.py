@@ -50,3 +50,25 @@ def test_the_case_studies_run_quick(study, tmp_path):
     _main(ROOT / "cases" / study / "study.py")(argv)
     if study == "two_sections":
         assert (tmp_path / "overlap_forces.png").exists() and len(list(tmp_path.glob("*.png"))) >= 2
+
+
+def test_the_spacing_study_runs_quick(tmp_path):
+    """The two-pantograph spacing study, quick (the 4-span line, two spacings and a
+    pantograph alone, as a sweep on two processes): the trailing pantograph runs into the
+    leading one's waves, which the leading one does not feel back within this run."""
+    entries = _main(ROOT / "cases" / "two_pantographs" / "study.py")(["--quick", "--out", str(tmp_path)])
+    alone = next(e for e in entries if e["offset_m"] is None)["pantographs"][0]
+    trains = [e for e in entries if e["offset_m"] is not None]
+    assert sorted(e["offset_m"] for e in trains) == [40.0, 50.0]
+    for e in trains:
+        lead, trail = e["pantographs"]
+        assert trail["std_N"] > 1.2 * alone["std_N"] and trail["std_N"] > lead["std_N"]
+    assert (tmp_path / "spacing_study.json").exists()
+
+
+def test_train_window_validation_quick():
+    """A train's window agrees with its whole line per pantograph (the 4-span line, window
+    (1, 1)); the script also measures how much the trailing pantograph (40 m behind here,
+    so its waves reach the leading one within the run) disturbs the leading one."""
+    worst = _main(ROOT / "notes" / "scripts" / "train_window_validation.py")(["--quick"])
+    assert worst["window 0"] < 1.0 and worst["window 1"] < 1.0 and worst["disturbed"] > 0.0
