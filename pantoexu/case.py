@@ -26,6 +26,8 @@ from .rules import rule_names
 
 # the largest compression of a pantograph stage under its static force [m]
 MAX_STAGE_STROKE_M = 0.1
+# the largest installation error a case may give [mm]
+MAX_INSTALLATION_ERROR_MM = 100.0
 # the least distance between two raised pantographs [m]: a head is ~0.5 m long along the track
 MIN_PANTOGRAPH_SPACING_M = 1.0
 # EN 50119: the speed should not exceed 70 % of the contact wire's wave speed
@@ -182,6 +184,23 @@ class StaggerRange:
 
 
 @dataclass(frozen=True)
+class Installation:
+    """The line as built: deviations from the design [mm] (EN 50318's installation
+    tolerances; pantoexu sweep --tolerance samples them). Empty: none.
+
+    dropper_length_errors_mm: per dropper, in statics.json's order: each dropper is cut
+    this much longer than its computed unstressed length. stagger_errors_mm: per steady
+    arm, in statics.json's "poles" order: its hinge (the registration) mounted this far
+    off along the track's horizontal left normal. height_errors_mm: per steady arm: its
+    cantilever mounted this much higher (the messenger's support and the arm's hinge
+    together). Where the wires then sit is what the statics find."""
+
+    dropper_length_errors_mm: tuple[float, ...] = ()
+    stagger_errors_mm: tuple[float, ...] = ()
+    height_errors_mm: tuple[float, ...] = ()
+
+
+@dataclass(frozen=True)
 class CatenarySpec:
     contact_wire: Wire
     messenger_wire: Wire
@@ -200,6 +219,7 @@ class CatenarySpec:
     pole_side: str  # "outside" | "inside" | "left" | "right"
     sections: tuple[Section, ...]  # empty: one section over all poles
     elements_between_droppers: int
+    installation: Installation = Installation()  # as-built deviations (default: none)
 
 
 @dataclass(frozen=True)
@@ -626,12 +646,39 @@ def _read_catenary(r: _Reader, n_line_m: float) -> CatenarySpec:
         pole_side=r.text("pole_side", "outside", choices=("outside", "inside", "left", "right")),
         sections=sections,
         elements_between_droppers=r.number("elements_between_droppers", 6, integer=True, min=1, max=50),
+        installation=_read_installation(r.sub("installation", {})),
     )
     r.finish()
     if spans is not None and spec.start_s_m + sum(spans) > n_line_m + 1e-6:
         raise CaseError(r.file, "catenary.span_lengths_m", f"sum {sum(spans):g} m from {spec.start_s_m:g} m",
                         f"the poles must lie on the track (length {n_line_m:g} m)")
     return spec
+
+
+def _read_installation(r: _Reader) -> Installation:
+    """[catenary.installation]: as-built deviations [mm], each list within +-100 mm (their
+    lengths are checked against the line's droppers and steady arms: check_installation)."""
+    def errors(key):
+        v = r.numbers(key, [], min_length=0)
+        for x in v:
+            if abs(x) > MAX_INSTALLATION_ERROR_MM:
+                raise r.fail(key, list(v), f"every entry within +-{MAX_INSTALLATION_ERROR_MM:g} mm (installation "
+                                           f"errors are millimetres), not {x:g}")
+        return v
+    inst = Installation(errors("dropper_length_errors_mm"), errors("stagger_errors_mm"), errors("height_errors_mm"))
+    r.finish()
+    return inst
+
+
+def check_installation(case: Case, n_droppers: int, n_arms: int) -> None:
+    """The installation lists must have one entry per dropper / steady arm (or none)."""
+    inst = case.catenary.installation
+    for key, values, n, what in (("dropper_length_errors_mm", inst.dropper_length_errors_mm, n_droppers, "droppers"),
+                                 ("stagger_errors_mm", inst.stagger_errors_mm, n_arms, "steady arms"),
+                                 ("height_errors_mm", inst.height_errors_mm, n_arms, "steady arms")):
+        if values and len(values) != n:
+            raise CaseError(case.file, f"catenary.installation.{key}", f"{len(values)} values",
+                            f"one per {what[:-1]}: the line has {n} {what}")
 
 
 def _read_pantographs(r: _Reader) -> tuple[PantographSpec, ...]:
@@ -947,6 +994,8 @@ def case_data(case: Case) -> dict:
                                for st in cat.staggers[1:]]
     c["sections"] = [{"first_pole": sec.first_pole, "last_pole": sec.last_pole,
                       "supports": [asdict(o) for o in sec.supports]} for sec in cat.sections]
+    if cat.installation != Installation():
+        c["installation"] = _lists(asdict(cat.installation))
     r = {"speed_kmh": run.speed_kmh, "dt_s": run.dt_s, "window_m": list(run.window_m), "filter_hz": run.filter_hz,
          "uplift_allowance_m": run.uplift_allowance_m, "windows": {n: list(w) for n, w in run.windows},
          "allow_speed_above_wave_speed": run.allow_speed_above_wave_speed}

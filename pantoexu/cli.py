@@ -172,7 +172,9 @@ def _check_window_solver(args) -> None:
 
 
 def _cmd_sweep(args) -> int:
-    from .sweep import RunOptions, Variation, parse_value, plan_sweep, run_sweep, worker_count
+    from .cluster import SchedulerError
+    from .sweep import RunOptions, TolerancePlan, Variation, parse_value, plan_sweep, read_plan, run_sweep, worker_count
+    from .tolerance import ToleranceError, parse_tolerance
 
     variations = []
     for field, *values in args.vary or []:
@@ -185,24 +187,42 @@ def _cmd_sweep(args) -> int:
         if value is not None and any(v.field == field for v in variations):
             raise UsageError(f"{option} and --vary {field}: give {what} either for all jobs or as a variation")
     spans = None if args.whole_line else (tuple(args.dynamic_spans) if args.dynamic_spans else "case")
-    jobs = plan_sweep(args.cases, variations, args.pantograph_offsets)
+    tolerance = None
+    if args.tolerance:
+        if args.samples is None:
+            raise UsageError("--tolerance: give the number of samples too (--samples N)")
+        try:
+            tolerance = TolerancePlan(tuple(parse_tolerance(*t[:2], t[2:]) for t in args.tolerance), args.samples,
+                                      args.seed)
+        except ToleranceError as e:
+            raise UsageError(str(e)) from None
+    elif args.samples is not None:
+        raise UsageError(f"--samples {args.samples}: give the tolerances to sample (--tolerance NAME DIST P1 P2)")
+    if args.scheduler is not None and args.jobs is not None:
+        raise UsageError(f"--jobs {args.jobs} with --scheduler: the cluster's workers decide how many jobs run at once")
+    variants = read_plan(args.plan) if args.plan else None
+    jobs = plan_sweep(args.cases, variations, args.pantograph_offsets, variants, tolerance, args.plan or "<plan>")
     if args.dt is not None:
         for job in jobs:
             _with_option(job.case, "--dt", "run.dt_s", args.dt)
     output_folder(args.out)
     for warning in dict.fromkeys(w for job in jobs for w in job.case.warnings):
         print(f"warning: {warning}", file=sys.stderr)
-    print(f"sweep: {len(jobs)} run(s) in {worker_count(args.jobs, len(jobs))} process(es) "
-          f"into {args.out}", file=sys.stderr)
+    where = f"on the cluster at {args.scheduler}" if args.scheduler else f"in up to {worker_count(args.jobs, len(jobs))} worker process(es)"
+    print(f"sweep: {len(jobs)} run(s) {where} into {args.out}", file=sys.stderr)
     try:
-        res = run_sweep(jobs, args.out, args.jobs, RunOptions(args.solver, args.dt, spans), progress=True)
+        res = run_sweep(jobs, args.out, args.jobs, RunOptions(args.solver, args.dt, spans), progress=True,
+                        scheduler=args.scheduler, force=args.force)
+    except SchedulerError as e:
+        raise UsageError(str(e)) from None
     except KeyboardInterrupt as e:
         print(f"interrupted: the sweep stopped; {args.out}/sweep_results.json lists the jobs that finished, "
               f"that were interrupted and that did not run", file=sys.stderr)
         return 128 + getattr(e, "signum", 2)
     rows = res["rows"]
     ok = [r for r in rows if r["status"] == "ok"]
-    print(f"{len(ok)} of {len(rows)} run(s) finished: {res['simulated_time_s']:.1f} s simulated in "
+    earlier = f" ({res['resumed']} of them in an earlier sweep, not run again)" if res["resumed"] else ""
+    print(f"{len(ok)} of {len(rows)} run(s) finished{earlier}: {res['simulated_time_s']:.1f} s simulated in "
           f"{res['wall_time_s']:.1f} s ({res['throughput']:.2f} s simulated per second); wrote "
           f"{args.out}/sweep_results.json, sweep_results.csv" + (", report.md" if ok else ""))
     if any(r["status"] == "failed" for r in rows):
@@ -357,7 +377,19 @@ def _add_sweep(sub) -> None:
     sw.add_argument("--vary", nargs="+", action="append", metavar=("FIELD", "VALUE"),
                     help="a case field by its dotted path and its values, e.g. --vary run.speed_kmh 250 300 "
                          "(repeat for more fields: every combination runs)")
-    sw.add_argument("--jobs", type=_positive_int("--jobs"), help="processes at a time (default: one per core)")
+    sw.add_argument("--jobs", type=_positive_int("--jobs"),
+                    help="worker processes on this machine (default: one per core)")
+    sw.add_argument("--scheduler", metavar="ADDRESS",
+                    help="run on an existing Dask cluster (e.g. tcp://10.0.0.5:8786; workers started with "
+                         "'dask worker ADDRESS --nthreads 1')")
+    sw.add_argument("--force", action="store_true", help="run every job again, also those finished before in --out")
+    sw.add_argument("--plan", metavar="FILE.toml", help="an explicit list of variants ([[variant]] tables of "
+                                                        "field = value), combined with the --vary values")
+    sw.add_argument("--tolerance", nargs=4, action="append", metavar=("NAME", "DIST", "P1", "P2"),
+                    help="a Monte-Carlo installation tolerance: NAME dropper_length | stagger | height, DIST "
+                         "normal MEAN STD | uniform LOW HIGH [mm] (repeat for more)")
+    sw.add_argument("--samples", type=_positive_int("--samples"), help="tolerance samples (with --tolerance)")
+    sw.add_argument("--seed", type=int, default=0, help="the tolerance samples' seed (default 0)")
     sw.add_argument("--solver", choices=("exudyn", "cosim"), default="exudyn")
     sw.add_argument("--dt", type=_positive("--dt"), help="time step [s] (overrides the cases)")
     _add_offsets(sw)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import asdict
 
-from .case import Case, check_case, check_start
+from .case import Case, check_case, check_installation, check_start
 from .catenary.mesh import Mesh, build_mesh
 from .catenary.statics import StaticState
 from .catenary.statics import initialise as _initialise
@@ -32,7 +32,9 @@ def _geometry(case: Case) -> tuple[Track, Layout, Mesh]:
     track = Track.from_spec(case.track)
     layout = build_layout(case, track)
     check_start(case, float(layout.pole_s_m[0]), float(layout.pole_s_m[-1]))
-    return track, layout, build_mesh(case, layout)
+    mesh = build_mesh(case, layout)
+    check_installation(case, len(mesh.dropper_layout), len(mesh.arms))
+    return track, layout, mesh
 
 
 def statics_summary(state: StaticState) -> dict:

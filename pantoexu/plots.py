@@ -96,8 +96,14 @@ def plot_contact_force(run, filtered, summary, path) -> None:
     plt.close(fig)
 
 
+MAX_REPORT_PANELS = 12  # more runs than this share one panel
+
+
 def plot_report_forces(runs, path) -> None:
-    """Filtered contact force of several runs against track position, shared axes."""
+    """Filtered contact force of several runs against track position, shared axes: a
+    panel per run, or for more than MAX_REPORT_PANELS runs (a large sweep) all in one."""
+    if len(runs) > MAX_REPORT_PANELS:
+        return _plot_report_forces_together(runs, path)
     fig, axes = plt.subplots(len(runs), 1, figsize=(11, 2.4 * len(runs) + 0.6), sharex=True, sharey=True,
                              squeeze=False)
     for ax, r in zip(axes[:, 0], runs):
@@ -119,6 +125,22 @@ def plot_report_forces(runs, path) -> None:
     plt.close(fig)
 
 
+def _plot_report_forces_together(runs, path) -> None:
+    fig, ax = plt.subplots(figsize=(11, 5))
+    for r in runs:
+        ax.plot(r["s"], r["filtered"], lw=0.5, alpha=0.5)
+    s = runs[0]["summary"]
+    ax.axvspan(*s.window_m, color="C2", alpha=0.12)
+    ax.axhline(s.limits.fmax_N, color="C3", ls="--", lw=0.8)
+    ax.set_xlabel("pantograph position s [m]")
+    ax.set_ylabel("filtered contact force [N]")
+    ax.set_title(f"{len(runs)} runs (the table has each one's statistics); green: the window; "
+                 f"red: {s.limits.fmax_N:g} N limit", fontsize=9)
+    fig.tight_layout()
+    atomic_save_figure(fig, path, dpi=110)
+    plt.close(fig)
+
+
 def plot_report_sweep(runs, path) -> None:
     """Contact point on the strip against track position: stagger and sweep."""
     fig, ax = plt.subplots(figsize=(11, 4))
@@ -133,7 +155,8 @@ def plot_report_sweep(runs, path) -> None:
     ax.set_xlabel("pantograph position s [m]")
     ax.set_ylabel("contact point on the strip\n(left +) [mm]")
     ax.set_title("Plan view: the contact wire as the strip sees it (dots: staggers at the poles)")
-    ax.legend(fontsize=8, loc="upper right")
+    if len(runs) <= MAX_REPORT_PANELS:
+        ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
     atomic_save_figure(fig, path, dpi=110)
     plt.close(fig)

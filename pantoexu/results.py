@@ -157,9 +157,10 @@ def write_run(run: Run, out: str | Path, windows=()) -> Summary:
     return summary
 
 
-# every file a run writes into its folder (runner.run_case, write_run), summary.json first
+# every file a run writes into its folder (runner.run_case, write_run; a sweep adds
+# job.json), summary.json first
 RUN_FILES = ("summary.json", "statics.json", "case.toml", "contact_force.csv", "contact_force.png",
-             "windows.json", "snapshots.npz")
+             "windows.json", "snapshots.npz", "job.json")
 
 
 def clear_run(out: str | Path) -> None:

@@ -72,3 +72,25 @@ def test_train_window_validation_quick():
     so its waves reach the leading one within the run) disturbs the leading one."""
     worst = _main(ROOT / "notes" / "scripts" / "train_window_validation.py")(["--quick"])
     assert worst["window 0"] < 1.0 and worst["window 1"] < 1.0 and worst["disturbed"] > 0.0
+
+
+def test_the_hard_spot_sensitivity_study_runs_quick(tmp_path):
+    """The sensitivity study's plan (each input at its range's ends, a joint sample) runs
+    as one sweep; the swings it reports are the spread of the runs it made."""
+    res = _main(ROOT / "cases" / "hard_spot" / "study.py")(["--quick", "--out", str(tmp_path)])
+    stats = res["stats"]
+    assert {"baseline", "length_m_low", "length_m_high", "mass_kg_low", "mass_kg_high", "joint00", "joint01"} <= set(stats)
+    lo, hi, base = stats["length_m_low"], stats["length_m_high"], stats["baseline"]
+    swing = res["swings"]["steady-arm length [m]"]["std_N"]
+    assert swing == max(lo["std_N"], hi["std_N"], base["std_N"]) - min(lo["std_N"], hi["std_N"], base["std_N"]) > 0
+
+
+def test_the_tolerance_study_runs_quick(tmp_path):
+    res = _main(ROOT / "cases" / "tolerances" / "study.py")(["--quick", "--out", str(tmp_path)])
+    assert len(res["samples"]["std"]) == 2 and (tmp_path / "tolerance.md").exists()
+    assert res["samples"]["std"] != [res["nominal"]["std"]] * 2  # the errors change the run
+
+
+def test_sweep_throughput_quick():
+    out = _main(ROOT / "notes" / "scripts" / "sweep_throughput.py")(["--quick", "--jobs", "2"])
+    assert len(out["rows"]) == 2 and all(r["overhead_per_job_s"] < 5.0 for r in out["rows"])

@@ -97,3 +97,41 @@ def test_pruning_drops_only_round_off(states):
     for u in (st.u, np.random.default_rng(0).standard_normal(K.shape[0])):
         assert np.abs(P @ u - K @ u).max() < 1e-11 * np.abs(K @ u).max()
     assert np.array_equal(P.diagonal(), K.diagonal())
+
+
+def test_installation_errors_move_the_line_as_built():
+    """A dropper cut 5 mm long lets its ends part by 5 mm (less its own small change of
+    stretch); a registration 10 mm off moves the contact wire there ~10 mm sideways (the
+    arm is stiff along itself, the wire soft sideways); a cantilever 10 mm higher lifts
+    the messenger's support by ~10 mm and the contact wire there by most of it."""
+    from pathlib import Path
+
+    import numpy as np
+
+    from pantoexu import initialise, load_case
+    from pantoexu.case import vary
+
+    case = load_case(Path(__file__).parent / "data" / "short_straight.toml")
+    st0 = initialise(case)
+    n, arms = len(st0.l0_m), len(st0.poles)
+    err = [0.0] * n
+    err[13] = 5.0
+    st = initialise(vary(case, {"catenary.installation.dropper_length_errors_mm": err}))
+    cw, mw = st.mesh.dropper_nodes[13]
+    du = st.u - st0.u
+    assert st.l0_m[13] - st0.l0_m[13] == pytest.approx(0.005, abs=1e-12)
+    assert du[6 * mw + 2] - du[6 * cw + 2] == pytest.approx(0.005, rel=0.02)
+    assert du[6 * cw + 2] < -0.001 and du[6 * mw + 2] > 0.001  # both wires give
+    lateral = [0.0] * arms
+    lateral[1] = 10.0
+    up = [0.0] * arms
+    up[1] = 10.0
+    st = initialise(vary(case, {"catenary.installation.stagger_errors_mm": lateral}))
+    arm = st.mesh.arms[1]
+    eta = st.track.frame(st.layout.pole_s_m[arm.pole])[:, 1]
+    assert (st.u - st0.u)[6 * arm.cw_node:6 * arm.cw_node + 3] @ eta == pytest.approx(0.010, rel=0.02)
+    st = initialise(vary(case, {"catenary.installation.height_errors_mm": up}))
+    du = st.u - st0.u
+    assert du[6 * arm.mw_node + 2] == pytest.approx(0.010, rel=0.01)
+    assert 0.006 < du[6 * arm.cw_node + 2] < 0.010
+    assert np.abs(du[6 * st.mesh.arms[0].cw_node + 2]) < 0.002  # the next pole hardly moves

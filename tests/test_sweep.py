@@ -1,6 +1,11 @@
-"""`pantoexu sweep`: case files times parameter variations, run in parallel processes."""
+"""`pantoexu sweep`: case files times parameter variations, plans and tolerance samples,
+run on Dask workers (a LocalCluster, or a scheduler and a worker started as separate
+processes); resumed, interrupted, with a worker killed."""
 import csv
+import dataclasses
 import json
+import sys
+import time
 import tomllib
 from pathlib import Path
 
@@ -11,7 +16,7 @@ from pantoexu.case import CaseError, load_case, parse_case
 from pantoexu.cli import main
 from pantoexu.output import toml_text
 from pantoexu.summary import Summary
-from pantoexu.sweep import Variation, parse_value, plan_sweep
+from pantoexu.sweep import RunOptions, TolerancePlan, Variation, parse_value, plan_sweep, read_plan, run_sweep
 
 DATA = Path(__file__).parent / "data"
 SHORT = DATA / "short_straight.toml"
@@ -144,40 +149,167 @@ def test_an_interrupted_sweep_stops_its_jobs_and_says_it_is_incomplete(tmp_path,
     assert not (out / "short_straight_speed_kmh100" / "summary.json").exists()
     assert not (out / "sweep_results.csv").exists()
     for child in multiprocessing.active_children():
-        child.join(5.0)
+        child.join(10.0)
     assert not multiprocessing.active_children()
 
 
-def test_a_job_process_that_dies_without_its_row_is_recorded_as_lost(tmp_path):
-    """A job's process that exits without sending its row (here os._exit(7)) gives an
-    error row naming the exit code, and the process is reaped."""
+def _short_jobs(speeds=(250, 300)):
+    return plan_sweep([SHORT], [Variation("run.speed_kmh", speeds)])
+
+
+WINDOW = RunOptions(dynamic_spans=(1, 1))
+
+
+def test_a_finished_job_is_not_run_again_and_a_changed_one_is(tmp_path):
+    """The same sweep again runs nothing (rows "resumed"); a changed case (another
+    uplift in the same folder name) and --force run again."""
+    out = tmp_path / "sw"
+    first = run_sweep(_short_jobs(), out, workers=2, options=WINDOW)
+    assert [r["status"] for r in first["rows"]] == ["ok", "ok"] and first["resumed"] == 0
+    stamp = (out / "short_straight_speed_kmh250" / "summary.json").stat().st_mtime_ns
+    again = run_sweep(_short_jobs(), out, workers=2, options=WINDOW)
+    assert again["resumed"] == 2 and all(r["resumed"] for r in again["rows"])
+    assert (out / "short_straight_speed_kmh250" / "summary.json").stat().st_mtime_ns == stamp
+    assert again["rows"][0]["summary"] == first["rows"][0]["summary"]
+    changed = [dataclasses.replace(j, data=dict(j.data, pantograph=dict(j.data["pantograph"], static_force_N=150.0)))
+               for j in _short_jobs()[:1]]
+    res = run_sweep(changed, out, workers=1, options=WINDOW)
+    assert res["resumed"] == 0
+    forced = run_sweep(_short_jobs()[:1], out, workers=1, options=WINDOW, force=True)
+    assert forced["resumed"] == 0 and forced["rows"][0]["status"] == "ok"
+
+
+def test_a_killed_worker_loses_only_its_job_which_runs_again(tmp_path):
+    """SIGKILL to the worker while its job runs: the nanny starts a new worker, the job
+    runs again there and its row says it was retried."""
     import os
-
-    from pantoexu import sweep
-
-    job = plan_sweep([SHORT], [])[0]
-    receive, send = sweep._SPAWN.Pipe(duplex=False)
-    proc = sweep._SPAWN.Process(target=os._exit, args=(7,))
-    proc.start()
-    send.close()
-    row = sweep._receive(receive, proc, job, tmp_path)
-    assert row["status"] == "error" and row["message"] == "worker process lost (exit code 7)"
-    assert row["name"] == job.name and proc.exitcode == 7
-
-
-def test_stopping_jobs_terminates_and_reaps_them():
-    """_stop ends running job processes (SIGTERM) and reaps them, so none is left."""
-    import multiprocessing
     import signal
-    import time
+    import threading
 
-    from pantoexu import sweep
+    from pantoexu.cluster import connect
 
-    procs = [sweep._SPAWN.Process(target=time.sleep, args=(60,)) for _ in range(2)]
-    for p in procs:
-        p.start()
-    t0 = time.monotonic()
-    sweep._stop(procs)
-    assert time.monotonic() - t0 < 5.0
-    assert [p.exitcode for p in procs] == [-signal.SIGTERM] * 2
-    assert not [p for p in multiprocessing.active_children() if p in procs]
+    client, cluster = connect(workers=1)
+    try:
+        pids = list(client.run(os.getpid).values())
+
+        def kill_when_running():
+            for _ in range(200):
+                if any(client.processing().values()):
+                    time.sleep(1.0)  # inside the run
+                    os.kill(pids[0], signal.SIGKILL)
+                    return
+                time.sleep(0.05)
+        killer = threading.Thread(target=kill_when_running)
+        killer.start()
+        res = run_sweep(_short_jobs((300,)), tmp_path / "sw", options=WINDOW, client=client)
+        killer.join()
+    finally:
+        client.close()
+        cluster.close()
+    row = res["rows"][0]
+    assert row["status"] == "ok" and row["retried"]
+    assert (tmp_path / "sw" / row["name"] / "summary.json").exists()
+
+
+def test_a_sweep_on_a_scheduler_and_worker_started_apart(tmp_path, capsys):
+    """`dask scheduler` and `dask worker ADDRESS --nthreads 1` as separate processes on
+    localhost, the sweep through --scheduler: the files come back to the client."""
+    import socket
+    import subprocess
+
+    with socket.socket() as sk:
+        sk.bind(("127.0.0.1", 0))
+        port = sk.getsockname()[1]
+    address = f"tcp://127.0.0.1:{port}"
+    dask = str(Path(sys.executable).parent / "dask")
+    procs = [subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        time.sleep(2.0)
+        procs.append(subprocess.Popen([dask, "worker", address, "--nthreads", "1", "--no-dashboard"],
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        out = tmp_path / "sw"
+        rc = main(["sweep", str(SHORT), "--vary", "run.speed_kmh", "250", "300", "--dynamic-spans", "1", "1",
+                   "--scheduler", address, "--out", str(out)])
+    finally:
+        for p in procs[::-1]:
+            p.terminate()
+            p.wait(10)
+    assert rc == 0
+    res = json.loads((out / "sweep_results.json").read_text())
+    assert res["complete"] and [r["status"] for r in res["rows"]] == ["ok", "ok"] and res["workers"] == 1
+    assert (out / "short_straight_speed_kmh300" / "contact_force.csv").exists()
+    assert f"on the cluster at {address}" in capsys.readouterr().err
+
+
+def test_an_unreachable_scheduler_is_one_line_exit_2(tmp_path, capsys):
+    assert main(["sweep", str(SHORT), "--scheduler", "tcp://127.0.0.1:9", "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 2 and "--scheduler tcp://127.0.0.1:9: no Dask scheduler answered" in err[-1]
+
+
+# ------------------------------------------------------------------ plans and tolerances
+
+def test_a_plan_file_lists_its_variants(tmp_path):
+    plan = tmp_path / "plan.toml"
+    plan.write_text('[[variant]]\nname = "slow"\n"run.speed_kmh" = 200\n\n'
+                    '[[variant]]\n"catenary.droppers.EA_N" = 1.5e5\n"run.speed_kmh" = 250\n')
+    jobs = plan_sweep([SHORT], [Variation("contact.stiffness_N_per_m", (1e5, 2e5))], variants=read_plan(plan))
+    assert [j.name for j in jobs] == ["short_straight_slow_speed_kmh200_stiffness_N_per_m100000",
+                                      "short_straight_slow_speed_kmh200_stiffness_N_per_m200000",
+                                      "short_straight_EA_N150000_speed_kmh250_stiffness_N_per_m100000",
+                                      "short_straight_EA_N150000_speed_kmh250_stiffness_N_per_m200000"]
+    assert jobs[2].case.catenary.droppers.EA_N == 1.5e5 and jobs[3].case.contact.stiffness_N_per_m == 2e5
+
+
+@pytest.mark.parametrize("text, words", [
+    ('[[variant]]\n"run.sped_kmh" = 200\n', "variant 0: unknown field"),
+    ('[[variant]]\n"run.speed_kmh" = 2000\n', "variant 0: must be <= 600"),
+    ('[[variant]]\nname = "x"\n', "variant.0"),
+    ('speed = 3\n', "field 'variant' = '<missing>'"),
+])
+def test_a_bad_plan_is_one_line_exit_2(tmp_path, capsys, text, words):
+    plan = tmp_path / "plan.toml"
+    plan.write_text(text)
+    assert main(["sweep", str(SHORT), "--plan", str(plan), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and words in err[0]
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["--tolerance", "dropper", "normal", "0", "5", "--samples", "2"], "unknown tolerance 'dropper'"),
+    (["--tolerance", "stagger", "gauss", "0", "5", "--samples", "2"], "unknown distribution 'gauss'"),
+    (["--tolerance", "stagger", "normal", "0", "-5", "--samples", "2"], "standard deviation must be > 0"),
+    (["--tolerance", "stagger", "uniform", "5", "-5", "--samples", "2"], "low < high"),
+    (["--tolerance", "stagger", "normal", "0", "x", "--samples", "2"], "give two numbers"),
+    (["--tolerance", "stagger", "normal", "0", "5"], "--samples N"),
+])
+def test_a_bad_tolerance_is_one_line_exit_2(tmp_path, capsys, argv, words):
+    assert main(["sweep", str(SHORT), "--out", str(tmp_path / "o")] + argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and words in err[0]
+
+
+def test_tolerance_samples_are_reproducible_and_recorded(tmp_path):
+    """The same seed gives the same errors; each sample's case.toml holds them; the
+    nominal line comes first; the tolerance report has the percentiles."""
+    from pantoexu.tolerance import parse_tolerance
+
+    tol = TolerancePlan((parse_tolerance("dropper_length", "normal", ["0", "5"]),
+                         parse_tolerance("stagger", "uniform", ["-10", "10"])), samples=2, seed=7)
+    jobs = plan_sweep([SHORT], [], tolerance=tol)
+    again = plan_sweep([SHORT], [], tolerance=tol)
+    assert [j.sample for j in jobs] == ["nominal", 0, 1]
+    assert [j.name for j in jobs] == ["short_straight_nominal", "short_straight_sample000", "short_straight_sample001"]
+    assert jobs[1].data == again[1].data and jobs[1].data != jobs[2].data
+    errors = jobs[1].case.catenary.installation
+    assert len(errors.dropper_length_errors_mm) == 36 and len(errors.stagger_errors_mm) == 3
+    assert all(-10 <= e <= 10 for e in errors.stagger_errors_mm)
+    res = run_sweep(jobs, tmp_path / "sw", workers=2, options=WINDOW)
+    assert [r["status"] for r in res["rows"]] == ["ok"] * 3
+    ran = load_case(tmp_path / "sw" / "short_straight_sample001" / "case.toml")
+    assert ran.catenary.installation == jobs[2].case.catenary.installation
+    md = (tmp_path / "sw" / "tolerance.md").read_text()
+    assert "2 samples and the nominal line" in md and "| σ [N] |" in md
+    with open(tmp_path / "sw" / "sweep_results.csv", newline="") as fh:
+        assert [r["sample"] for r in csv.DictReader(fh)] == ["nominal", "0", "1"]

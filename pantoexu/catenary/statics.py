@@ -212,6 +212,9 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh) -> StaticSt
 
     pinned = fixed_dofs(mesh, pinned_supports=True)
     l0, sol = find_dropper_lengths(wm.K, f, pinned, drop, mesh)
+    inst = cat.installation
+    if inst.dropper_length_errors_mm:  # cut as built: the design's lengths plus the errors
+        l0 = l0 + 1e-3 * np.asarray(inst.dropper_length_errors_mm)
     Kt = wm.K + drop.stiffness(l0, sol.taut)
     reaction = Kt @ sol.u - (f + drop.load(l0, sol.taut))  # support force on the structure
     R_cw = reaction[node_dofs(arm_nodes, range(3))]
@@ -227,6 +230,7 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh) -> StaticSt
     f_rel = f.copy()
     f_rel[node_dofs(arm_nodes, range(3)).ravel()] += R_cw.ravel()
     f_rel[node_dofs(mw_nodes, range(3)).ravel()] += R_mw.ravel()
+    f_rel += _support_offsets(inst, track, layout, mesh, K_arm, K_ms)
     K_rel = (wm.K + K_arm + K_ms).tocsr()
     M = (wm.M + M_arm).tocsr()
     fixed = fixed_dofs(mesh, pinned_supports=False)
@@ -251,6 +255,28 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh) -> StaticSt
                        float(np.max(np.linalg.norm(dev, axis=1))),
                        _blowout(case, track, layout, mesh, rel.u - still.u) if windy else (),
                        _max_lateral(case, track, mesh, rel.u) if windy else None)
+
+
+def _support_offsets(inst, track, layout, mesh, K_arm, K_ms) -> np.ndarray:
+    """The loads [N] (n_dofs,) of supports mounted off their design place: each steady arm
+    is a linear bar to its hinge and the messenger's support a spring to its point, so
+    moving them by d is the load K d on the wires. stagger_errors_mm moves the steady
+    arm's hinge along the track's horizontal left normal at the pole; height_errors_mm
+    moves the cantilever up, the messenger's support and the arm's hinge together."""
+    if not (inst.stagger_errors_mm or inst.height_errors_mm):
+        return np.zeros(mesh.n_dofs)
+    arm_nodes = np.array([a.cw_node for a in mesh.arms], int)
+    mw_nodes = np.array([a.mw_node for a in mesh.arms], int)
+    lateral = np.asarray(inst.stagger_errors_mm or [0.0] * len(arm_nodes)) * 1e-3
+    up = np.asarray(inst.height_errors_mm or [0.0] * len(arm_nodes)) * 1e-3
+    eta = track.frame(layout.pole_s_m[[a.pole for a in mesh.arms]])[:, :, 1]
+    eta[:, 2] = 0.0
+    eta /= np.linalg.norm(eta, axis=1)[:, None]
+    z = np.array([0.0, 0.0, 1.0])
+    d_arm, d_mw = np.zeros(mesh.n_dofs), np.zeros(mesh.n_dofs)
+    d_arm[node_dofs(arm_nodes, range(3))] = lateral[:, None] * eta + up[:, None] * z
+    d_mw[node_dofs(mw_nodes, range(3))] = up[:, None] * z
+    return K_arm @ d_arm + K_ms @ d_mw
 
 
 def _blowout(case, track, layout, mesh, du) -> tuple[tuple[int, float, float], ...]:
