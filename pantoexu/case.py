@@ -26,6 +26,8 @@ from .rules import rule_names
 
 # the largest compression of a pantograph stage under its static force [m]
 MAX_STAGE_STROKE_M = 0.1
+# the range of a steady arm's support stiffness per direction [N/m] (registration hardware)
+MIN_SUPPORT_STIFFNESS, MAX_SUPPORT_STIFFNESS = 1e2, 1e9
 # the largest installation error a case may give [mm]
 MAX_INSTALLATION_ERROR_MM = 100.0
 # the least distance between two raised pantographs [m]: a head is ~0.5 m long along the track
@@ -136,10 +138,16 @@ class Droppers:
 
 @dataclass(frozen=True)
 class SteadyArm:
+    """The steady arm: a pre-stressed bar from the contact wire to its hinge [m, kg, N].
+    support_stiffness_N_per_m: the stiffness of what holds the hinge (registration arm,
+    cantilever), along the track, across it (horizontal) and vertically, in series with
+    the arm; None: the hinge is fixed (the registration rigid)."""
+
     length_m: float
     mass_kg: float
     EA_N: float
     clamp_kg: float
+    support_stiffness_N_per_m: tuple[float, float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -547,9 +555,28 @@ def _read_steady_arm(r: _Reader) -> SteadyArm:
     sa = SteadyArm(r.number("length_m", 1.0, min=0.2, max=5.0, why="steady arms are 0.5-2 m long"),
                    r.number("mass_kg", 1.0, min=0.0, max=20.0, why="steady arms weigh 0.3-3 kg"),
                    r.number("EA_N", 1e7, min=1e3, max=1e10, why="a steady arm and its support: 1e4-1e8 N"),
-                   r.number("clamp_kg", 0.2, min=0.0, max=5.0, why="steady-arm clamps weigh 0.1-1 kg"))
+                   r.number("clamp_kg", 0.2, min=0.0, max=5.0, why="steady-arm clamps weigh 0.1-1 kg"),
+                   _read_support_stiffness(r))
+    for key in ("support_damping_Ns_per_m", "registration_mass_kg"):
+        if r.has(key):
+            raise r.fail(key, r.raw(key), "the support's damping and mass are not modelled yet: only its "
+                                          "stiffness (support_stiffness_N_per_m)")
     r.finish()
     return sa
+
+
+def _read_support_stiffness(r: _Reader) -> tuple[float, float, float] | None:
+    """[along the track, across it, vertical] [N/m], each within what hardware has."""
+    v = r.numbers("support_stiffness_N_per_m", None, length=3)
+    if v is None:
+        return None
+    for x in v:
+        if not MIN_SUPPORT_STIFFNESS <= x <= MAX_SUPPORT_STIFFNESS:
+            raise r.fail("support_stiffness_N_per_m", list(v),
+                         f"each within {MIN_SUPPORT_STIFFNESS:g}-{MAX_SUPPORT_STIFFNESS:g} N/m, not {x:g} (a "
+                         f"registration arm gives 1e3-1e5 N/m in bending, 1e6-1e8 N/m along itself; omit the "
+                         f"field for a rigid support)")
+    return v
 
 
 def _read_messenger_support(r: _Reader) -> MessengerSupport:
@@ -978,7 +1005,9 @@ def case_data(case: Case) -> dict:
     """
     cat, run = case.catenary, case.run
     c = {"contact_wire": asdict(cat.contact_wire), "messenger_wire": asdict(cat.messenger_wire),
-         "droppers": _lists(asdict(cat.droppers)), "steady_arm": asdict(cat.steady_arm),
+         "droppers": _lists(asdict(cat.droppers)),
+         "steady_arm": {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(cat.steady_arm).items()
+                        if v is not None},
          "messenger_support": asdict(cat.messenger_support)}
     c.update({k: getattr(cat, k) for k in ("contact_wire_height_m", "encumbrance_m", "rayleigh_alpha_1ps",
                                            "rayleigh_beta_s", "start_s_m", "pole_side", "elements_between_droppers")})

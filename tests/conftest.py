@@ -10,6 +10,13 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 CASES = ROOT / "cases"
+
+
+def case_files() -> list[Path]:
+    """The bundled case files (cases/**.toml but the sweep plans among them, [[variant]] lists)."""
+    import tomllib
+
+    return [p for p in sorted(CASES.glob("**/*.toml")) if "variant" not in tomllib.loads(p.read_text())]
 STRAIGHT = CASES / "curve_insertion" / "straight.toml"
 
 

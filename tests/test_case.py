@@ -3,7 +3,7 @@ import pytest
 
 from pantoexu.case import load_case
 from pantoexu.cli import main
-from conftest import CASES, STRAIGHT, edited_case
+from conftest import CASES, STRAIGHT, case_files, edited_case
 
 FAULTS = {
     "missing field": ([(r"^tension_N = 22000.0\n", "")], "catenary.contact_wire.tension_N"),
@@ -139,7 +139,7 @@ def test_missing_file(tmp_path, capsys):
 
 
 def test_bundled_cases_are_valid():
-    for path in sorted(CASES.glob("**/*.toml")):
+    for path in case_files():
         case = load_case(path)
         assert case.run.window_m[0] < case.run.window_m[1]
 

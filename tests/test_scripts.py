@@ -79,8 +79,9 @@ def test_the_hard_spot_sensitivity_study_runs_quick(tmp_path):
     as one sweep; the swings it reports are the spread of the runs it made."""
     res = _main(ROOT / "cases" / "hard_spot" / "study.py")(["--quick", "--out", str(tmp_path)])
     stats = res["stats"]
-    assert {"baseline", "length_m_low", "length_m_high", "mass_kg_low", "mass_kg_high", "joint00", "joint01"} <= set(stats)
-    lo, hi, base = stats["length_m_low"], stats["length_m_high"], stats["baseline"]
+    assert {"baseline", "arm_length_low", "arm_length_high", "arm_mass_low", "arm_mass_high", "joint00",
+            "joint01"} <= set(stats)
+    lo, hi, base = stats["arm_length_low"], stats["arm_length_high"], stats["baseline"]
     swing = res["swings"]["steady-arm length [m]"]["std_N"]
     assert swing == max(lo["std_N"], hi["std_N"], base["std_N"]) - min(lo["std_N"], hi["std_N"], base["std_N"]) > 0
 

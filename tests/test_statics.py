@@ -135,3 +135,48 @@ def test_installation_errors_move_the_line_as_built():
     assert du[6 * arm.mw_node + 2] == pytest.approx(0.010, rel=0.01)
     assert 0.006 < du[6 * arm.cw_node + 2] < 0.010
     assert np.abs(du[6 * st.mesh.arms[0].cw_node + 2]) < 0.002  # the next pole hardly moves
+
+
+def test_a_compliant_steady_arm_support_is_in_series_with_the_arm():
+    """Along the arm a bar EA/L and an isotropic support k_s make (L/EA + 1/k_s)^-1; across
+    it the pendulum F/L and k_s make (L/F + 1/k_s)^-1 (closed forms). In the line the
+    support leaves the static state as it is (the release balances the same forces) and
+    softens what holds the wire: with a vertically soft support the steady arm's node
+    gives more under a vertical load."""
+    from pathlib import Path
+
+    import numpy as np
+
+    from pantoexu import initialise, load_case
+    from pantoexu.case import CaseError, vary
+    from pantoexu.catenary.assemble import ground_bars, node_dofs
+
+    e = np.array([[0.6, 0.0, 0.8]])
+    EA, L, F, ks = 1e6, 1.2, 400.0, 2e5
+    K, _ = ground_bars(np.array([0]), e, np.array([L]), EA, np.array([F]), 1.0, 6, np.eye(3)[None] * ks)
+    k = K.toarray()[:3, :3]
+    across = np.array([0.8, 0.0, -0.6])
+    assert e[0] @ k @ e[0] == pytest.approx(1 / (L / EA + 1 / ks), rel=1e-12)
+    assert across @ k @ across == pytest.approx(1 / (L / F + 1 / ks), rel=1e-12)
+    assert np.allclose(k, k.T)
+
+    case = load_case(Path(__file__).parent / "data" / "short_curve.toml")
+    rigid = initialise(case)
+    soft = initialise(vary(case, {"catenary.steady_arm.support_stiffness_N_per_m": [1e7, 1e7, 1e4]}))
+    assert np.abs(soft.u - rigid.u).max() < 1e-9
+    node = rigid.mesh.arms[1].cw_node
+    z = node_dofs(np.array([node]), [2])[0, 0]
+
+    def vertical_give(st):
+        from scipy.sparse.linalg import spsolve
+        free = np.flatnonzero(~st.fixed)
+        f = np.zeros(st.mesh.n_dofs)
+        f[z] = 1.0
+        u = np.zeros(st.mesh.n_dofs)
+        u[free] = spsolve(st.K[free][:, free].tocsc(), f[free])
+        return u[z]
+    assert vertical_give(soft) > vertical_give(rigid) > 0
+    with pytest.raises(CaseError, match="support_stiffness_N_per_m.*each within"):
+        vary(case, {"catenary.steady_arm.support_stiffness_N_per_m": [1e7, 1e7, 0.0]})
+    with pytest.raises(CaseError, match="not modelled yet"):
+        vary(case, {"catenary.steady_arm.registration_mass_kg": 2.0})

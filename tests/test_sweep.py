@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import CASES, horn_case
+from conftest import CASES, case_files, horn_case
 from pantoexu.case import CaseError, load_case, parse_case
 from pantoexu.cli import main
 from pantoexu.output import toml_text
@@ -22,7 +22,7 @@ DATA = Path(__file__).parent / "data"
 SHORT = DATA / "short_straight.toml"
 
 
-@pytest.mark.parametrize("path", sorted(CASES.glob("*/*.toml")) + sorted(DATA.glob("*.toml")), ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", case_files() + sorted(DATA.glob("*.toml")), ids=lambda p: p.stem)
 def test_toml_text_writes_every_case_back_as_it_was_read(path):
     data = tomllib.loads(path.read_text())
     text = toml_text(data)
@@ -313,3 +313,11 @@ def test_tolerance_samples_are_reproducible_and_recorded(tmp_path):
     assert "2 samples and the nominal line" in md and "| σ [N] |" in md
     with open(tmp_path / "sw" / "sweep_results.csv", newline="") as fh:
         assert [r["sample"] for r in csv.DictReader(fh)] == ["nominal", "0", "1"]
+
+
+def test_the_bundled_plan_reads():
+    """cases/hard_spot/support_plan.toml (the support study of notes/validation.md) plans."""
+    jobs = plan_sweep([CASES / "curve_insertion" / "r4000.toml"], [],
+                      variants=read_plan(CASES / "hard_spot" / "support_plan.toml"))
+    assert len(jobs) == 5 and jobs[0].case.catenary.steady_arm.support_stiffness_N_per_m is None
+    assert jobs[3].case.catenary.steady_arm.support_stiffness_N_per_m == (1e7, 1e7, 1e4)

@@ -28,44 +28,40 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
-# input -> (case field, low, high, log-uniform in the joint study)
+# input -> (its label, case field, low, high, log-uniform in the joint study)
 INPUTS = {
-    "steady-arm length [m]": ("catenary.steady_arm.length_m", 0.8, 1.5, False),
-    "steady-arm mass [kg]": ("catenary.steady_arm.mass_kg", 0.5, 2.0, False),
-    "steady-arm clamp [kg]": ("catenary.steady_arm.clamp_kg", 0.1, 0.4, False),
-    "arm EA (support) [N]": ("catenary.steady_arm.EA_N", 1e5, 1e7, True),
-    "contact stiffness [N/m]": ("contact.stiffness_N_per_m", 5e4, 2e5, True),
-    "messenger support [N/m]": ("catenary.messenger_support.stiffness_N_per_m", 1e5, 2e6, True),
-    "time step [s]": ("run.dt_s", 0.001, 0.0014, False),
+    "arm_length": ("steady-arm length [m]", "catenary.steady_arm.length_m", 0.8, 1.5, False),
+    "arm_mass": ("steady-arm mass [kg]", "catenary.steady_arm.mass_kg", 0.5, 2.0, False),
+    "arm_clamp": ("steady-arm clamp [kg]", "catenary.steady_arm.clamp_kg", 0.1, 0.4, False),
+    "arm_EA": ("arm EA (support) [N]", "catenary.steady_arm.EA_N", 1e5, 1e7, True),
+    "contact_stiffness": ("contact stiffness [N/m]", "contact.stiffness_N_per_m", 5e4, 2e5, True),
+    "messenger_support": ("messenger support [N/m]", "catenary.messenger_support.stiffness_N_per_m", 1e5, 2e6, True),
+    "time_step": ("time step [s]", "run.dt_s", 0.001, 0.0014, False),
 }
 STATS = (("std_N", "σ [N]"), ("max_N", "F_max [N]"), ("loss", "loss [%]"), ("uplift_mm", "inner uplift [mm]"))
 
 
+def inputs_of(quick: bool) -> dict:
+    return dict(list(INPUTS.items())[:2]) if quick else INPUTS
+
+
 def variants(quick: bool, samples: int, seed: int = 3) -> list[dict]:
-    """The plan: the case as it is, each input at its range's ends, and the joint samples."""
-    inputs = dict(list(INPUTS.items())[:2]) if quick else INPUTS
+    """The plan: the case as it is, each input at its range's ends (named <input>_low,
+    <input>_high), and the joint samples (joint00, ...)."""
     out = [{"name": "baseline"}]
-    for label, (field, lo, hi, _) in inputs.items():
+    for key, (_, field, lo, hi, _) in inputs_of(quick).items():
         for end, v in (("low", lo), ("high", hi)):
-            out.append({"name": f"{key_of(field)}_{end}", field: v, "_input": label})
+            out.append({"name": f"{key}_{end}", field: v})
     rng = np.random.default_rng(seed)
     for k in range(samples):
         v = {"name": f"joint{k:02d}"}
-        for label, (field, lo, hi, log) in inputs.items():
+        for _, field, lo, hi, log in inputs_of(quick).values():
             if field == "run.dt_s":
                 continue  # the joint band is at the converged step
             x = math.exp(rng.uniform(math.log(lo), math.log(hi))) if log else rng.uniform(lo, hi)
             v[field] = float(f"{x:.4g}")
         out.append(v)
     return out
-
-
-def key_of(field: str) -> str:
-    """An input's short name: its field's last part, or the last two where that is shared
-    (contact.stiffness_N_per_m and catenary.messenger_support.stiffness_N_per_m)."""
-    leaf = field.split(".")[-1]
-    shared = sum(f.split(".")[-1] == leaf for f, *_ in INPUTS.values()) > 1
-    return "_".join(field.split(".")[-2:]) if shared and not field.startswith("contact.") else leaf
 
 
 def statistics_of(row: dict, pole_m: float) -> dict:
@@ -83,7 +79,6 @@ def run(quick: bool, out: Path, samples: int) -> tuple[dict, dict]:
     case = ROOT / "tests" / "data" / "short_curve.toml" if quick else ROOT / "cases" / "curve_insertion" / "r4000.toml"
     plan = variants(quick, samples)
     for v in plan:
-        v.pop("_input", None)
         if not quick:
             v.setdefault("run.dt_s", 0.0014)  # the converged step, but for the time step's own variant
     jobs = plan_sweep([case], [], variants=plan)
@@ -106,8 +101,8 @@ def main(argv=None):
     base = stats["baseline"]
     print("baseline: " + ", ".join(f"{lab} {base[k]:.2f}" for k, lab in STATS))
     swings = {}
-    for label, (field, lo, hi, _) in (dict(list(INPUTS.items())[:2]) if quick else INPUTS).items():
-        lo_s, hi_s = stats[f"{key_of(field)}_low"], stats[f"{key_of(field)}_high"]
+    for key, (label, _, lo, hi, _) in inputs_of(quick).items():
+        lo_s, hi_s = stats[f"{key}_low"], stats[f"{key}_high"]
         swings[label] = {k: max(lo_s[k], hi_s[k], base[k]) - min(lo_s[k], hi_s[k], base[k]) for k, _ in STATS}
         print(f"{label:26s} {lo:g} -> {hi:g}: " + "; ".join(
             f"{lab} {lo_s[k]:.2f} / {base[k]:.2f} / {hi_s[k]:.2f} (swing {swings[label][k]:.2f})" for k, lab in STATS))

@@ -128,11 +128,25 @@ def droppers(case: Case, mesh: Mesh) -> Droppers:
 
 
 def ground_bars(nodes: np.ndarray, e: np.ndarray, L: np.ndarray, EA: float, F: np.ndarray,
-                mass: float, n: int) -> tuple[sp.csr_matrix, sp.csr_matrix]:
-    """Bars from wire nodes to fixed hinges (steady arms): K and M on the node translations."""
+                mass: float, n: int, support: np.ndarray | None = None) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+    """Bars from wire nodes to their hinges (steady arms): K and M on the node translations.
+    support (A, 3, 3): each hinge's support stiffness [N/m] (global axes), in series with
+    its bar (massless: the hinge's own motion condensed out); None: the hinges fixed."""
     K, M = bar_matrices(e, L, np.full(len(L), EA), F, np.full(len(L), mass))
+    k = K[:, :3, :3] if support is None else series_stiffness(K[:, :3, :3], support)
     dofs = node_dofs(nodes[:, None], range(3))
-    return scatter(K[:, :3, :3], dofs, n), scatter(M[:, :3, :3], dofs, n)
+    return scatter(k, dofs, n), scatter(M[:, :3, :3], dofs, n)
+
+
+def series_stiffness(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Two springs in series (..., 3, 3) [N/m]: a (a + b)^-1 b, the stiffness of a then b
+    with the point between them free and massless (symmetric for symmetric a, b).
+
+    >>> k = series_stiffness(np.eye(3)[None] * 2.0, np.eye(3)[None] * 2.0)
+    >>> float(k[0, 0, 0]), float(k[0, 0, 1])
+    (1.0, 0.0)
+    """
+    return a @ np.linalg.solve(a + b, b)
 
 
 def ground_springs(nodes: np.ndarray, k: float, n: int) -> sp.csr_matrix:

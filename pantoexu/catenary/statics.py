@@ -225,7 +225,8 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh) -> StaticSt
     e_arm = R_cw / F_arm[:, None]
     hinge = mesh.xyz[arm_nodes] + cat.steady_arm.length_m * e_arm
     L_arm = np.full(len(arm_nodes), cat.steady_arm.length_m)
-    K_arm, M_arm = ground_bars(arm_nodes, e_arm, L_arm, cat.steady_arm.EA_N, F_arm, cat.steady_arm.mass_kg, n)
+    K_arm, M_arm = ground_bars(arm_nodes, e_arm, L_arm, cat.steady_arm.EA_N, F_arm, cat.steady_arm.mass_kg, n,
+                               support_stiffness(cat.steady_arm, track, layout, mesh))
     K_ms = ground_springs(mw_nodes, cat.messenger_support.stiffness_N_per_m, n)
     f_rel = f.copy()
     f_rel[node_dofs(arm_nodes, range(3)).ravel()] += R_cw.ravel()
@@ -255,6 +256,20 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh) -> StaticSt
                        float(np.max(np.linalg.norm(dev, axis=1))),
                        _blowout(case, track, layout, mesh, rel.u - still.u) if windy else (),
                        _max_lateral(case, track, mesh, rel.u) if windy else None)
+
+
+def support_stiffness(arm, track, layout, mesh) -> np.ndarray | None:
+    """Each steady arm's support stiffness (A, 3, 3) [N/m] in global axes: the case's
+    [along the track, across it, vertical] in the pole's horizontal track axes; None for
+    a rigid support."""
+    if arm.support_stiffness_N_per_m is None:
+        return None
+    A = track.frame(layout.pole_s_m[[a.pole for a in mesh.arms]])
+    z = np.array([0.0, 0.0, 1.0])
+    along = A[:, :, 0] - (A[:, :, 0] @ z)[:, None] * z
+    along /= np.linalg.norm(along, axis=1)[:, None]
+    R = np.stack([along, np.cross(z, along), np.broadcast_to(z, along.shape)], axis=2)  # columns: axes
+    return np.einsum("aij,j,akj->aik", R, np.asarray(arm.support_stiffness_N_per_m, float), R)
 
 
 def _support_offsets(inst, track, layout, mesh, K_arm, K_ms) -> np.ndarray:
