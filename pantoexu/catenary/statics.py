@@ -258,17 +258,22 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh) -> StaticSt
                        _max_lateral(case, track, mesh, rel.u) if windy else None)
 
 
-def support_stiffness(arm, track, layout, mesh) -> np.ndarray | None:
-    """Each steady arm's support stiffness (A, 3, 3) [N/m] in global axes: the case's
-    [along the track, across it, vertical] in the pole's horizontal track axes; None for
-    a rigid support."""
-    if arm.support_stiffness_N_per_m is None:
-        return None
+def _pole_axes(track, layout, mesh) -> np.ndarray:
+    """Each steady arm's pole axes (A, 3, 3), columns global: along the track and across it
+    (left), both horizontal, and vertical."""
     A = track.frame(layout.pole_s_m[[a.pole for a in mesh.arms]])
     z = np.array([0.0, 0.0, 1.0])
     along = A[:, :, 0] - (A[:, :, 0] @ z)[:, None] * z
     along /= np.linalg.norm(along, axis=1)[:, None]
-    R = np.stack([along, np.cross(z, along), np.broadcast_to(z, along.shape)], axis=2)  # columns: axes
+    return np.stack([along, np.cross(z, along), np.broadcast_to(z, along.shape)], axis=2)
+
+
+def support_stiffness(arm, track, layout, mesh) -> np.ndarray | None:
+    """Each steady arm's support stiffness (A, 3, 3) [N/m] in global axes: the case's
+    [along the track, across it, vertical] in the pole's axes; None for a rigid support."""
+    if arm.support_stiffness_N_per_m is None:
+        return None
+    R = _pole_axes(track, layout, mesh)
     return np.einsum("aij,j,akj->aik", R, np.asarray(arm.support_stiffness_N_per_m, float), R)
 
 
@@ -276,7 +281,7 @@ def _support_offsets(inst, track, layout, mesh, K_arm, K_ms) -> np.ndarray:
     """The loads [N] (n_dofs,) of supports mounted off their design place: each steady arm
     is a linear bar to its hinge and the messenger's support a spring to its point, so
     moving them by d is the load K d on the wires. stagger_errors_mm moves the steady
-    arm's hinge along the track's horizontal left normal at the pole; height_errors_mm
+    arm's hinge across the track (horizontally, left +) at the pole; height_errors_mm
     moves the cantilever up, the messenger's support and the arm's hinge together."""
     if not (inst.stagger_errors_mm or inst.height_errors_mm):
         return np.zeros(mesh.n_dofs)
@@ -284,13 +289,10 @@ def _support_offsets(inst, track, layout, mesh, K_arm, K_ms) -> np.ndarray:
     mw_nodes = np.array([a.mw_node for a in mesh.arms], int)
     lateral = np.asarray(inst.stagger_errors_mm or [0.0] * len(arm_nodes)) * 1e-3
     up = np.asarray(inst.height_errors_mm or [0.0] * len(arm_nodes)) * 1e-3
-    eta = track.frame(layout.pole_s_m[[a.pole for a in mesh.arms]])[:, :, 1]
-    eta[:, 2] = 0.0
-    eta /= np.linalg.norm(eta, axis=1)[:, None]
-    z = np.array([0.0, 0.0, 1.0])
+    R = _pole_axes(track, layout, mesh)
     d_arm, d_mw = np.zeros(mesh.n_dofs), np.zeros(mesh.n_dofs)
-    d_arm[node_dofs(arm_nodes, range(3))] = lateral[:, None] * eta + up[:, None] * z
-    d_mw[node_dofs(mw_nodes, range(3))] = up[:, None] * z
+    d_arm[node_dofs(arm_nodes, range(3))] = lateral[:, None] * R[:, :, 1] + up[:, None] * R[:, :, 2]
+    d_mw[node_dofs(mw_nodes, range(3))] = up[:, None] * R[:, :, 2]
     return K_arm @ d_arm + K_ms @ d_mw
 
 
