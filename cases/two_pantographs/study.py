@@ -6,7 +6,7 @@
    pantograph's offset, 50-250 m in 25 m steps at 300 km/h, plus 85 m at 250 km/h (the
    TSI spacing for 120-250 km/h), 400 m (far behind) and the one-pantograph straight
    case at the same step and window (the reference: a pantograph alone);
-2. runs it on both cores (pantoexu.sweep, one process per core);
+2. runs it on both cores (pantoexu.sweep, one Dask worker per core);
 3. prints, per spacing, the trailing and the leading pantograph's sigma, F_max and
    contact loss in 660-770 m, and what a wave-arrival estimate predicts (below);
 4. writes the figure (default notes/figures/two_pantographs/spacing.png).
@@ -38,7 +38,8 @@ OFFSETS_M = tuple(range(50, 251, 25))
 
 
 def plan(quick: bool):
-    """The sweep's jobs: (label, speed, offset) per job, and the jobs."""
+    """The sweep's jobs: the train at every spacing (and 85 m at 250 km/h), and one
+    pantograph alone; quick: the 4-span test line at two spacings and alone."""
     from pantoexu.sweep import Variation, plan_sweep
 
     if quick:
