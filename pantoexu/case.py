@@ -21,13 +21,19 @@ from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from .catenary.registration import SUPPORT_DAMPING_RATIO, default_support
 from .rules import rule_names
+from .turbulence import SPECTRA
 
 
 # the largest compression of a pantograph stage under its static force [m]
 MAX_STAGE_STROKE_M = 0.1
 # the range of a steady arm's support stiffness per direction [N/m] (registration hardware)
 MIN_SUPPORT_STIFFNESS, MAX_SUPPORT_STIFFNESS = 1e2, 1e9
+# the largest damping of that support per direction [N s/m] and mass at its hinge [kg]
+MAX_SUPPORT_DAMPING, MAX_REGISTRATION_MASS_KG = 1e5, 10.0
+# the directions the pantograph's base moves in relative to the track frame
+DIRECTIONS = ("lateral", "vertical", "roll")
 # the largest installation error a case may give [mm]
 MAX_INSTALLATION_ERROR_MM = 100.0
 # the least distance between two raised pantographs [m]: a head is ~0.5 m long along the track
@@ -134,20 +140,28 @@ class Droppers:
     EA_N: float
     cw_clamp_kg: float
     mw_clamp_kg: float
+    diameter_m: float = 0.005  # for the wind's drag on them (a 10 mm^2 bronze strand: ~4-5 mm)
 
 
 @dataclass(frozen=True)
 class SteadyArm:
-    """The steady arm: a pre-stressed bar from the contact wire to its hinge [m, kg, N].
-    support_stiffness_N_per_m: the stiffness of what holds the hinge (registration arm,
-    cantilever), along the track, across it (horizontal) and vertically, in series with
-    the arm; None: the hinge is fixed (the registration rigid)."""
+    """The steady arm: a pre-stressed bar from the contact wire to its hinge [m, kg, N],
+    and what holds the hinge (the registration tube on the cantilever).
+
+    support_stiffness_N_per_m, support_damping_Ns_per_m: the support's spring and damper
+    along the track, across it (horizontal) and vertically, in series with the arm [N/m,
+    N s/m]; registration_mass_kg: the mass moving with the hinge besides half the arm
+    (the tube's tip and the fitting). The default is the registration tube's estimate
+    (catenary.registration.default_support); support_stiffness_N_per_m = None (the file's
+    "rigid"): the hinge fixed in space, no damping or mass."""
 
     length_m: float
     mass_kg: float
     EA_N: float
     clamp_kg: float
     support_stiffness_N_per_m: tuple[float, float, float] | None = None
+    support_damping_Ns_per_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    registration_mass_kg: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -289,20 +303,55 @@ class SineMotion:
 
 
 @dataclass(frozen=True)
+class MotionTable:
+    """The base's offsets from the track frame tabulated against axis "time" (the train's
+    time [s]) or "track" (the pantograph's position s [m]) at x: lateral [m] along eta_t,
+    vertical [m] along zeta_t, roll [rad] about xi_t (pantoexu.excitation)."""
+
+    axis: str
+    x: tuple[float, ...]
+    lateral_m: tuple[float, ...]
+    vertical_m: tuple[float, ...]
+    roll_rad: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class MotionPSD:
+    """A stationary random motion of the base in one direction from its one-sided PSD
+    psd [m^2/Hz, for roll rad^2/Hz] at frequency_hz (log-log between them), as
+    `harmonics` sines drawn from `seed` (pantoexu.excitation)."""
+
+    direction: str
+    frequency_hz: tuple[float, ...]
+    psd: tuple[float, ...]
+    harmonics: int = 200
+    seed: int = 0
+
+
+@dataclass(frozen=True)
 class BaseExcitation:
-    """The car body's motion under the pantograph: a sum of sines (none: the base follows
-    the track exactly)."""
+    """The car body's motion under the pantograph: a sum of sines, a table and random
+    motions from PSDs (none: the base follows the track exactly)."""
 
     sines: tuple[SineMotion, ...] = ()
+    table: MotionTable | None = None
+    psds: tuple[MotionPSD, ...] = ()
+
+    @property
+    def active(self) -> bool:
+        return bool(self.sines or self.psds or self.table is not None)
 
 
 @dataclass(frozen=True)
 class WindSpec:
-    """A steady crosswind (method.md 12): mean speed [m/s] (0: none), horizontal direction
-    from the track's left normal [rad] (0: across the track towards its left; positive
-    turns it towards the direction of travel), air density [kg/m^3], the wires' drag
-    coefficients, and the usable half-length of the strip [m] the blown-out contact wire
-    must stay within (EN 50119's permissible lateral deviation)."""
+    """A crosswind (method.md 12): mean speed [m/s] (0: none), horizontal direction from
+    the track's left normal [rad] (0: across the track towards its left; positive turns
+    it towards the direction of travel), air density [kg/m^3], the drag coefficients of
+    the wires and the droppers (0: no drag on the droppers), and the usable half-length
+    of the strip [m] the blown-out contact wire must stay within (EN 50119's permissible
+    lateral deviation). Turbulence: intensity sigma_u / U (0: steady wind only), the
+    along-wind spectrum ("kaimal" or "von_karman") with its integral length scale [m],
+    Davenport's coherence decay C (coh = exp(-C f dx / U)) and the field's seed."""
 
     mean_speed_m_per_s: float = 0.0
     direction_rad: float = 0.0
@@ -310,6 +359,12 @@ class WindSpec:
     cw_drag_coefficient: float = 1.0
     mw_drag_coefficient: float = 1.2
     usable_half_length_m: float = 0.4
+    dropper_drag_coefficient: float = 0.0
+    turbulence_intensity: float = 0.0
+    spectrum: str = "kaimal"
+    length_scale_m: float = 50.0
+    coherence_decay: float = 8.0
+    seed: int = 0
 
 
 @dataclass(frozen=True)
@@ -546,6 +601,7 @@ def _read_droppers(r: _Reader) -> Droppers:
         EA_N=r.number("EA_N", min=1e3, max=1e8, why="dropper wires of 10-25 mm^2: 1e5-3e6 N"),
         cw_clamp_kg=r.number("cw_clamp_kg", 0.0, min=0.0, max=5.0, why="dropper clamps weigh 0.1-1 kg"),
         mw_clamp_kg=r.number("mw_clamp_kg", 0.0, min=0.0, max=5.0, why="dropper clamps weigh 0.1-1 kg"),
+        diameter_m=r.number("diameter_m", 0.005, min=0.001, max=0.03, why="dropper wires: 3-10 mm"),
     )
     r.finish()
     return d
@@ -556,27 +612,42 @@ def _read_steady_arm(r: _Reader) -> SteadyArm:
                    r.number("mass_kg", 1.0, min=0.0, max=20.0, why="steady arms weigh 0.3-3 kg"),
                    r.number("EA_N", 1e7, min=1e3, max=1e10, why="a steady arm and its support: 1e4-1e8 N"),
                    r.number("clamp_kg", 0.2, min=0.0, max=5.0, why="steady-arm clamps weigh 0.1-1 kg"),
-                   _read_support_stiffness(r))
-    for key in ("support_damping_Ns_per_m", "registration_mass_kg"):
-        if r.has(key):
-            raise r.fail(key, r.raw(key), "the support's damping and mass are not modelled yet: only its "
-                                          "stiffness (support_stiffness_N_per_m)")
+                   *_read_support(r))
     r.finish()
     return sa
 
 
-def _read_support_stiffness(r: _Reader) -> tuple[float, float, float] | None:
-    """[along the track, across it, vertical] [N/m], each within what hardware has."""
-    v = r.numbers("support_stiffness_N_per_m", None, length=3)
-    if v is None:
-        return None
-    for x in v:
+def _read_support(r: _Reader) -> tuple:
+    """The hinge's support: stiffness [along, across, vertical] [N/m] or "rigid" (default:
+    the registration tube's estimate), damping [N s/m] (default: 2 % of critical with the
+    hinge's mass) and the registration mass [kg]."""
+    k_tube, _, m_tube = default_support()
+    if r.raw("support_stiffness_N_per_m", None) == "rigid":
+        for key in ("support_damping_Ns_per_m", "registration_mass_kg"):
+            if r.has(key):
+                raise r.fail(key, r.raw(key), "a rigid support (support_stiffness_N_per_m = \"rigid\") has no "
+                                              "damping or mass; give its stiffness to model them")
+        return None, (0.0, 0.0, 0.0), 0.0
+    if isinstance(r.raw("support_stiffness_N_per_m", None), str):
+        raise r.fail("support_stiffness_N_per_m", r.raw("support_stiffness_N_per_m"),
+                     "[along, across, vertical] in N/m, or \"rigid\" for a hinge fixed in space")
+    k = r.numbers("support_stiffness_N_per_m", list(k_tube), length=3)
+    for x in k:
         if not MIN_SUPPORT_STIFFNESS <= x <= MAX_SUPPORT_STIFFNESS:
-            raise r.fail("support_stiffness_N_per_m", list(v),
+            raise r.fail("support_stiffness_N_per_m", list(k),
                          f"each within {MIN_SUPPORT_STIFFNESS:g}-{MAX_SUPPORT_STIFFNESS:g} N/m, not {x:g} (a "
-                         f"registration arm gives 1e3-1e5 N/m in bending, 1e6-1e8 N/m along itself; omit the "
-                         f"field for a rigid support)")
-    return v
+                         f"registration arm gives 1e3-1e5 N/m in bending, 1e6-1e8 N/m along itself), or "
+                         f"\"rigid\" for a hinge fixed in space")
+    m = r.number("registration_mass_kg", m_tube, min=0.0, max=MAX_REGISTRATION_MASS_KG,
+                 why="a registration tube's tip and its fitting: 0.2-3 kg")
+    c = r.numbers("support_damping_Ns_per_m", None, length=3)
+    if c is None:
+        c = tuple(2 * SUPPORT_DAMPING_RATIO * math.sqrt(x * max(m, 1e-3)) for x in k)
+    for x in c:
+        if not 0.0 <= x <= MAX_SUPPORT_DAMPING:
+            raise r.fail("support_damping_Ns_per_m", list(c), f"each within 0-{MAX_SUPPORT_DAMPING:g} N s/m, "
+                                                              f"not {x:g}")
+    return tuple(k), tuple(c), m
 
 
 def _read_messenger_support(r: _Reader) -> MessengerSupport:
@@ -780,28 +851,84 @@ def _read_run(r: _Reader, line_m: float) -> RunSpec:
 
 
 def _read_base_excitation(r: _Reader, run: RunSpec) -> BaseExcitation:
-    """[base_excitation] with [[base_excitation.sine]] entries: direction, amplitude_m (or
-    amplitude_deg for roll), frequency_hz, phase_deg."""
+    """[base_excitation]: [[base_excitation.sine]] entries (direction, amplitude_m or
+    amplitude_deg for roll, frequency_hz, phase_deg), a [base_excitation.table] and
+    [[base_excitation.psd]] entries."""
+    reach = min(run.filter_hz, 0.05 / run.dt_s)
+    why = f"at most the filter's {run.filter_hz:g} Hz and 20 steps per period at dt_s = {run.dt_s:g} s"
     sines = []
     for t in r.tables("sine"):
-        d = t.text("direction", choices=("vertical", "lateral", "roll"))
+        d = t.text("direction", choices=DIRECTIONS)
         if d == "roll":
             amp = math.radians(t.number("amplitude_deg", min=-10.0, max=10.0, why="car bodies roll by a few degrees"))
         else:
             amp = t.number("amplitude_m", min=-0.2, max=0.2, why="car bodies move by tens of millimetres")
-        reach = min(run.filter_hz, 0.05 / run.dt_s)
-        f = t.number("frequency_hz", positive=True, max=reach,
-                     why=f"at most the filter's {run.filter_hz:g} Hz and 20 steps per period at dt_s = {run.dt_s:g} s")
+        f = t.number("frequency_hz", positive=True, max=reach, why=why)
         sines.append(SineMotion(d, amp, f, math.radians(t.number("phase_deg", 0.0))))
         t.finish()
+    table = _read_motion_table(r.sub("table")) if r.has("table") else None
+    psds = tuple(_read_motion_psd(t, reach, why) for t in r.tables("psd"))
     r.finish()
-    return BaseExcitation(tuple(sines))
+    return BaseExcitation(tuple(sines), table, psds)
+
+
+def _read_motion_table(t: _Reader) -> MotionTable:
+    """[base_excitation.table]: time_s or s_m, and lateral_m, vertical_m, roll_deg (any of
+    them, each as long, at least one)."""
+    if t.has("time_s") == t.has("s_m"):
+        raise t.fail("time_s", t.raw("time_s", None), "give the table's axis: time_s (the train's time) or s_m "
+                                                      "(along the track), one of them")
+    key = "time_s" if t.has("time_s") else "s_m"
+    x = t.numbers(key, min_length=4)
+    if any(b <= a for a, b in zip(x, x[1:])):
+        raise t.fail(key, list(x), "must increase strictly (at least 4 points for the spline)")
+    cols = {}
+    for name, bound, why in (("lateral_m", 0.2, "car bodies move by tens of millimetres"),
+                             ("vertical_m", 0.2, "car bodies move by tens of millimetres"),
+                             ("roll_deg", 10.0, "car bodies roll by a few degrees")):
+        v = t.numbers(name, None)
+        if v is None:
+            continue
+        if len(v) != len(x):
+            raise t.fail(name, f"{len(v)} values", f"one per {key} entry: {len(x)}")
+        if max(abs(y) for y in v) > bound:
+            raise t.fail(name, max(v, key=abs), f"within +-{bound:g} ({why})")
+        cols[name] = v
+    if not cols:
+        raise t.fail("vertical_m", None, "the table needs lateral_m, vertical_m or roll_deg")
+    t.finish()
+    zero = (0.0,) * len(x)
+    return MotionTable("time" if key == "time_s" else "track", tuple(x), cols.get("lateral_m", zero),
+                       cols.get("vertical_m", zero), tuple(math.radians(y) for y in cols.get("roll_deg", zero)))
+
+
+def _read_motion_psd(t: _Reader, reach: float, why: str) -> MotionPSD:
+    """[[base_excitation.psd]]: direction, frequency_hz, psd_m2_per_hz (psd_deg2_per_hz for
+    roll), harmonics, seed."""
+    d = t.text("direction", choices=DIRECTIONS)
+    f = t.numbers("frequency_hz", min_length=2)
+    if f[0] <= 0 or any(b <= a for a, b in zip(f, f[1:])):
+        raise t.fail("frequency_hz", list(f), "positive and increasing strictly")
+    if f[-1] > reach:
+        raise t.fail("frequency_hz", list(f), f"its band must end below {reach:g} Hz ({why})")
+    key = "psd_deg2_per_hz" if d == "roll" else "psd_m2_per_hz"
+    S = t.numbers(key, length=len(f))
+    if any(not x > 0 for x in S):
+        raise t.fail(key, list(S), "positive (log-log interpolation)")
+    if d == "roll":
+        S = tuple(x * math.radians(1.0) ** 2 for x in S)
+    psd = MotionPSD(d, tuple(f), tuple(S), int(t.number("harmonics", 200, min=10, max=5000, integer=True)),
+                    int(t.number("seed", 0, min=0, max=2**32 - 1, integer=True)))
+    t.finish()
+    return psd
 
 
 def _read_wind(r: _Reader, strip_half_m: float) -> WindSpec:
-    """[wind]: the steady crosswind (defaults in WindSpec; the drag coefficients are the
-    usual design values for a grooved contact wire, 1.0, and a stranded messenger, 1.2,
-    within the 0.8-1.3 of round conductors: uncertain by about 20 %)."""
+    """[wind]: the crosswind (defaults in WindSpec; the drag coefficients are the usual
+    design values for a grooved contact wire, 1.0, and a stranded messenger, 1.2, within
+    the 0.8-1.3 of round conductors: uncertain by about 20 %; none on the droppers unless
+    given). The turbulence's length scale defaults to EN 1991-1-4's L(z) = 300 (z/200)^a
+    at z = 6 m over open terrain (z0 = 0.05 m, a = 0.52): ~50 m."""
     w = WindSpec(
         mean_speed_m_per_s=r.number("mean_speed_m_per_s", 0.0, min=0.0, max=60.0,
                                     why="design winds on overhead lines are up to ~40 m/s"),
@@ -812,11 +939,19 @@ def _read_wind(r: _Reader, strip_half_m: float) -> WindSpec:
         mw_drag_coefficient=r.number("mw_drag_coefficient", 1.2, min=0.3, max=2.5, why="round wires: 0.8-1.3"),
         usable_half_length_m=r.number("usable_half_length_m", min(0.4, strip_half_m), positive=True,
                                       max=strip_half_m, why=f"at most half the strip, {strip_half_m:g} m"),
+        dropper_drag_coefficient=r.number("dropper_drag_coefficient", 0.0, min=0.0, max=2.5,
+                                          why="round wires: 0.8-1.3; 0 for no drag on the droppers"),
+        turbulence_intensity=r.number("turbulence_intensity", 0.0, min=0.0, max=0.5,
+                                      why="open terrain near the ground: 0.1-0.3"),
+        spectrum=r.text("spectrum", "kaimal", choices=SPECTRA),
+        length_scale_m=r.number("length_scale_m", 50.0, min=5.0, max=500.0,
+                                why="EN 1991-1-4: 300 (z/200)^alpha, ~50 m at the wires' height"),
+        coherence_decay=r.number("coherence_decay", 8.0, min=1.0, max=30.0, why="Davenport's C: 7-10"),
+        seed=int(r.number("seed", 0, min=0, max=2**32 - 1, integer=True)),
     )
-    for key in ("turbulence_intensity", "spectrum", "length_scale_m", "coherence_decay", "seed"):
-        if r.has(key):
-            raise r.fail(key, r.raw(key), "turbulent wind is not implemented yet: only the steady wind "
-                                          "(mean_speed_m_per_s, direction_deg, drag coefficients)")
+    if w.turbulence_intensity > 0 and w.mean_speed_m_per_s == 0:
+        raise r.fail("turbulence_intensity", w.turbulence_intensity,
+                     "turbulence needs a mean wind: give mean_speed_m_per_s > 0")
     r.finish()
     return w
 
@@ -871,7 +1006,20 @@ def _check_consistency(case: Case) -> tuple[str, ...]:
         raise CaseError(f, "run.start_m", run.start_m, "the pantograph must start before the window")
     if cat.span_lengths_m is not None:
         check_start(case, cat.start_s_m, cat.start_s_m + sum(cat.span_lengths_m))
-    return _check_wave_speed(case)
+    return _check_wave_speed(case) + _check_motion_table(case)
+
+
+def _check_motion_table(case: Case) -> tuple[str, ...]:
+    """A base-motion table that does not cover the line holds its end values: a warning."""
+    tb = case.base_excitation.table
+    if tb is None:
+        return ()
+    end = case.track.length_m if tb.axis == "track" else case.track.length_m / (case.run.speed_kmh / 3.6)
+    unit = "m" if tb.axis == "track" else "s"
+    if tb.x[0] > 0.0 or tb.x[-1] < end:
+        return (f"{case.file}: base_excitation.table covers {tb.x[0]:g}-{tb.x[-1]:g} {unit} of 0-{end:g} {unit}; "
+                f"beyond it the base holds the table's end values",)
+    return ()
     if cat.sections:
         secs = sorted(cat.sections, key=lambda s: s.first_pole)
         for a, b in zip(secs, secs[1:]):
@@ -995,6 +1143,14 @@ def set_field(data: dict, path: str, value: Any, file: str) -> None:
     node[keys[-1]] = value
 
 
+def _steady_arm_data(arm: SteadyArm) -> dict:
+    d = {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(arm).items()}
+    if arm.support_stiffness_N_per_m is None:
+        d.update(support_stiffness_N_per_m="rigid")
+        del d["support_damping_Ns_per_m"], d["registration_mass_kg"]
+    return d
+
+
 def case_data(case: Case) -> dict:
     """The TOML document of a Case, such that parse_case(case_data(case)) == case: a case
     built or changed in code, written as a case file (output.toml_text) or re-checked.
@@ -1006,8 +1162,7 @@ def case_data(case: Case) -> dict:
     cat, run = case.catenary, case.run
     c = {"contact_wire": asdict(cat.contact_wire), "messenger_wire": asdict(cat.messenger_wire),
          "droppers": _lists(asdict(cat.droppers)),
-         "steady_arm": {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(cat.steady_arm).items()
-                        if v is not None},
+         "steady_arm": _steady_arm_data(cat.steady_arm),
          "messenger_support": asdict(cat.messenger_support)}
     c.update({k: getattr(cat, k) for k in ("contact_wire_height_m", "encumbrance_m", "rayleigh_alpha_1ps",
                                            "rayleigh_beta_s", "start_s_m", "pole_side", "elements_between_droppers")})
@@ -1042,11 +1197,24 @@ def case_data(case: Case) -> dict:
         w = asdict(case.wind)
         w["direction_deg"] = math.degrees(w.pop("direction_rad"))
         d["wind"] = w
-    if case.base_excitation.sines:
-        d["base_excitation"] = {"sine": [
-            {"direction": m.direction, "frequency_hz": m.frequency_hz, "phase_deg": math.degrees(m.phase_rad)}
-            | ({"amplitude_deg": math.degrees(m.amplitude)} if m.direction == "roll" else {"amplitude_m": m.amplitude})
-            for m in case.base_excitation.sines]}
+    if case.base_excitation.active:
+        d["base_excitation"] = _base_excitation_data(case.base_excitation)
+    return d
+
+
+def _base_excitation_data(exc: BaseExcitation) -> dict:
+    d: dict[str, Any] = {"sine": [
+        {"direction": m.direction, "frequency_hz": m.frequency_hz, "phase_deg": math.degrees(m.phase_rad)}
+        | ({"amplitude_deg": math.degrees(m.amplitude)} if m.direction == "roll" else {"amplitude_m": m.amplitude})
+        for m in exc.sines]}
+    if exc.table is not None:
+        tb = exc.table
+        d["table"] = {"time_s" if tb.axis == "time" else "s_m": list(tb.x), "lateral_m": list(tb.lateral_m),
+                      "vertical_m": list(tb.vertical_m), "roll_deg": [math.degrees(y) for y in tb.roll_rad]}
+    d["psd"] = [{"direction": p.direction, "frequency_hz": list(p.frequency_hz),
+                 ("psd_deg2_per_hz" if p.direction == "roll" else "psd_m2_per_hz"):
+                     [x / math.radians(1.0) ** 2 for x in p.psd] if p.direction == "roll" else list(p.psd),
+                 "harmonics": p.harmonics, "seed": p.seed} for p in exc.psds]
     return d
 
 

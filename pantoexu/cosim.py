@@ -37,8 +37,9 @@ from .catenary.beam import local_axes
 from .catenary.statics import StaticState
 from .constants import G, NEWMARK_BETA, NEWMARK_GAMMA
 from . import interrupt
+from .excitation import max_frequency_hz
 from .passage import (Recorder, Run, SimulationError, SnapshotRecorder, base_pose, quasi_static_contact, solver_inputs,
-                      strip_ends, train_run)
+                      strip_ends, train_run, train_time_s)
 
 BETA, GAMMA = NEWMARK_BETA, NEWMARK_GAMMA
 TOL_M = 1e-7  # dropper elongation change that ends the slack iteration
@@ -92,6 +93,26 @@ class _Wire:
         return None
 
 
+def penalty_forces(gap_lin, Cm, Kp):
+    """Forces f >= 0 with f_i = Kp max(0, -(gap_lin + Cm f)_i) for contact points whose
+    linear-step gaps are gap_lin [m] and mutual compliances Cm [m/N] (an active set on a
+    few points)."""
+    n = len(gap_lin)
+    active = gap_lin < 0
+    for _ in range(2 * n + 2):
+        f = np.zeros(n)
+        if active.any():
+            idx = np.flatnonzero(active)
+            A = np.eye(len(idx)) + Kp * Cm[np.ix_(idx, idx)]
+            f[idx] = np.linalg.solve(A, -Kp * gap_lin[idx])
+        gap = gap_lin + Cm @ f
+        new = (gap < 0) & ~((f < 0) & active)
+        if np.array_equal(new, active) and np.all(f >= 0):
+            return f
+        active = new
+    return np.maximum(f, 0.0)
+
+
 class CoSimulation:
     """The reference: same inputs and Run as the monolithic model."""
 
@@ -119,6 +140,7 @@ class CoSimulation:
         self.C = st.C[free][:, free].tocsr()
         self.K = st.K[free][:, free].tocsr()
         self.f0 = st.f0[free]
+        self.turbulence = st.turbulence
         self.lu = splu((self.K + GAMMA / (BETA * h) * self.C + 1 / (BETA * h * h) * self.M).tocsc())
         n_all = st.mesh.n_dofs
         self.pos = np.full(n_all, -1)
@@ -166,7 +188,14 @@ class CoSimulation:
             hits.append((w, e, xi, N))
         return hits
 
-    def _catenary_step(self, strips, r_w, Kp):
+    def _load(self, t: float) -> np.ndarray:
+        """The catenary's load at time t besides contact and droppers: f0 and the turbulent
+        wind's drag (pantoexu.wind)."""
+        if self.turbulence is None:
+            return self.f0
+        return self.f0 + self.turbulence.load(float(train_time_s(self.state, self.passage, t)))[self.free]
+
+    def _catenary_step(self, t1, strips, r_w, Kp):
         """Advance u, v, a to t_{n+1} with contact against each pantograph's strip
         (ra, rb, zeta) of `strips`. Returns per pantograph the contact force of each wire,
         the lateral position of the contact point on the strip and the number of wires
@@ -174,7 +203,7 @@ class CoSimulation:
         h = self.passage.dt_s
         M, C = self.M, self.C
         u, v, a = self.u, self.v, self.a
-        rhs = self.f0 + M @ (u / (BETA * h * h) + v / (BETA * h) + (0.5 / BETA - 1) * a) \
+        rhs = self._load(t1) + M @ (u / (BETA * h * h) + v / (BETA * h) + (0.5 / BETA - 1) * a) \
             + C @ (GAMMA / (BETA * h) * u + (GAMMA / BETA - 1) * v + h * (0.5 * GAMMA / BETA - 1) * a)
         of = [self._contact_geometry(u, ra, rb, zeta, r_w, wires) for (ra, rb, zeta), wires in
               zip(strips, self.wires_of)]
@@ -196,7 +225,7 @@ class CoSimulation:
             # penalty contact, exact for the linear step: gap_i = gap_lin_i + sum_j c_ij f_j
             gap_lin = np.array([self._gap(x0[i], hits[i], u_lin, strip_of[i][0], strip_of[i][2], r_w)
                                 for i in range(len(hits))])
-            f = self._penalty(gap_lin, Cm, Kp)
+            f = penalty_forces(gap_lin, Cm, Kp)
             return (u_lin + sum(fj * cj for fj, cj in zip(f, cols))) if len(hits) else u_lin, f
 
         u_new, f = self._settle_droppers(solve, u, v, a)
@@ -247,24 +276,6 @@ class CoSimulation:
         w, e, xi, N = hit
         r_c = x0 + N @ self._full(u)[w.dofs(e)]
         return float((r_c - ra) @ zeta) - r_w
-
-    @staticmethod
-    def _penalty(gap_lin, Cm, Kp):
-        """Forces f >= 0 with f_i = Kp max(0, -(gap_lin + Cm f)_i); active set on a few points."""
-        n = len(gap_lin)
-        active = gap_lin < 0
-        for _ in range(2 * n + 2):
-            f = np.zeros(n)
-            if active.any():
-                idx = np.flatnonzero(active)
-                A = np.eye(len(idx)) + Kp * Cm[np.ix_(idx, idx)]
-                f[idx] = np.linalg.solve(A, -Kp * gap_lin[idx])
-            gap = gap_lin + Cm @ f
-            new = (gap < 0) & ~((f < 0) & active)
-            if np.array_equal(new, active) and np.all(f >= 0):
-                return f
-            active = new
-        return np.maximum(f, 0.0)
 
     def _lateral(self, hits, f, u, ra, rb):
         ab = rb - ra
@@ -317,7 +328,7 @@ class CoSimulation:
             interrupt.check(k * h, float(pas.s_at(k * h)))
             z3 = [bdf.head_at(t1) for bdf in self.pantographs]
             strips = [self._strip(j, t1, z) for j, z in enumerate(z3)]
-            contacts = self._catenary_step(strips, r_w, Kp)
+            contacts = self._catenary_step(t1, strips, r_w, Kp)
             arm = self.u[self.arm_pos] - self.arm_static
             for j, ((wire_force, _, n_hits), bdf) in enumerate(zip(contacts, self.pantographs)):
                 self._check(j, t1, float(wire_force.sum()), n_hits, arm, z3[j] - bdf.z_ref[2])
@@ -360,7 +371,7 @@ class CoSimulation:
                 b += bb[self.free] * F / len(hits)
                 wire_force0[wires.index(w)] += F / len(hits)
             forces.append(wire_force0)
-        r = self.f0 + b + self._slack_load_static() - self.K @ self.u - self.C @ self.v
+        r = self._load(0.0) + b + self._slack_load_static() - self.K @ self.u - self.C @ self.v
         self.a = splu(self.M.tocsc()).solve(r)
         return forces
 
@@ -405,7 +416,7 @@ class PantographBDF:
         """pas: the pantograph's own passage; z3_m [m], force_N [N]: its static start."""
         self.pant = pant
         st = state
-        if state.case.base_excitation.sines:
+        if state.case.base_excitation.active:
             self._excited_base(state, pant, pas)
         else:
             self._track_base(state, pant, pas)
@@ -442,7 +453,7 @@ class PantographBDF:
     def _excited_base(self, st, pant, pas):
         """The same for an excited base, from its pose in time: splines through it on a grid
         fine for the track (0.25 m) and for the fastest sine (40 samples per period)."""
-        f_max = max(m.frequency_hz for m in st.case.base_excitation.sines)
+        f_max = max_frequency_hz(st.case.base_excitation, pas.speed_mps)
         h = min(0.25 / pas.speed_mps, 1.0 / (40.0 * f_max))
         t = np.arange(0.0, pas.duration_s + 2 * pas.dt_s + 2 * h, h)
         s = np.clip(pas.s_at(t), 0.0, st.track.length_m)

@@ -16,15 +16,17 @@ from .catenary.mesh import Mesh, build_mesh
 from .catenary.statics import StaticState
 from .catenary.statics import initialise as _initialise
 from .layout import Layout, build_layout
+from .options import TurbulenceOptions
 from .track import Track
 
 
-def initialise(case: Case) -> StaticState:
+def initialise(case: Case, turbulence: TurbulenceOptions = TurbulenceOptions()) -> StaticState:
     """Track, layout, mesh and static initialisation of `case`, which is checked first as a
-    case file would be (a Case built or changed in code too: case.check_case)."""
+    case file would be (a Case built or changed in code too: case.check_case);
+    `turbulence`: how the turbulent wind's field is sampled."""
     case = check_case(case)
     track, layout, mesh = _geometry(case)
-    return _initialise(case, track, layout, mesh)
+    return _initialise(case, track, layout, mesh, turbulence)
 
 
 def _geometry(case: Case) -> tuple[Track, Layout, Mesh]:

@@ -14,7 +14,9 @@ droppers' loads, Assemble, set the solver, solve. The parts:
   pantograph, each at its own offset behind the leading one, with its own contact;
 - the droppers (dynamics.droppers): compensating loads f^d = N0 + k (e + beta e') on
   slack droppers (method.md 4);
-- the contact (dynamics.contact_loads): the strip-wire penalty contact (method.md 8).
+- the contact (dynamics.contact_loads): the strip-wire penalty contact (method.md 8);
+- the turbulent wind (dynamics.wind): its drag set into the catenary's load each step
+  (the mean wind is in the static state).
 
 The contact forces and the slack droppers' loads are computed from the current Newton
 iterate in Exudyn's pre-Newton residual function, so they are implicit, and solved with
@@ -61,6 +63,7 @@ from .dynamics.record import PassageRecord
 from .dynamics.settings import solver_settings
 from .dynamics.step_loads import StepLoads
 from .dynamics.views import StateViews
+from .dynamics.wind import WindPart
 from .errors import SimulationError, UserItemError
 from .options import ModelOptions
 from .passage import QuasiStaticContact, Run, quasi_static_contact, rigid_wire_head_height, solver_inputs, train_run
@@ -138,6 +141,8 @@ class MonolithicModel:
         self.mbs = self.SC.AddSystem()
         for part in (self.catenary, *self.pantographs, *self.contacts, self.droppers):
             part.add_to(self.mbs)
+        self.wind = WindPart(state, self.cat, self.passage)
+        self.wind.add_to(self.mbs, self.catenary.object)
         self._user_items = self._add_user_items(on_build)
         self._assemble()
         self._index()
@@ -268,6 +273,7 @@ class MonolithicModel:
         try:
             # loads at t = 0 enter the initial accelerations; a handed-over state has
             # responded to its loads (not a predictor)
+            self.wind.before_step(0.0)
             self._pre_newton(mbs, 0.0, 0 if self.handover is None else 1, 0)
             ok = self._solve()
         except DropperSlotsFull:
@@ -338,6 +344,7 @@ class MonolithicModel:
                 return False
         for pantograph in self.pantographs:
             pantograph.before_step(self.views, t, int(round(t / dt)))
+        self.wind.before_step(t)
         now = time.perf_counter()
         if self.progress and now - self._last_report > 2.0:
             self._last_report = now

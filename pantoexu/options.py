@@ -143,6 +143,24 @@ class ModelOptions:
 
 
 @dataclass(frozen=True)
+class TurbulenceOptions:
+    """How finely the turbulent wind's field is sampled (pantoexu.wind.TurbulentDrag).
+
+    dx_m: the field's points along the line [m]; the nodes between two take it linearly.
+    At 25 m/s and Davenport's C = 8 the coherence over 2 m is 0.53 at 1 Hz and 0.04 at
+    5 Hz: finer points would add only what no wire element resolves.
+    dt_s: its steps in time [s] (linear between them): 25 Hz Nyquist, above the 20 Hz
+    the statistics keep; the spectrum there is 1e-3 of its peak.
+    min_duration_s: the shortest field generated [s]; it is periodic over its duration,
+    which is at least the time the train takes over the whole line.
+    """
+
+    dx_m: float = 2.0
+    dt_s: float = 0.02
+    min_duration_s: float = 20.0
+
+
+@dataclass(frozen=True)
 class WindowOptions:
     """The moving catenary window (pantoexu.window).
 

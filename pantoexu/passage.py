@@ -17,6 +17,7 @@ from .catenary.statics import StaticState
 from .catenary.statics import solve_static
 from .contact import WireGeometry, contact, global_dofs, nodal_load, wire_geometry
 from .errors import SimulationError
+from .excitation import base_offset
 from .pantograph import PantographModel
 
 
@@ -85,16 +86,23 @@ def base_pose(state: StaticState, pant: PantographModel, s):
     with s_0 the case's start position and v its speed, so that every model of a run (a
     moving window's too) sees one motion."""
     exc = state.case.base_excitation
-    if not exc.sines:
+    if not exc.active:
         return state.track.pose(s, [0.0, 0.0, pant.roof_height_m])
     r_t, A_t = state.track.pose(s, [0.0, 0.0, 0.0])
     t = (np.asarray(s, float) + pant.offset_m - lead_start_m(state)) / (state.case.run.speed_kmh / 3.6)
-    y, z, phi = base_offset(exc, t)
+    y, z, phi = base_offset(exc, t, np.asarray(s, float))
     c, si = np.cos(phi), np.sin(phi)
     o, one = np.zeros_like(phi), np.ones_like(phi)
     R = np.stack([np.stack([one, o, o], -1), np.stack([o, c, -si], -1), np.stack([o, si, c], -1)], -2)  # roll about xi
     local = np.einsum("...ij,...j->...i", R, np.stack([o, y, pant.roof_height_m + z], -1))
     return r_t + np.einsum("...ij,...j->...i", A_t, local), A_t @ R
+
+
+def train_time_s(state: StaticState, passage: Passage, t):
+    """The train's time [s] at a model's time t: 0 when the leading pantograph is at its
+    case start (base_pose's convention), so every model of a run sees one wind and one
+    base motion."""
+    return (passage.s_at(t) - lead_start_m(state)) / passage.speed_mps
 
 
 def case_start_m(state: StaticState) -> float:
@@ -107,16 +115,6 @@ def case_start_m(state: StaticState) -> float:
 def lead_start_m(state: StaticState) -> float:
     """Where the case's leading pantograph starts [m]: the last one's start plus its offset."""
     return case_start_m(state) + state.case.max_offset_m
-
-
-def base_offset(exc, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The base's lateral [m] (along eta_t), vertical [m] (along zeta_t) and roll [rad]
-    (about xi_t) offsets from the track frame at times t [s] (case.BaseExcitation)."""
-    t = np.asarray(t, float)
-    out = {"lateral": np.zeros_like(t), "vertical": np.zeros_like(t), "roll": np.zeros_like(t)}
-    for m in exc.sines:
-        out[m.direction] = out[m.direction] + m.amplitude * np.sin(2 * np.pi * m.frequency_hz * t + m.phase_rad)
-    return out["lateral"], out["vertical"], out["roll"]
 
 
 def strip_ends(r3: np.ndarray, A: np.ndarray, strip_length: float):

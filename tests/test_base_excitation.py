@@ -10,7 +10,8 @@ from pantoexu import initialise, load_case, simulate
 from pantoexu.case import BaseExcitation, SineMotion
 from pantoexu.monolithic import MonolithicModel
 from pantoexu.pantograph import PantographModel
-from pantoexu.passage import base_offset, base_pose, case_start_m
+from pantoexu.excitation import base_offset
+from pantoexu.passage import base_pose, case_start_m
 
 SHORT = ROOT / "tests" / "data" / "short_straight.toml"
 SINE = """
@@ -122,3 +123,91 @@ def test_both_solvers_agree_with_a_bouncing_base(state):
     assert abs(mono.force.max() / ref.force.max() - 1) < 0.03
     assert np.corrcoef(mono.force, ref.force)[0, 1] > 0.99
     assert np.abs(mono.force - plain.force).max() > 5.0
+
+
+def test_a_table_sampled_from_a_sine_moves_the_base_as_the_sine(state):
+    """A vertical table in time (every 0.02 s) and a lateral table along the track (every
+    0.5 m) sampled from sines give the sines' offsets through their splines to 1e-4 of
+    the amplitude, and a run on the table gives the sine's contact force within 0.05 N."""
+    from pantoexu.case import MotionTable
+    v = state.case.run.speed_kmh / 3.6
+    t = np.arange(-0.1, 2.0, 0.02)
+    s = np.arange(0.0, 225.0, 0.5)
+    vertical = MotionTable("time", tuple(t), (0.0,) * len(t), tuple(0.02 * np.sin(2 * np.pi * 1.5 * t)),
+                           (0.0,) * len(t))
+    lateral = MotionTable("track", tuple(s), tuple(0.01 * np.sin(2 * np.pi * s / 40.0)), (0.0,) * len(s),
+                          (0.0,) * len(s))
+    tt = np.linspace(0.0, 1.8, 377)
+    assert np.abs(base_offset(BaseExcitation(table=vertical), tt)[1] - 0.02 * np.sin(2 * np.pi * 1.5 * tt)).max() < 2e-6
+    ss = np.linspace(3.0, 220.0, 311)
+    assert np.abs(base_offset(BaseExcitation(table=lateral), ss * 0, ss)[0]
+                  - 0.01 * np.sin(2 * np.pi * ss / 40.0)).max() < 1e-6
+    a, b = 57.0, 75.0
+    st_sine = _excited(state, SineMotion("vertical", 0.02, 1.5))
+    case = dataclasses.replace(state.case, base_excitation=BaseExcitation(table=vertical))
+    st_table = dataclasses.replace(state, case=case)
+    assert (b - a) / v < 1.8
+    sine, table = simulate(st_sine, start_m=a, end_m=b), simulate(st_table, start_m=a, end_m=b)
+    assert np.abs(sine.force - table.force).max() < 0.05
+    assert np.abs(sine.force - simulate(state, start_m=a, end_m=b).force).max() > 5.0
+
+
+def test_a_psd_makes_a_process_of_that_spectrum(state):
+    """A flat vertical PSD of 1e-4 m^2/Hz over 0.5-2 Hz as 200 harmonics: the process's
+    variance is the PSD's integral, 1.5e-4 m^2, to 1e-9 (the midpoint rule of a flat
+    PSD), its time average over 20 min is that within 5 %, its Welch spectrum is flat at
+    1e-4 within 25 % in the band and 1 % of it outside; the seed reproduces it."""
+    import scipy.signal
+
+    from pantoexu.case import MotionPSD
+    from pantoexu.excitation import psd_sines
+    psd = MotionPSD("vertical", (0.5, 2.0), (1e-4, 1e-4), 200, seed=7)
+    sines = psd_sines(psd)
+    assert sum(m.amplitude**2 / 2 for m in sines) == pytest.approx(1.5e-4, rel=1e-9)
+    exc = BaseExcitation(psds=(psd,))
+    fs = 20.0
+    t = np.arange(0.0, 1200.0, 1 / fs)
+    z = base_offset(exc, t)[1]
+    assert z.var() == pytest.approx(1.5e-4, rel=0.05)
+    f, S = scipy.signal.welch(z, fs=fs, nperseg=256)  # bins of 0.08 Hz: ~10 harmonics each
+    band = (f > 0.7) & (f < 1.8)
+    assert np.abs(S[band] / 1e-4 - 1).max() < 0.25
+    assert S[(f > 3.0)].max() < 1e-6
+    assert np.array_equal(base_offset(exc, t[:50])[1], base_offset(BaseExcitation(psds=(psd,)), t[:50])[1])
+    other = BaseExcitation(psds=(dataclasses.replace(psd, seed=8),))
+    assert not np.allclose(base_offset(other, t[:50])[1], z[:50])
+
+
+@pytest.mark.parametrize("table, field", [
+    ("[base_excitation.table]\ntime_s = [0.0, 1.0, 2.0, 3.0]\ns_m = [0.0, 1.0, 2.0, 3.0]\nvertical_m = [0, 0, 0, 0]",
+     "base_excitation.table.time_s"),
+    ("[base_excitation.table]\ntime_s = [0.0, 2.0, 1.0, 3.0]\nvertical_m = [0, 0, 0, 0]",
+     "base_excitation.table.time_s"),
+    ("[base_excitation.table]\ntime_s = [0.0, 1.0, 2.0, 3.0]\nvertical_m = [0, 0, 0]",
+     "base_excitation.table.vertical_m"),
+    ("[base_excitation.table]\ntime_s = [0.0, 1.0, 2.0, 3.0]\nvertical_m = [0, 0.5, 0, 0]",
+     "base_excitation.table.vertical_m"),
+    ("[base_excitation.table]\ntime_s = [0.0, 1.0, 2.0, 3.0]", "base_excitation.table.vertical_m"),
+    ('[[base_excitation.psd]]\ndirection = "vertical"\nfrequency_hz = [0.5, 40.0]\npsd_m2_per_hz = [1e-4, 1e-4]',
+     "base_excitation.psd.0.frequency_hz"),
+    ('[[base_excitation.psd]]\ndirection = "vertical"\nfrequency_hz = [0.5, 2.0]\npsd_m2_per_hz = [1e-4, -1.0]',
+     "base_excitation.psd.0.psd_m2_per_hz"),
+    ('[[base_excitation.psd]]\ndirection = "roll"\nfrequency_hz = [0.5, 2.0]\npsd_m2_per_hz = [1e-4, 1e-4]',
+     "base_excitation.psd.0.psd_m2_per_hz"),  # "did you mean 'psd_deg2_per_hz'?"
+])
+def test_bad_tables_and_psds_are_one_line_exit_2(table, field, tmp_path, capsys):
+    from pantoexu.cli import main
+    path = edited_case(tmp_path, [(r"\Z", f"\n{table}\n")], base=SHORT)
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and f"'{field}'" in err, err
+
+
+def test_a_table_and_a_psd_in_a_case_file_round_trip(tmp_path):
+    from pantoexu.case import case_data, parse_case
+    text = ("[base_excitation.table]\ns_m = [0.0, 50.0, 100.0, 150.0]\nlateral_m = [0.0, 0.01, 0.0, -0.01]\n"
+            '[[base_excitation.psd]]\ndirection = "vertical"\nfrequency_hz = [0.5, 2.0]\npsd_m2_per_hz = [1e-4, 1e-5]\n')
+    case = load_case(edited_case(tmp_path, [(r"\Z", "\n" + text)], base=SHORT))
+    assert case.base_excitation.table.axis == "track" and len(case.base_excitation.psds) == 1
+    assert parse_case(case_data(case), case.file) == case
+    assert any("base_excitation.table covers 0-150 m" in w for w in case.warnings)

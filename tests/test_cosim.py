@@ -1,22 +1,31 @@
 """The co-simulation reference against the monolithic Exudyn model.
 
-Two short cases that run in CI time, a straight one and a canted curve, both with
-droppers that slacken during the passage. Tolerances are the issue's: mean 0.5 %,
+Three short cases that run in CI time, a straight one, a canted curve, and the curve at
+R = 4000 m with 160 mm cant, where the stagger (+200, -200) puts the arms at 55 and 165 m
+at 63.8 deg (the hard spot, held by the default registration tube: its stiffness, mass
+and damping condensed onto the wire, in both solvers), all with droppers that slacken
+during the passage. Tolerances are the issue's: mean 0.5 %,
 standard deviation 2 %, maximum 3 %, correlation of the filtered forces > 0.99.
 """
 import numpy as np
 import pytest
 
 from pantoexu import initialise, load_case, simulate, statistics
+from pantoexu.case import vary
 from conftest import ROOT, assert_solvers_agree
 
-CASES = {"straight": ROOT / "tests" / "data" / "short_straight.toml",
-         "curve": ROOT / "tests" / "data" / "short_curve.toml"}
+DATA = ROOT / "tests" / "data"
+CASES = {"straight": lambda: load_case(DATA / "short_straight.toml"),
+         "curve": lambda: load_case(DATA / "short_curve.toml"),
+         "steep_arms": lambda: vary(load_case(DATA / "short_curve.toml"),
+                                    {"track.segments.0.radius_m": 4000.0, "track.segments.0.cant_mm": 160.0})}
 
 
 @pytest.fixture(scope="module", params=sorted(CASES))
 def pair(request):
-    st = initialise(load_case(CASES[request.param]))
+    st = initialise(CASES[request.param]())
+    if request.param == "steep_arms":
+        assert max(p.angle_deg for p in st.poles) > 60 and st.case.catenary.steady_arm.support_stiffness_N_per_m
     return simulate(st, "exudyn"), simulate(st, "cosim")
 
 

@@ -95,3 +95,23 @@ def test_the_tolerance_study_runs_quick(tmp_path):
 def test_sweep_throughput_quick():
     out = _main(ROOT / "notes" / "scripts" / "sweep_throughput.py")(["--quick", "--jobs", "2"])
     assert len(out["rows"]) == 2 and all(r["overhead_per_job_s"] < 5.0 for r in out["rows"])
+
+
+def test_the_environment_study_runs_quick(tmp_path):
+    """The wind study, quick (the 4-span line, statics at 0 / 25 / 50 m/s, two runs as a
+    sweep): the blow-out grows with the wind and the turbulent run sways the contact point
+    wider than the calm one."""
+    out = _main(ROOT / "cases" / "environment" / "study.py")(["--quick", "--out", str(tmp_path)])
+    st = out["statics"]["straight"]
+    assert st["blowout_m"][0] == 0.0 and 0 < st["blowout_m"][1] < st["blowout_m"][2]
+    rows = {(r["speed_m_per_s"], r["turbulent"]): r for r in out["dynamics"]["rows"]}
+    assert set(rows) == {(0.0, False), (25.0, True), (25.0, False)}
+    assert rows[25.0, True]["sweep_m"][1] > rows[0.0, False]["sweep_m"][1]
+    assert rows[25.0, True]["std_N"] != rows[25.0, False]["std_N"]
+    assert (tmp_path / "wind.png").exists() and (tmp_path / "environment.json").exists()
+
+
+def test_wind_cost_quick():
+    out = _main(ROOT / "notes" / "scripts" / "wind_cost.py")(["--quick"])
+    assert set(out["ratios"]) == {"turbulent/calm", "turbulent/steady", "steady/calm"}
+    assert all(r > 0 for r in out["ratios"].values())

@@ -141,19 +141,17 @@ def test_a_compliant_steady_arm_support_is_in_series_with_the_arm():
     """Along the arm a bar EA/L and an isotropic support k_s make (L/EA + 1/k_s)^-1; across
     it the pendulum F/L and k_s make (L/F + 1/k_s)^-1 (closed forms). In the line the
     support leaves the static state as it is (the release balances the same forces) and
-    softens what holds the wire: with a vertically soft support the steady arm's node
-    gives more under a vertical load."""
+    softens what holds the wire: the default registration tube lets the steady arm's node
+    give more under a vertical load than a hinge fixed in space."""
     from pathlib import Path
 
-    import numpy as np
-
-    from pantoexu import initialise, load_case
     from pantoexu.case import CaseError, vary
-    from pantoexu.catenary.assemble import ground_bars, node_dofs
+    from pantoexu.catenary.assemble import HingeSupports, ground_bars, node_dofs
 
     e = np.array([[0.6, 0.0, 0.8]])
     EA, L, F, ks = 1e6, 1.2, 400.0, 2e5
-    K, _ = ground_bars(np.array([0]), e, np.array([L]), EA, np.array([F]), 1.0, 6, np.eye(3)[None] * ks)
+    support = HingeSupports(np.eye(3)[None] * ks, np.zeros((1, 3, 3)), np.zeros(1))
+    K, _, _ = ground_bars(np.array([0]), e, np.array([L]), EA, np.array([F]), 1.0, 6, support)
     k = K.toarray()[:3, :3]
     across = np.array([0.8, 0.0, -0.6])
     assert e[0] @ k @ e[0] == pytest.approx(1 / (L / EA + 1 / ks), rel=1e-12)
@@ -161,9 +159,10 @@ def test_a_compliant_steady_arm_support_is_in_series_with_the_arm():
     assert np.allclose(k, k.T)
 
     case = load_case(Path(__file__).parent / "data" / "short_curve.toml")
-    rigid = initialise(case)
-    soft = initialise(vary(case, {"catenary.steady_arm.support_stiffness_N_per_m": [1e7, 1e7, 1e4]}))
-    assert np.abs(soft.u - rigid.u).max() < 1e-9
+    assert case.catenary.steady_arm.support_stiffness_N_per_m is not None  # the tube by default
+    tube = initialise(case)
+    rigid = initialise(vary(case, {"catenary.steady_arm.support_stiffness_N_per_m": "rigid"}))
+    assert np.abs(tube.u - rigid.u).max() < 1e-9
     node = rigid.mesh.arms[1].cw_node
     z = node_dofs(np.array([node]), [2])[0, 0]
 
@@ -175,8 +174,74 @@ def test_a_compliant_steady_arm_support_is_in_series_with_the_arm():
         u = np.zeros(st.mesh.n_dofs)
         u[free] = spsolve(st.K[free][:, free].tocsc(), f[free])
         return u[z]
-    assert vertical_give(soft) > vertical_give(rigid) > 0
+    assert vertical_give(tube) > vertical_give(rigid) > 0
     with pytest.raises(CaseError, match="support_stiffness_N_per_m.*each within"):
         vary(case, {"catenary.steady_arm.support_stiffness_N_per_m": [1e7, 1e7, 0.0]})
-    with pytest.raises(CaseError, match="not modelled yet"):
-        vary(case, {"catenary.steady_arm.registration_mass_kg": 2.0})
+    with pytest.raises(CaseError, match="support_stiffness_N_per_m.*rigid"):
+        vary(case, {"catenary.steady_arm.support_stiffness_N_per_m": "soft"})
+    with pytest.raises(CaseError, match="registration_mass_kg.*rigid support"):
+        vary(case, {"catenary.steady_arm.support_stiffness_N_per_m": "rigid",
+                    "catenary.steady_arm.registration_mass_kg": 2.0})
+    with pytest.raises(CaseError, match="support_damping_Ns_per_m.*0-"):
+        vary(case, {"catenary.steady_arm.support_damping_Ns_per_m": [1.0, -1.0, 1.0]})
+
+
+def test_registration_tube_tip_against_a_cantilevered_beam():
+    """The default support's closed forms against pantoexu's own beam element: a tube
+    cantilevered over 1 m in 8 elements, clamped at one end. Hermite beams are exact at
+    the nodes for a tip load, so the tip stiffness is 3EI/L^3 to round-off, and EA/L
+    along the tube; the first bending frequency is within 2 % of the one-mass estimate
+    sqrt(k_tip / m_tip) with Rayleigh's 33/140 of the tube's mass (which is 1.5 % high)."""
+    import scipy.linalg
+
+    from pantoexu.catenary.beam import beam_local
+    from pantoexu.catenary.registration import DEFAULT_TUBE as tube
+
+    assert tube.second_moment_m4() == pytest.approx(math.pi / 64 * (0.042**4 - 0.034**4), rel=1e-12)
+    assert tube.second_moment_m4() == pytest.approx(8.715e-8, rel=1e-3)  # by hand, mm^4: 87 150
+    n_el, L = 8, tube.length_m
+    E, A, I = tube.youngs_modulus_Pa, tube.area_m2(), tube.second_moment_m4()
+    rhoA = tube.density_kg_per_m3 * A
+    le = np.full(n_el, L / n_el)
+    KL, _, Ml = beam_local(le, np.full(n_el, E * A), np.full(n_el, E * I), np.full(n_el, E * I),
+                           np.full(n_el, rhoA), np.full(n_el, rhoA * 1e-4), np.full(n_el, 1e-4))
+    n = 6 * (n_el + 1)
+    K, M = np.zeros((n, n)), np.zeros((n, n))
+    for j in range(n_el):
+        K[6 * j:6 * j + 12, 6 * j:6 * j + 12] += KL[j]
+        M[6 * j:6 * j + 12, 6 * j:6 * j + 12] += Ml[j]
+    free = np.arange(6, n)  # node 0 clamped
+    flex = np.linalg.inv(K[np.ix_(free, free)])
+    tip = n - 6 - 6  # the tip node's first DOF among the free ones
+    k_along_track, k_axial, k_vertical = tube.stiffness_N_per_m()
+    assert 1 / flex[tip + 2, tip + 2] == pytest.approx(k_vertical, rel=1e-9)
+    assert 1 / flex[tip + 1, tip + 1] == pytest.approx(k_along_track, rel=1e-9)
+    assert 1 / flex[tip, tip] == pytest.approx(k_axial, rel=1e-9)
+    w2 = scipy.linalg.eigh(K[np.ix_(free, free)], M[np.ix_(free, free)], eigvals_only=True)
+    bending = np.sqrt(w2.min())  # the two bending planes share the lowest frequency
+    assert np.sqrt(k_vertical / tube.tip_mass_kg()) == pytest.approx(bending, rel=0.02)
+    assert np.sqrt(k_vertical / tube.tip_mass_kg()) > bending
+
+
+def test_hinge_mass_and_damping_condensed_onto_the_wire_node():
+    """A wire node on a stiff arm (1e7 N/m) whose hinge has a mass m_h on a support k_s,
+    c_s, along one line: the condensed one-DOF node has the exact two-DOF system's lower
+    frequency to 1e-4 (the hinge's own mode is at sqrt(1e7 / m_h), far above), and the
+    support's damper acts on the node with T^2 = (k_a / (k_a + k_s))^2."""
+    from pantoexu.catenary.assemble import HingeSupports, ground_bars
+
+    ka, ks, cs, m_arm, m_h, m_node = 1e7, 2e4, 10.0, 1.0, 0.6, 5.0
+    e = np.array([[1.0, 0.0, 0.0]])
+    support = HingeSupports(np.eye(3)[None] * ks, np.eye(3)[None] * cs, np.array([m_h]))
+    K, M, C = ground_bars(np.array([0]), e, np.array([1.0]), ka, np.array([0.0]), m_arm, 6, support)
+    k, m, c = K.toarray()[0, 0], M.toarray()[0, 0] + m_node, C.toarray()[0, 0]
+    K2 = np.array([[ka, -ka], [-ka, ka + ks]])
+    M2 = np.array([[m_node + m_arm / 3, m_arm / 6], [m_arm / 6, m_arm / 3 + m_h]])
+    import scipy.linalg
+    exact = np.sqrt(scipy.linalg.eigh(K2, M2, eigvals_only=True).min())
+    assert np.sqrt(k / m) == pytest.approx(exact, rel=1e-4)
+    assert k == pytest.approx(1 / (1 / ka + 1 / ks), rel=1e-12)
+    assert c == pytest.approx(cs * (ka / (ka + ks)) ** 2, rel=1e-12)
+    # a rigid support: the hinge fixed, the node carries a third of the arm, no damper
+    K, M, C = ground_bars(np.array([0]), e, np.array([1.0]), ka, np.array([0.0]), m_arm, 6, None)
+    assert M.toarray()[0, 0] == pytest.approx(m_arm / 3) and C.nnz == 0

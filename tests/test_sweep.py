@@ -316,8 +316,15 @@ def test_tolerance_samples_are_reproducible_and_recorded(tmp_path):
 
 
 def test_the_bundled_plan_reads():
-    """cases/hard_spot/support_plan.toml (the support study of notes/validation.md) plans."""
+    """cases/hard_spot/support_plan.toml and support_band.toml (the support studies of
+    notes/validation.md) plan: a rigid hinge, the default tube, springs; the tube's band."""
     jobs = plan_sweep([CASES / "curve_insertion" / "r4000.toml"], [],
                       variants=read_plan(CASES / "hard_spot" / "support_plan.toml"))
-    assert len(jobs) == 5 and jobs[0].case.catenary.steady_arm.support_stiffness_N_per_m is None
-    assert jobs[3].case.catenary.steady_arm.support_stiffness_N_per_m == (1e7, 1e7, 1e4)
+    arms = [j.case.catenary.steady_arm for j in jobs]
+    assert len(jobs) == 4 and arms[0].support_stiffness_N_per_m is None
+    assert arms[1].support_stiffness_N_per_m[2] == pytest.approx(1.83e4, rel=1e-3)
+    assert arms[2].support_stiffness_N_per_m == (18300.0, 3.34e7, 1e4)
+    band = plan_sweep([CASES / "curve_insertion" / "r4000.toml"], [],
+                      variants=read_plan(CASES / "hard_spot" / "support_band.toml"))
+    vertical = [j.case.catenary.steady_arm.support_stiffness_N_per_m[2] for j in band]
+    assert len(band) == 7 and vertical[0] < vertical[1] < vertical[2]

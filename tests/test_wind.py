@@ -89,7 +89,11 @@ def test_a_run_in_the_wind_carries_the_blowout(states):
     ("mean_speed_m_per_s = -5.0", "wind.mean_speed_m_per_s"),
     ("mean_speed_m_per_s = nan", "wind.mean_speed_m_per_s"),
     ("mean_speed_m_per_s = 25.0\ncw_drag_coefficient = 0.0", "wind.cw_drag_coefficient"),
-    ("mean_speed_m_per_s = 25.0\nturbulence_intensity = 0.15", "wind.turbulence_intensity"),
+    ("turbulence_intensity = 0.15", "wind.turbulence_intensity"),
+    ("mean_speed_m_per_s = 25.0\nturbulence_intensity = -0.1", "wind.turbulence_intensity"),
+    ("mean_speed_m_per_s = 25.0\nturbulence_intensity = inf", "wind.turbulence_intensity"),
+    ("mean_speed_m_per_s = 25.0\nturbulence_intensity = 0.1\nspectrum = \"gauss\"", "wind.spectrum"),
+    ("mean_speed_m_per_s = 25.0\ndropper_drag_coefficient = -1.0", "wind.dropper_drag_coefficient"),
     ("mean_speed_m_per_s = 25.0\nusable_half_length_m = 0.9", "wind.usable_half_length_m"),
 ])
 def test_bad_wind_is_one_line_exit_2(table, field, tmp_path, capsys):
@@ -97,3 +101,80 @@ def test_bad_wind_is_one_line_exit_2(table, field, tmp_path, capsys):
     assert main(["check", str(path)]) == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and f"'{field}'" in err, err
+
+
+def test_aerodynamic_damping_is_the_drag_linearised_in_the_wire_velocity(states):
+    """Wind U across a horizontal wire: the drag's derivative in the wire's velocity is
+    rho C_d d U per length along the wind (lateral) and half that across it (vertical),
+    on each node's half of its two elements; nothing along the wire."""
+    still, windy = states
+    C = (windy.C - still.C).tocsr()
+    mesh, w, cw = windy.mesh, windy.case.wind, windy.case.catenary.contact_wire
+    chain = mesh.cw_chains()[0]
+    k = len(chain.nodes) // 2
+    node = chain.nodes[k]
+    half = 0.5 * np.linalg.norm(mesh.xyz[chain.nodes[k + 1]] - mesh.xyz[chain.nodes[k - 1]])
+    c_lat = w.air_density_kg_per_m3 * w.cw_drag_coefficient * 2 * cw.radius_m * w.mean_speed_m_per_s * half
+    block = C[6 * node:6 * node + 3, 6 * node:6 * node + 3].toarray()
+    assert block[1, 1] == pytest.approx(c_lat, rel=0.01)
+    assert block[2, 2] == pytest.approx(0.5 * c_lat, rel=0.01)
+    assert abs(block[0, 0]) < 0.01 * c_lat
+
+
+def _turbulent(case, **more):
+    return _windy(case, mean_speed_m_per_s=25.0, turbulence_intensity=0.15, **more)
+
+
+def test_turbulent_drag_has_the_gusts_statistics():
+    """The turbulent load scales each node's mean load by (1 + u/U)|1 + u/U| - 1 = 2u/U +
+    (u/U)^2: its mean over time is I^2 of the mean load and its spread 2 I (1 + I^2 / 2)^0.5,
+    over a field of 10 minutes; the same seed gives the same load, another seed another."""
+    from pantoexu.options import TurbulenceOptions
+    case = _turbulent(load_case(SHORT))
+    st = initialise(case, TurbulenceOptions(min_duration_s=600.0))
+    drag = st.turbulence
+    factors = np.array([drag.factor(t) for t in np.arange(0.0, 600.0, 0.1)])
+    I = 0.15
+    assert factors.mean() == pytest.approx(I**2, abs=0.01)
+    assert factors.std(axis=0).mean() == pytest.approx(2 * I * np.sqrt(1 + I**2 / 2), rel=0.1)
+    f_mean = drag.f_mean
+    assert np.allclose(drag.load(12.3), f_mean * np.repeat(drag.factor(12.3), 6))
+    again = initialise(case).turbulence
+    other = initialise(_turbulent(load_case(SHORT), seed=1)).turbulence
+    assert np.array_equal(again.load(5.0), initialise(case).turbulence.load(5.0))
+    assert not np.allclose(again.load(5.0), other.load(5.0))
+
+
+def test_both_solvers_carry_the_gusts_alike():
+    """In turbulent wind (25 m/s, 15 %) the wire sways and the force changes against the
+    steady wind's run: over these 0.6 s (gusts last ~L/U = 2 s) the contact point moves
+    by ~2 mm and the force by ~5 N. The co-simulation reference carries the same gusts:
+    its contact point within a tenth of the sway, its force as in calm air."""
+    base = load_case(SHORT)
+    steady, gusty = initialise(_windy(base, mean_speed_m_per_s=25.0)), initialise(_turbulent(base))
+    a, b = 57.0, 108.0
+    calm = simulate(steady, start_m=a, end_m=b)
+    mono = simulate(gusty, start_m=a, end_m=b)
+    ref = simulate(gusty, solver="cosim", start_m=a, end_m=b)
+    sway = (mono.lateral - calm.lateral)[1:]  # the reference records no lateral at t = 0
+    assert np.abs(sway).max() > 1e-3
+    assert np.abs((ref.lateral - calm.lateral)[1:] - sway).max() < 0.1 * np.abs(sway).max()
+    assert np.abs(mono.force - calm.force).max() > 2.0
+    assert ref.force.mean() == pytest.approx(mono.force.mean(), rel=0.005)
+    assert np.corrcoef(ref.force, mono.force)[0, 1] > 0.99
+
+
+def test_a_wire_the_wind_blows_off_the_strip_ends_the_run_with_exit_3(tmp_path, capsys):
+    """Without stagger the arms hold the contact wire only as pendulums: 30 m/s blows it
+    far out at mid-span, past the strip's end (0.6 m from its centre). statics.json says
+    the usable strip is exceeded; the run stops where the wire leaves the strip, exit 3,
+    its error one line that says when and where."""
+    path = edited_case(tmp_path, [(r"^stagger_mm = \[200.0, -200.0\]", "stagger_mm = [0.0, 0.0]"),
+                                  (r"\Z", "\n[wind]\nmean_speed_m_per_s = 30.0\n")], base=SHORT)
+    assert main(["statics", str(path), "--out", str(tmp_path / "st")]) == 0
+    data = json.loads((tmp_path / "st" / "statics.json").read_text())
+    assert data["strip_check"]["status"] == "exceeded" and data["max_lateral_m"] > 0.8
+    capsys.readouterr()
+    assert main(["run", str(path), "--out", str(tmp_path / "run")]) == 3
+    err = capsys.readouterr().err.strip().splitlines()[-1]  # after the progress lines
+    assert err.startswith("error: simulation failed: dewirement at t = ") and ", s = " in err, err

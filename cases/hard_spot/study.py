@@ -11,7 +11,8 @@ the stiffnesses), as one Dask sweep on both cores (moving window (2, 3), dt = 1.
 
     steady-arm length 0.8-1.5 m, steady-arm mass 0.5-2 kg, its clamp 0.1-0.4 kg,
     the arm's axial stiffness EA 1e5-1e7 N over its length (the stand-in for its
-    support's compliance until the support is modelled), contact stiffness 50-200 kN/m,
+    support's compliance: the hinge is held fixed in every run, "rigid"; the support's
+    own band is cases/hard_spot/support_band.toml), contact stiffness 50-200 kN/m,
     messenger-support stiffness 1e5-2e6 N/m, and the time step 1.0 / 1.4 ms.
 
 It prints, per input, each statistic at the range's ends and the swing (largest minus
@@ -79,6 +80,7 @@ def run(quick: bool, out: Path, samples: int) -> tuple[dict, dict]:
     case = ROOT / "tests" / "data" / "short_curve.toml" if quick else ROOT / "cases" / "curve_insertion" / "r4000.toml"
     plan = variants(quick, samples)
     for v in plan:
+        v.setdefault("catenary.steady_arm.support_stiffness_N_per_m", "rigid")  # EA stands in for it
         if not quick:
             v.setdefault("run.dt_s", 0.0014)  # the converged step, but for the time step's own variant
     jobs = plan_sweep([case], [], variants=plan)

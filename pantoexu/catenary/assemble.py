@@ -127,15 +127,45 @@ def droppers(case: Case, mesh: Mesh) -> Droppers:
     return Droppers(B, L, case.catenary.droppers.EA_N)
 
 
+@dataclass(frozen=True)
+class HingeSupports:
+    """What holds the steady arms' hinges, in global axes: stiffness K (A, 3, 3) [N/m],
+    damping C (A, 3, 3) [N s/m] and the mass moving with each hinge besides the arm,
+    mass_kg (A,) [kg]."""
+
+    K: np.ndarray
+    C: np.ndarray
+    mass_kg: np.ndarray
+
+
 def ground_bars(nodes: np.ndarray, e: np.ndarray, L: np.ndarray, EA: float, F: np.ndarray,
-                mass: float, n: int, support: np.ndarray | None = None) -> tuple[sp.csr_matrix, sp.csr_matrix]:
-    """Bars from wire nodes to their hinges (steady arms): K and M on the node translations.
-    support (A, 3, 3): each hinge's support stiffness [N/m] (global axes), in series with
-    its bar (massless: the hinge's own motion condensed out); None: the hinges fixed."""
+                mass: float, n: int, support: HingeSupports | None = None
+                ) -> tuple[sp.csr_matrix, sp.csr_matrix, sp.csr_matrix]:
+    """Bars from wire nodes to their hinges (steady arms): K, M and C on the node
+    translations. support: each hinge held by a spring-damper with a mass, in series with
+    its bar; None: the hinges fixed (C is then zero).
+
+    The hinge has no DOFs of its own: it is condensed out statically (Guyan). Its
+    displacement follows the node's, u_h = T u with T = (K_a + K_s)^-1 K_a, K_a the bar's
+    3 x 3 stiffness. That is exact for the stiffness (K_a (K_a + K_s)^-1 K_s, the two in
+    series) and adds T^T C_s T and the hinge's inertia (the bar's consistent mass between
+    node and hinge, and the support's mass) to the node. The mass and damping are right
+    below the hinge's own frequencies, sqrt(eig(K_a + K_s) / m): along a stiff arm far
+    above 20 Hz; across it the hinge's mode is lower but the node drives it only by
+    T ~ (F/L) / K_s, a few per cent.
+    """
     K, M = bar_matrices(e, L, np.full(len(L), EA), F, np.full(len(L), mass))
-    k = K[:, :3, :3] if support is None else series_stiffness(K[:, :3, :3], support)
+    Ka, Mn = K[:, :3, :3], M[:, :3, :3]
     dofs = node_dofs(nodes[:, None], range(3))
-    return scatter(k, dofs, n), scatter(M[:, :3, :3], dofs, n)
+    if support is None:
+        return scatter(Ka, dofs, n), scatter(Mn, dofs, n), sp.csr_matrix((n, n))
+    T = np.linalg.solve(Ka + support.K, Ka)
+    Tt = np.swapaxes(T, 1, 2)
+    m_nh = M[:, :3, 3:]  # the bar's mass coupling node and hinge (m/6) I
+    m_hh = M[:, 3:, 3:] + support.mass_kg[:, None, None] * np.eye(3)
+    M_node = Mn + m_nh @ T + Tt @ np.swapaxes(m_nh, 1, 2) + Tt @ m_hh @ T
+    return (scatter(series_stiffness(Ka, support.K), dofs, n), scatter(M_node, dofs, n),
+            scatter(Tt @ support.C @ T, dofs, n))
 
 
 def series_stiffness(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -24,9 +24,11 @@ from ..case import Case
 from ..constants import G
 from ..errors import SimulationError
 from ..layout import Layout
-from ..wind import wind_loads
+from ..options import TurbulenceOptions
+from ..wind import TurbulentDrag, aerodynamic_damping, turbulent_drag, wind_loads
 from ..track import Track
-from .assemble import Droppers, assemble_wires, droppers, ground_bars, ground_springs, node_dofs, prune
+from .assemble import (Droppers, HingeSupports, assemble_wires, droppers, ground_bars, ground_springs,
+                       node_dofs, prune)
 from .mesh import Mesh
 
 
@@ -74,6 +76,8 @@ class StaticState:
     wind_blowout_m: tuple[tuple[int, float, float], ...] = ()
     # with wind: the running contact wire's largest distance from the track's centreline [m]
     max_lateral_m: float | None = None
+    # the turbulent wind's load in time (None: no turbulence; pantoexu.wind)
+    turbulence: TurbulentDrag | None = None
 
     @property
     def free(self) -> np.ndarray:
@@ -198,8 +202,10 @@ def _pole_results(layout: Layout, mesh: Mesh, reactions: np.ndarray) -> tuple[Po
     return tuple(out)
 
 
-def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh) -> StaticState:
-    """Find dropper lengths, release the supports, return the static state."""
+def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh,
+               turbulence: TurbulenceOptions = TurbulenceOptions()) -> StaticState:
+    """Find dropper lengths, release the supports, return the static state (with the
+    turbulent wind's field sampled as `turbulence` says)."""
     cat = case.catenary
     wm = assemble_wires(case, mesh)
     drop = droppers(case, mesh)
@@ -215,8 +221,7 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh) -> StaticSt
     inst = cat.installation
     if inst.dropper_length_errors_mm:  # cut as built: the design's lengths plus the errors
         l0 = l0 + 1e-3 * np.asarray(inst.dropper_length_errors_mm)
-    Kt = wm.K + drop.stiffness(l0, sol.taut)
-    reaction = Kt @ sol.u - (f + drop.load(l0, sol.taut))  # support force on the structure
+    reaction = (wm.K + drop.stiffness(l0, sol.taut)) @ sol.u - (f + drop.load(l0, sol.taut))  # on the structure
     R_cw = reaction[node_dofs(arm_nodes, range(3))]
     R_mw = reaction[node_dofs(mw_nodes, range(3))]
 
@@ -224,9 +229,9 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh) -> StaticSt
     F_arm = np.linalg.norm(R_cw, axis=1)
     e_arm = R_cw / F_arm[:, None]
     hinge = mesh.xyz[arm_nodes] + cat.steady_arm.length_m * e_arm
-    L_arm = np.full(len(arm_nodes), cat.steady_arm.length_m)
-    K_arm, M_arm = ground_bars(arm_nodes, e_arm, L_arm, cat.steady_arm.EA_N, F_arm, cat.steady_arm.mass_kg, n,
-                               support_stiffness(cat.steady_arm, track, layout, mesh))
+    K_arm, M_arm, C_arm = ground_bars(arm_nodes, e_arm, np.full(len(arm_nodes), cat.steady_arm.length_m),
+                                      cat.steady_arm.EA_N, F_arm, cat.steady_arm.mass_kg, n,
+                                      hinge_supports(cat.steady_arm, track, layout, mesh))
     K_ms = ground_springs(mw_nodes, cat.messenger_support.stiffness_N_per_m, n)
     f_rel = f.copy()
     f_rel[node_dofs(arm_nodes, range(3)).ravel()] += R_cw.ravel()
@@ -248,14 +253,28 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh) -> StaticSt
     dev = still.u[node_dofs(design_nodes, range(3))]  # the line as installed, without wind
     all_taut = np.ones(len(l0), bool)
     K_full = (K_rel + drop.stiffness(l0, all_taut)).tocsr()
-    C = (cat.rayleigh_alpha_1ps * M + cat.rayleigh_beta_s * K_full
-         + ground_springs(mw_nodes, cat.messenger_support.damping_Ns_per_m, n)).tocsr()
+    C = _damping(case, track, mesh, M, K_full, ground_springs(mw_nodes, cat.messenger_support.damping_Ns_per_m, n)
+                 + C_arm)
     M, K_full, C = prune(M), prune(K_full), prune(C)
     return StaticState(case, track, layout, mesh, M, K_full, C, f_rel + drop.load(l0, all_taut), fixed, drop,
                        l0, rel.u, rel.taut, _pole_results(layout, mesh, R_poles), hinge, F_arm,
                        float(np.max(np.linalg.norm(dev, axis=1))),
                        _blowout(case, track, layout, mesh, rel.u - still.u) if windy else (),
-                       _max_lateral(case, track, mesh, rel.u) if windy else None)
+                       _max_lateral(case, track, mesh, rel.u) if windy else None,
+                       turbulent_drag(case, mesh, track, _line_time_s(case, mesh), turbulence))
+
+
+def _damping(case, track, mesh, M, K, C_supports) -> sp.csr_matrix:
+    """Rayleigh alpha M + beta K, the supports' dampers and the mean wind's aerodynamic
+    damping [N s/m]."""
+    cat = case.catenary
+    return (cat.rayleigh_alpha_1ps * M + cat.rayleigh_beta_s * K + C_supports
+            + aerodynamic_damping(case, mesh, track)).tocsr()
+
+
+def _line_time_s(case, mesh) -> float:
+    """The time the train takes over the whole line [s]: no run is longer."""
+    return float(np.ptp(mesh.node_s_m)) / (case.run.speed_kmh / 3.6) + 1.0
 
 
 def _pole_axes(track, layout, mesh) -> np.ndarray:
@@ -268,13 +287,18 @@ def _pole_axes(track, layout, mesh) -> np.ndarray:
     return np.stack([along, np.cross(z, along), np.broadcast_to(z, along.shape)], axis=2)
 
 
-def support_stiffness(arm, track, layout, mesh) -> np.ndarray | None:
-    """Each steady arm's support stiffness (A, 3, 3) [N/m] in global axes: the case's
-    [along the track, across it, vertical] in the pole's axes; None for a rigid support."""
+def hinge_supports(arm, track, layout, mesh) -> HingeSupports | None:
+    """Each steady arm's support in global axes: the case's [along the track, across it,
+    vertical] stiffness and damping in the pole's axes, and its mass; None for a rigid
+    support."""
     if arm.support_stiffness_N_per_m is None:
         return None
     R = _pole_axes(track, layout, mesh)
-    return np.einsum("aij,j,akj->aik", R, np.asarray(arm.support_stiffness_N_per_m, float), R)
+
+    def rotate(diag):
+        return np.einsum("aij,j,akj->aik", R, np.asarray(diag, float), R)
+    return HingeSupports(rotate(arm.support_stiffness_N_per_m), rotate(arm.support_damping_Ns_per_m),
+                         np.full(len(R), arm.registration_mass_kg))
 
 
 def _support_offsets(inst, track, layout, mesh, K_arm, K_ms) -> np.ndarray:

@@ -12,6 +12,7 @@ import numpy as np
 from exudyn.utilities import MarkerNodeCoordinate, NodePointGround, ObjectConnectorCoordinate
 
 from ..catenary.statics import StaticState
+from ..excitation import max_frequency_hz
 from ..passage import Passage, base_pose
 from ..pantograph import PantographModel
 
@@ -31,9 +32,9 @@ class BaseMotion:
     def __init__(self, state: StaticState, pant: PantographModel, passage: Passage, ds_m: float):
         """ds_m: central-difference spacing of the base's velocity along the track [m]."""
         self.state, self.pant, self.passage, self.ds_m = state, pant, passage, ds_m
-        self.excited = bool(state.case.base_excitation.sines)
-        if self.excited:  # the differences resolve the fastest sine: 1e-4 of its period
-            f_max = max(m.frequency_hz for m in state.case.base_excitation.sines)
+        self.excited = state.case.base_excitation.active
+        if self.excited:  # the differences resolve the fastest motion: 1e-4 of its period
+            f_max = max_frequency_hz(state.case.base_excitation, passage.speed_mps)
             self.ds_m = min(ds_m, 1e-4 * passage.speed_mps / f_max)
         self.start = base_pose(state, pant, passage.start_m)  # (r_0, A) where the passage starts
         steps = np.arange(passage.n_steps + 1) * passage.dt_s

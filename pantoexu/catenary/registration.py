@@ -1,0 +1,76 @@
+"""What holds a steady arm's hinge: the registration tube on the cantilever (method.md 4).
+
+A steady arm hangs from the end of a registration tube, an aluminium tube clamped to
+the cantilever and lying roughly horizontal across the track. At its tip the tube gives
+way in bending (vertically and along the track) and hardly along its own axis (across
+the track). A tube cantilevered over L [m] of Young's modulus E [Pa] and second moment
+I [m^4] has the tip stiffness 3 E I / L^3 in bending and E A / L axially; its mass at
+the tip, for the first bending mode, is 33/140 of the tube's (Rayleigh's estimate).
+
+The case's default support (case.SteadyArm) is this estimate for the tube DEFAULT_TUBE.
+Its size is assumed, not quoted from a catalogue: aluminium tubes of 34-48 mm outside
+diameter, 4 mm wall, 0.7-1.3 m from the clamp to the hinge (notes/initialisation.md
+says where the figures come from and what they leave out). TUBE_BAND spans that range.
+
+Units: m, kg, N, Pa; directions [along the track, across it, vertical] in the pole's
+horizontal axes (catenary.statics._pole_axes).
+
+>>> k = DEFAULT_TUBE.stiffness_N_per_m()
+>>> [round(x, -2) for x in k]
+[18300.0, 33400000.0, 18300.0]
+>>> round(DEFAULT_TUBE.tip_mass_kg(), 3)
+0.252
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class RegistrationTube:
+    """A round tube cantilevered from the cantilever to the steady arm's hinge."""
+
+    outer_diameter_m: float
+    wall_m: float
+    length_m: float
+    youngs_modulus_Pa: float = 70e9  # aluminium alloy
+    density_kg_per_m3: float = 2700.0
+
+    def area_m2(self) -> float:
+        d, t = self.outer_diameter_m, self.wall_m
+        return math.pi / 4 * (d**2 - (d - 2 * t) ** 2)
+
+    def second_moment_m4(self) -> float:
+        d, t = self.outer_diameter_m, self.wall_m
+        return math.pi / 64 * (d**4 - (d - 2 * t) ** 4)
+
+    def stiffness_N_per_m(self) -> tuple[float, float, float]:
+        """The tip's stiffness [along, across, vertical] [N/m]: bending 3EI/L^3 along the
+        track and vertically, axial EA/L across it."""
+        E, L = self.youngs_modulus_Pa, self.length_m
+        bending = 3 * E * self.second_moment_m4() / L**3
+        return (bending, E * self.area_m2() / L, bending)
+
+    def tip_mass_kg(self) -> float:
+        """The tube's mass at its tip for its first bending mode: 33/140 of the whole [kg]."""
+        return 33 / 140 * self.density_kg_per_m3 * self.area_m2() * self.length_m
+
+
+DEFAULT_TUBE = RegistrationTube(outer_diameter_m=0.042, wall_m=0.004, length_m=1.0)
+# the softest and stiffest tubes of the assumed range (the estimate's uncertainty band)
+TUBE_BAND = (RegistrationTube(outer_diameter_m=0.0337, wall_m=0.004, length_m=1.3),
+             RegistrationTube(outer_diameter_m=0.0483, wall_m=0.004, length_m=0.7))
+# the hinge's fitting (hook, clamp) carried with the tube's tip [kg] (assumed)
+HINGE_FITTING_KG = 0.3
+# the support's damping ratio, bolted aluminium frames (assumed 2 % of critical)
+SUPPORT_DAMPING_RATIO = 0.02
+
+
+def default_support() -> tuple[tuple[float, float, float], tuple[float, float, float], float]:
+    """The case's default support: stiffness [N/m] and damping [N s/m] per direction
+    [along, across, vertical], and the mass at the hinge [kg] (tube tip and fitting)."""
+    k = DEFAULT_TUBE.stiffness_N_per_m()
+    m = DEFAULT_TUBE.tip_mass_kg() + HINGE_FITTING_KG
+    c = tuple(2 * SUPPORT_DAMPING_RATIO * math.sqrt(x * m) for x in k)
+    return k, c, m
