@@ -1006,6 +1006,11 @@ def _check_consistency(case: Case) -> tuple[str, ...]:
         raise CaseError(f, "run.start_m", run.start_m, "the pantograph must start before the window")
     if cat.span_lengths_m is not None:
         check_start(case, cat.start_s_m, cat.start_s_m + sum(cat.span_lengths_m))
+    secs = sorted(cat.sections, key=lambda sec: sec.first_pole)
+    for a, b in zip(secs, secs[1:]):
+        if b.first_pole > a.last_pole:
+            raise CaseError(f, "catenary.sections", [b.first_pole, b.last_pole],
+                            f"sections leave a gap after pole {a.last_pole}")
     return _check_wave_speed(case) + _check_motion_table(case)
 
 
@@ -1020,12 +1025,6 @@ def _check_motion_table(case: Case) -> tuple[str, ...]:
         return (f"{case.file}: base_excitation.table covers {tb.x[0]:g}-{tb.x[-1]:g} {unit} of 0-{end:g} {unit}; "
                 f"beyond it the base holds the table's end values",)
     return ()
-    if cat.sections:
-        secs = sorted(cat.sections, key=lambda s: s.first_pole)
-        for a, b in zip(secs, secs[1:]):
-            if b.first_pole > a.last_pole:
-                raise CaseError(f, "catenary.sections", [b.first_pole, b.last_pole],
-                                f"sections leave a gap after pole {a.last_pole}")
 
 
 def check_start(case: Case, first_pole_m: float, last_pole_m: float) -> None:

@@ -35,6 +35,9 @@ FAULTS = {
         [(r'^type = "straight"\nlength_m = 1210.0', 'type = "circular"\nlength_m = 1210.0\nradius_m = 400.0')],
         "catenary.stagger_mm"),
     "poles beyond the track": ([(r"^n_spans = 22", "n_spans = 30")], "catenary.span_lengths_m"),
+    "sections with a gap": ([(r"^\[catenary.contact_wire\]", "[[catenary.sections]]\nfirst_pole = 0\nlast_pole = 8\n\n"
+                              "[[catenary.sections]]\nfirst_pole = 10\nlast_pole = 22\n\n[catenary.contact_wire]")],
+                            "catenary.sections"),
     "section out of range": ([(r"^\[catenary.contact_wire\]", "[[catenary.sections]]\nfirst_pole = 0\nlast_pole = 40\n\n[catenary.contact_wire]")],
                              "catenary.sections"),
     "named window outside the line": ([(r"^uplift_allowance_m = 0.16", "uplift_allowance_m = 0.16\n[run.windows]\nfar = [1100.0, 1300.0]")],

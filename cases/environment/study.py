@@ -21,8 +21,6 @@ import json
 import sys
 from pathlib import Path
 
-import numpy as np
-
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
 CASES = {"straight": HERE / "straight_wind_25ms.toml", "r4000": HERE / "r4000_wind.toml"}
