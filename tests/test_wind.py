@@ -178,3 +178,24 @@ def test_a_wire_the_wind_blows_off_the_strip_ends_the_run_with_exit_3(tmp_path, 
     assert main(["run", str(path), "--out", str(tmp_path / "run")]) == 3
     err = capsys.readouterr().err.strip().splitlines()[-1]  # after the progress lines
     assert err.startswith("error: simulation failed: dewirement at t = ") and ", s = " in err, err
+
+
+def test_drag_on_the_droppers_when_asked_for():
+    """With dropper_drag_coefficient the wind loads each dropper too: its full length is
+    normal to the horizontal wind, so its ends get 1/2 rho C_d d U^2 l / 2 each, across the
+    track; without it (the default) the droppers carry no drag."""
+    from pantoexu.wind import wind_loads
+    base = load_case(SHORT)
+    wires = _windy(base, mean_speed_m_per_s=25.0)
+    both = _windy(base, mean_speed_m_per_s=25.0, dropper_drag_coefficient=1.1)
+    st = initialise(wires)
+    f0 = wind_loads(wires, st.mesh, st.track)
+    f1 = wind_loads(both, st.mesh, st.track)
+    dn = st.mesh.dropper_nodes
+    length = np.linalg.norm(st.mesh.xyz[dn[:, 1]] - st.mesh.xyz[dn[:, 0]], axis=1)
+    q = 0.5 * 1.225 * 1.1 * both.catenary.droppers.diameter_m * 25.0**2
+    extra = np.zeros(st.mesh.n_dofs)
+    np.add.at(extra, 6 * dn[:, 0] + 1, 0.5 * q * length)
+    np.add.at(extra, 6 * dn[:, 1] + 1, 0.5 * q * length)
+    assert np.allclose(f1 - f0, extra, rtol=1e-9, atol=1e-12)
+    assert initialise(both).C.nnz >= st.C.nnz

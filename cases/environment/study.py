@@ -85,7 +85,7 @@ def dynamic_sweep(cases: dict, speeds, bounce: bool, out: Path, quick: bool) -> 
         f = s["contact_force_N"]
         rows.append({"case": Path(r["case_file"]).stem, "speed_m_per_s": float(o["wind.mean_speed_m_per_s"]),
                      "turbulent": o.get("wind.turbulence_intensity", 1.0) != 0.0,
-                     "bounce": "base_excitation.sine" in o,
+                     "bounce": "bounce" in r["name"],  # (list-valued overrides are not in the row)
                      "mean_N": f["mean"], "std_N": f["std"], "max_N": f["max"], "min_N": f["min"],
                      "loss_percent": s["contact_loss_percent"],
                      "sweep_m": [s["strip_sweep_m"]["min"], s["strip_sweep_m"]["max"]]})
