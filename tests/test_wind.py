@@ -199,3 +199,20 @@ def test_drag_on_the_droppers_when_asked_for():
     np.add.at(extra, 6 * dn[:, 1] + 1, 0.5 * q * length)
     assert np.allclose(f1 - f0, extra, rtol=1e-9, atol=1e-12)
     assert initialise(both).C.nnz >= st.C.nnz
+
+
+def test_the_moving_window_carries_the_gusts():
+    """The moving window (1, 1) builds a model per pole, each with the same turbulent
+    field at the train's time: its contact point sways against the steady wind as the
+    whole line's does, within a tenth of the sway."""
+    base = load_case(SHORT)
+    steady, gusty = initialise(_windy(base, mean_speed_m_per_s=25.0)), initialise(_turbulent(base))
+    a, b = 57.0, 160.0
+    sway = {}
+    for spans in (None, (1, 1)):
+        calm = simulate(steady, start_m=a, end_m=b, dynamic_spans=spans)
+        gust = simulate(gusty, start_m=a, end_m=b, dynamic_spans=spans)
+        sway[spans] = gust.lateral - calm.lateral
+    whole, window = sway[None], sway[(1, 1)]
+    assert np.abs(whole).max() > 1e-3
+    assert np.abs(window - whole).max() < 0.1 * np.abs(whole).max()
