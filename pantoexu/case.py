@@ -32,6 +32,8 @@ MAX_STAGE_STROKE_M = 0.1
 MIN_SUPPORT_STIFFNESS, MAX_SUPPORT_STIFFNESS = 1e2, 1e9
 # the largest damping of that support per direction [N s/m] and mass at its hinge [kg]
 MAX_SUPPORT_DAMPING, MAX_REGISTRATION_MASS_KG = 1e5, 10.0
+# the default registration tube's stiffness [N/m], damping [N s/m] and mass [kg] (its estimate)
+TUBE_STIFFNESS, TUBE_DAMPING, TUBE_MASS_KG = default_support()
 # the directions the pantograph's base moves in relative to the track frame
 DIRECTIONS = ("lateral", "vertical", "roll")
 # the largest installation error a case may give [mm]
@@ -159,9 +161,9 @@ class SteadyArm:
     mass_kg: float
     EA_N: float
     clamp_kg: float
-    support_stiffness_N_per_m: tuple[float, float, float] | None = None
-    support_damping_Ns_per_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    registration_mass_kg: float = 0.0
+    support_stiffness_N_per_m: tuple[float, float, float] | None = TUBE_STIFFNESS
+    support_damping_Ns_per_m: tuple[float, float, float] = TUBE_DAMPING
+    registration_mass_kg: float = TUBE_MASS_KG
 
 
 @dataclass(frozen=True)
@@ -621,7 +623,6 @@ def _read_support(r: _Reader) -> tuple:
     """The hinge's support: stiffness [along, across, vertical] [N/m] or "rigid" (default:
     the registration tube's estimate), damping [N s/m] (default: 2 % of critical with the
     hinge's mass) and the registration mass [kg]."""
-    k_tube, _, m_tube = default_support()
     if r.raw("support_stiffness_N_per_m", None) == "rigid":
         for key in ("support_damping_Ns_per_m", "registration_mass_kg"):
             if r.has(key):
@@ -631,14 +632,14 @@ def _read_support(r: _Reader) -> tuple:
     if isinstance(r.raw("support_stiffness_N_per_m", None), str):
         raise r.fail("support_stiffness_N_per_m", r.raw("support_stiffness_N_per_m"),
                      "[along, across, vertical] in N/m, or \"rigid\" for a hinge fixed in space")
-    k = r.numbers("support_stiffness_N_per_m", list(k_tube), length=3)
+    k = r.numbers("support_stiffness_N_per_m", list(TUBE_STIFFNESS), length=3)
     for x in k:
         if not MIN_SUPPORT_STIFFNESS <= x <= MAX_SUPPORT_STIFFNESS:
             raise r.fail("support_stiffness_N_per_m", list(k),
                          f"each within {MIN_SUPPORT_STIFFNESS:g}-{MAX_SUPPORT_STIFFNESS:g} N/m, not {x:g} (a "
                          f"registration arm gives 1e3-1e5 N/m in bending, 1e6-1e8 N/m along itself), or "
                          f"\"rigid\" for a hinge fixed in space")
-    m = r.number("registration_mass_kg", m_tube, min=0.0, max=MAX_REGISTRATION_MASS_KG,
+    m = r.number("registration_mass_kg", TUBE_MASS_KG, min=0.0, max=MAX_REGISTRATION_MASS_KG,
                  why="a registration tube's tip and its fitting: 0.2-3 kg")
     c = r.numbers("support_damping_Ns_per_m", None, length=3)
     if c is None:
