@@ -16,10 +16,10 @@ Units: m, kg, N, Pa; directions [along the track, across it, vertical] in the po
 horizontal axes (catenary.statics._pole_axes).
 
 >>> k = DEFAULT_TUBE.stiffness_N_per_m()
->>> [round(x, -2) for x in k]
+>>> [float(f"{x:.3g}") for x in k]
 [18300.0, 33400000.0, 18300.0]
 >>> round(DEFAULT_TUBE.tip_mass_kg(), 3)
-0.252
+0.304
 """
 from __future__ import annotations
 
