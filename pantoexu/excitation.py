@@ -30,9 +30,7 @@ from functools import lru_cache
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from .case import BaseExcitation, MotionPSD, MotionTable, SineMotion
-
-DIRECTIONS = ("lateral", "vertical", "roll")
+from .case import DIRECTIONS, BaseExcitation, MotionPSD, MotionTable, SineMotion
 
 
 @lru_cache(maxsize=64)

@@ -37,15 +37,21 @@ import numpy as np
 import scipy.sparse as sp
 
 from .case import Case
+from .catenary.assemble import node_dofs, scatter
 from .catenary.mesh import CW, Mesh
 from .options import TurbulenceOptions
 from .track import Track
 from .turbulence import turbulent_field
 
 
+def normal_component(wind: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    """The part (E, 3) of velocities wind (E, 3) normal to unit axes (E, 3)."""
+    return wind - np.einsum("ij,ij->i", wind, axis)[:, None] * axis
+
+
 def drag_per_length(wind: np.ndarray, axis: np.ndarray, rho: float, cd: np.ndarray, d: np.ndarray) -> np.ndarray:
     """q (E, 3) [N/m] of wind velocities (E, 3) [m/s] on elements of unit axes (E, 3)."""
-    u_n = wind - np.einsum("ij,ij->i", wind, axis)[:, None] * axis
+    u_n = normal_component(wind, axis)
     return 0.5 * rho * np.asarray(cd)[..., None] * np.asarray(d)[..., None] * np.linalg.norm(u_n, axis=1)[:, None] * u_n
 
 
@@ -89,7 +95,8 @@ def wind_loads(case: Case, mesh: Mesh, track: Track) -> np.ndarray:
     if w.mean_speed_m_per_s == 0.0:
         return f
     a, b, L, axis, k, wind = _elements(case, mesh, track)
-    q = drag_per_length(wind, axis, 1.0, 2.0 * k, 1.0)
+    u_n = normal_component(wind, axis)
+    q = k[:, None] * np.linalg.norm(u_n, axis=1)[:, None] * u_n
     for j in range(3):
         np.add.at(f, 6 * a + j, 0.5 * q[:, j] * L)
         np.add.at(f, 6 * b + j, 0.5 * q[:, j] * L)
@@ -103,17 +110,13 @@ def aerodynamic_damping(case: Case, mesh: Mesh, track: Track) -> sp.csr_matrix:
     if case.wind.mean_speed_m_per_s == 0.0:
         return sp.csr_matrix((n, n))
     a, b, L, axis, k, wind = _elements(case, mesh, track)
-    u_n = wind - np.einsum("ij,ij->i", wind, axis)[:, None] * axis
+    u_n = normal_component(wind, axis)
     speed = np.linalg.norm(u_n, axis=1)
     P = np.eye(3) - np.einsum("ei,ej->eij", axis, axis)
     with np.errstate(invalid="ignore", divide="ignore"):
         outer = np.where(speed[:, None, None] > 0, np.einsum("ei,ej->eij", u_n, u_n) / speed[:, None, None], 0.0)
     Ce = (0.5 * L * k)[:, None, None] * (speed[:, None, None] * P + outer)
-    rows = np.concatenate([6 * a[:, None, None] + np.arange(3)[None, :, None],
-                           6 * b[:, None, None] + np.arange(3)[None, :, None]])
-    rows = np.broadcast_to(rows, (2 * len(a), 3, 3))
-    cols = np.swapaxes(rows, 1, 2)
-    return sp.coo_matrix((np.concatenate([Ce, Ce]).ravel(), (rows.ravel(), cols.ravel())), shape=(n, n)).tocsr()
+    return scatter(np.concatenate([Ce, Ce]), node_dofs(np.concatenate([a, b])[:, None], range(3)), n)
 
 
 @dataclass(frozen=True)
@@ -150,11 +153,11 @@ class TurbulentDrag:
         return self.f_mean * np.repeat(self.factor(t_s), 6)
 
 
-def turbulent_drag(case: Case, mesh: Mesh, track: Track, duration_s: float,
+def turbulent_drag(case: Case, mesh: Mesh, f_mean: np.ndarray, duration_s: float,
                    options: TurbulenceOptions = TurbulenceOptions()) -> TurbulentDrag | None:
-    """The case's turbulent drag over duration_s of train time (None without turbulence):
-    one field along the track positions of the mesh's nodes, the two wires at one track
-    position sharing it."""
+    """The case's turbulent drag over duration_s of train time (None without turbulence)
+    on the mean wind's nodal loads f_mean (wind_loads): one field along the track
+    positions of the mesh's nodes, the two wires at one track position sharing it."""
     w = case.wind
     if w.mean_speed_m_per_s == 0.0 or w.turbulence_intensity == 0.0:
         return None
@@ -165,5 +168,4 @@ def turbulent_drag(case: Case, mesh: Mesh, track: Track, duration_s: float,
                             w.spectrum, w.seed)
     x = (mesh.node_s_m - s0) / options.dx_m
     point = np.minimum(np.floor(x).astype(int), n_points - 2)
-    return TurbulentDrag(wind_loads(case, mesh, track), point, x - point, field.u, options.dt_s,
-                         w.mean_speed_m_per_s)
+    return TurbulentDrag(f_mean, point, x - point, field.u, options.dt_s, w.mean_speed_m_per_s)

@@ -261,7 +261,7 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh,
                        float(np.max(np.linalg.norm(dev, axis=1))),
                        _blowout(case, track, layout, mesh, rel.u - still.u) if windy else (),
                        _max_lateral(case, track, mesh, rel.u) if windy else None,
-                       turbulent_drag(case, mesh, track, _line_time_s(case, mesh), turbulence))
+                       turbulent_drag(case, mesh, f_wind, _line_time_s(case, mesh), turbulence))
 
 
 def _damping(case, track, mesh, M, K, C_supports) -> sp.csr_matrix:
