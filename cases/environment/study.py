@@ -9,8 +9,9 @@ benchmark, wind across the track to its left) and r4000_wind.toml (R = 4000 m wi
 1. statics against the mean wind 0-60 m/s: the largest mid-span blow-out, the contact
    wire's largest lateral distance from the track's centreline and the speed at which it
    reaches the strip's usable half-length (0.4 m), interpolated between the speeds;
-2. dynamics against the mean wind 0-35 m/s with turbulence (and 25, 35 m/s steady), and
-   a 1 Hz car-body bounce of 20 mm on the straight case in calm air, as one Dask sweep on
+2. dynamics against the mean wind 0-35 m/s with turbulence (and 30, 35 m/s steady, and
+   35 m/s with four more realisations of the turbulence, seeds 2-5), and a 1 Hz
+   car-body bounce of 20 mm on the straight case in calm air, as one Dask sweep on
    both cores (moving window (2, 3), dt = 1.4 ms, 660-770 m): F_m, sigma, F_max, F_min,
    contact loss, the contact point's sweep on the strip.
 
@@ -27,6 +28,7 @@ CASES = {"straight": HERE / "straight_wind_25ms.toml", "r4000": HERE / "r4000_wi
 STATIC_SPEEDS = (0.0, 10.0, 20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0, 55.0, 60.0)
 DYNAMIC_SPEEDS = (0.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0)
 BOUNCE = [{"direction": "vertical", "amplitude_m": 0.02, "frequency_hz": 1.0}]
+SEEDS = (2, 3, 4, 5)  # the fastest wind again with these realisations (the cases' own is seed 1)
 
 
 def wind_variant(speed: float, turbulent: bool = True) -> dict:
@@ -64,9 +66,14 @@ def _crossing(x, y, level):
     return None
 
 
-def dynamic_sweep(cases: dict, speeds, bounce: bool, out: Path, quick: bool) -> dict:
+def dynamic_sweep(cases: dict, speeds, bounce: bool, out: Path, quick: bool, seeds=()) -> dict:
+    """The runs, as one sweep: every speed turbulent, the two fastest steady too, the
+    fastest again with each of `seeds` (other realisations of the turbulence) and, with
+    `bounce`, the calm straight case on a bouncing car body."""
     from pantoexu.sweep import RunOptions, plan_sweep, run_sweep
     variants = [wind_variant(u) for u in speeds] + [wind_variant(u, turbulent=False) for u in speeds[-2:] if u > 0]
+    top = speeds[-1]
+    variants += [dict(wind_variant(top), name=f"U{top:g}_seed{k}", **{"wind.seed": k}) for k in seeds]
     if not quick:
         for v in variants:
             v["run.dt_s"] = 0.0014
@@ -86,6 +93,7 @@ def dynamic_sweep(cases: dict, speeds, bounce: bool, out: Path, quick: bool) -> 
         rows.append({"case": Path(r["case_file"]).stem, "speed_m_per_s": float(o["wind.mean_speed_m_per_s"]),
                      "turbulent": o.get("wind.turbulence_intensity", 1.0) != 0.0,
                      "bounce": "bounce" in r["name"],  # (list-valued overrides are not in the row)
+                     "seed": int(o.get("wind.seed", 1)),
                      "mean_N": f["mean"], "std_N": f["std"], "max_N": f["max"], "min_N": f["min"],
                      "loss_percent": s["contact_loss_percent"],
                      "sweep_m": [s["strip_sweep_m"]["min"], s["strip_sweep_m"]["max"]]})
@@ -102,7 +110,7 @@ def figure(static: dict, dynamic: dict, cases: dict, path: Path) -> None:
         axes[0].plot([u for u, _ in lat], [1000 * x for _, x in lat], "o-", color=f"C{k}", label=name)
         axes[0].axhline(1000 * st["usable_half_m"], color="k", ls="--", lw=0.8)
         turb = sorted((r for r in dynamic["rows"] if r["case"] == Path(cases[name]).stem
-                       and (r["turbulent"] or r["speed_m_per_s"] == 0) and not r["bounce"]),
+                       and (r["turbulent"] or r["speed_m_per_s"] == 0) and not r["bounce"] and r["seed"] == 1),
                       key=lambda r: r["speed_m_per_s"])
         u = [r["speed_m_per_s"] for r in turb]
         axes[1].plot(u, [r["std_N"] for r in turb], "o-", color=f"C{k}", label=f"{name} sigma")
@@ -130,7 +138,8 @@ def main(argv=None):
     out = Path(args[args.index("--out") + 1]) if "--out" in args else Path("out") / "environment"
     cases = {"straight": _quick_case(out)} if quick else CASES
     static = static_sweep(cases, (0.0, 25.0, 50.0) if quick else STATIC_SPEEDS)
-    dynamic = dynamic_sweep(cases, (0.0, 25.0) if quick else DYNAMIC_SPEEDS, not quick, out / "runs", quick)
+    dynamic = dynamic_sweep(cases, (0.0, 25.0) if quick else DYNAMIC_SPEEDS, not quick, out / "runs", quick,
+                            seeds=() if quick else SEEDS)
     for name, st in static.items():
         print(f"{name}: statics, mean wind " + "; ".join(
             f"{u:g} m/s: blow-out {1000 * b:.0f} mm, max lateral {1000 * x:.0f} mm"
@@ -139,12 +148,11 @@ def main(argv=None):
         print(f"  the wire reaches the usable half-length {1000 * st['usable_half_m']:.0f} mm at "
               + (f"{at:.1f} m/s" if at is not None else f"no speed up to {st['speeds'][-1]:g} m/s"))
     for r in dynamic["rows"]:
-        what = "bounce 1 Hz 20 mm" if r["bounce"] else \
-            f"{r['speed_m_per_s']:g} m/s" + (" turbulent" if r["turbulent"] and r["speed_m_per_s"] else "")
-        print(f"{r['case']}, {what}: F_m {r['mean_N']:.1f} N, sigma {r['std_N']:.1f} N, max {r['max_N']:.1f} N, "
+        print(f"{r['case']}, {_label(r)}: F_m {r['mean_N']:.1f} N, sigma {r['std_N']:.1f} N, max {r['max_N']:.1f} N, "
               f"min {r['min_N']:.1f} N, loss {r['loss_percent']:.2f} %, sweep {1000 * r['sweep_m'][0]:.0f} / "
               f"{1000 * r['sweep_m'][1]:.0f} mm")
-    print(f"{len(dynamic['rows'])} runs: {dynamic['simulated_time_s']:.0f} s simulated in {dynamic['wall_time_s']:.0f} s")
+    print(f"{len(dynamic['rows'])} runs: {dynamic['simulated_time_s']:.0f} s simulated in "
+          f"{dynamic['wall_time_s']:.0f} s")
     result = {"statics": static, "dynamics": dynamic}
     out.mkdir(parents=True, exist_ok=True)
     (out / "environment.json").write_text(json.dumps(result, indent=1))
@@ -152,6 +160,13 @@ def main(argv=None):
     figure(static, dynamic, cases, fig)
     print(f"wrote {out / 'environment.json'}, {fig}")
     return result
+
+
+def _label(row: dict) -> str:
+    if row["bounce"]:
+        return "bounce 1 Hz 20 mm"
+    gusts = row["turbulent"] and row["speed_m_per_s"] > 0
+    return f"{row['speed_m_per_s']:g} m/s" + (f" turbulent, seed {row['seed']}" if gusts else "")
 
 
 def _quick_case(out: Path) -> Path:
