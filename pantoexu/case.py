@@ -21,7 +21,7 @@ from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from .catenary.registration import SUPPORT_DAMPING_RATIO, default_support
+from .catenary.registration import default_support, support_damping
 from .rules import rule_names
 from .turbulence import SPECTRA
 
@@ -643,7 +643,7 @@ def _read_support(r: _Reader) -> tuple:
                  why="a registration tube's tip and its fitting: 0.2-3 kg")
     c = r.numbers("support_damping_Ns_per_m", None, length=3)
     if c is None:
-        c = tuple(2 * SUPPORT_DAMPING_RATIO * math.sqrt(x * max(m, 1e-3)) for x in k)
+        c = support_damping(k, m)
     for x in c:
         if not 0.0 <= x <= MAX_SUPPORT_DAMPING:
             raise r.fail("support_damping_Ns_per_m", list(c), f"each within 0-{MAX_SUPPORT_DAMPING:g} N s/m, "

@@ -67,10 +67,15 @@ HINGE_FITTING_KG = 0.3
 SUPPORT_DAMPING_RATIO = 0.02
 
 
-def default_support() -> tuple[tuple[float, float, float], tuple[float, float, float], float]:
+def support_damping(stiffness_N_per_m, mass_kg: float) -> tuple[float, ...]:
+    """The damping [N s/m] per direction of a support of these stiffnesses [N/m] and this
+    mass at its hinge [kg]: SUPPORT_DAMPING_RATIO of critical (at least 1 g)."""
+    return tuple(2 * SUPPORT_DAMPING_RATIO * math.sqrt(x * max(mass_kg, 1e-3)) for x in stiffness_N_per_m)
+
+
+def default_support() -> tuple[tuple[float, float, float], tuple[float, ...], float]:
     """The case's default support: stiffness [N/m] and damping [N s/m] per direction
     [along, across, vertical], and the mass at the hinge [kg] (tube tip and fitting)."""
     k = DEFAULT_TUBE.stiffness_N_per_m()
     m = DEFAULT_TUBE.tip_mass_kg() + HINGE_FITTING_KG
-    c = tuple(2 * SUPPORT_DAMPING_RATIO * math.sqrt(x * m) for x in k)
-    return k, c, m
+    return k, support_damping(k, m), m
