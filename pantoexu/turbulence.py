@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-SPECTRA = ("kaimal", "von_karman")
+from .case.schema import SPECTRA  # the names a case may give
 
 
 def spectrum(f_hz, mean_m_per_s: float, intensity: float, length_m: float, kind: str = "kaimal") -> np.ndarray:

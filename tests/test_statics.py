@@ -159,7 +159,7 @@ def test_a_compliant_steady_arm_support_is_in_series_with_the_arm():
     assert np.allclose(k, k.T)
 
     case = load_case(Path(__file__).parent / "data" / "short_curve.toml")
-    assert case.catenary.steady_arm.support_stiffness_N_per_m is not None  # the tube by default
+    assert case.catenary.steady_arm.support_stiffness_N_per_m == "tube"  # the tube by default
     tube = initialise(case)
     rigid = initialise(vary(case, {"catenary.steady_arm.support_stiffness_N_per_m": "rigid"}))
     assert np.abs(tube.u - rigid.u).max() < 1e-9

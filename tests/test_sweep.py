@@ -13,6 +13,7 @@ import pytest
 
 from conftest import CASES, case_files, horn_case
 from pantoexu.case import CaseError, load_case, parse_case
+from pantoexu.catenary.registration import support_of
 from pantoexu.cli import main
 from pantoexu.output import toml_text
 from pantoexu.summary import Summary
@@ -320,11 +321,11 @@ def test_the_bundled_plan_reads():
     notes/validation.md) plan: a rigid hinge, the default tube, springs; the tube's band."""
     jobs = plan_sweep([CASES / "curve_insertion" / "r4000.toml"], [],
                       variants=read_plan(CASES / "hard_spot" / "support_plan.toml"))
-    arms = [j.case.catenary.steady_arm for j in jobs]
-    assert len(jobs) == 4 and arms[0].support_stiffness_N_per_m is None
-    assert arms[1].support_stiffness_N_per_m[2] == pytest.approx(1.83e4, rel=1e-3)
-    assert arms[2].support_stiffness_N_per_m == (18300.0, 3.34e7, 1e4)
+    arms = [support_of(j.case.catenary.steady_arm) for j in jobs]
+    assert len(jobs) == 4 and arms[0] is None
+    assert arms[1].stiffness_N_per_m[2] == pytest.approx(1.83e4, rel=1e-3)
+    assert arms[2].stiffness_N_per_m == (18300.0, 3.34e7, 1e4)
     band = plan_sweep([CASES / "curve_insertion" / "r4000.toml"], [],
                       variants=read_plan(CASES / "hard_spot" / "support_band.toml"))
-    vertical = [j.case.catenary.steady_arm.support_stiffness_N_per_m[2] for j in band]
+    vertical = [support_of(j.case.catenary.steady_arm).stiffness_N_per_m[2] for j in band]
     assert len(band) == 7 and vertical[0] < vertical[1] < vertical[2]

@@ -79,3 +79,32 @@ def default_support() -> tuple[tuple[float, float, float], tuple[float, ...], fl
     k = DEFAULT_TUBE.stiffness_N_per_m()
     m = DEFAULT_TUBE.tip_mass_kg() + HINGE_FITTING_KG
     return k, support_damping(k, m), m
+
+
+@dataclass(frozen=True)
+class Support:
+    """A steady arm's hinge support as the model uses it: stiffness and damping per
+    direction [along, across, vertical] [N/m, N s/m] and the mass at the hinge [kg]."""
+
+    stiffness_N_per_m: tuple[float, float, float]
+    damping_Ns_per_m: tuple[float, ...]
+    mass_kg: float
+
+
+def support_of(arm) -> Support | None:
+    """The support a case's steady arm (case.SteadyArm) asks for, its defaults filled in:
+    the tube's estimate where its stiffness is "tube", the tube's mass where none is given,
+    SUPPORT_DAMPING_RATIO of critical where no damping is given; None for a rigid hinge.
+
+    >>> from pantoexu.case import SteadyArm
+    >>> s = support_of(SteadyArm(1.0, 1.0, 1e7, 0.2))
+    >>> round(s.stiffness_N_per_m[2]), round(s.mass_kg, 3)
+    (18301, 0.604)
+    """
+    if arm.support_stiffness_N_per_m is None:
+        return None
+    tube_k, _, tube_m = default_support()
+    k = tube_k if isinstance(arm.support_stiffness_N_per_m, str) else tuple(arm.support_stiffness_N_per_m)
+    m = tube_m if arm.registration_mass_kg is None else arm.registration_mass_kg
+    c = support_damping(k, m) if arm.support_damping_Ns_per_m is None else tuple(arm.support_damping_Ns_per_m)
+    return Support(k, c, m)

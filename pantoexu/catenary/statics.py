@@ -30,6 +30,7 @@ from ..track import Track
 from .assemble import (Droppers, HingeSupports, assemble_wires, droppers, ground_bars, ground_springs,
                        node_dofs, prune)
 from .mesh import Mesh
+from .registration import support_of
 
 
 
@@ -291,14 +292,15 @@ def hinge_supports(arm, track, layout, mesh) -> HingeSupports | None:
     """Each steady arm's support in global axes: the case's [along the track, across it,
     vertical] stiffness and damping in the pole's axes, and its mass; None for a rigid
     support."""
-    if arm.support_stiffness_N_per_m is None:
+    support = support_of(arm)
+    if support is None:
         return None
     R = _pole_axes(track, layout, mesh)
 
     def rotate(diag):
         return np.einsum("aij,j,akj->aik", R, np.asarray(diag, float), R)
-    return HingeSupports(rotate(arm.support_stiffness_N_per_m), rotate(arm.support_damping_Ns_per_m),
-                         np.full(len(R), arm.registration_mass_kg))
+    return HingeSupports(rotate(support.stiffness_N_per_m), rotate(support.damping_Ns_per_m),
+                         np.full(len(R), support.mass_kg))
 
 
 def _support_offsets(inst, track, layout, mesh, K_arm, K_ms) -> np.ndarray:

@@ -1,0 +1,113 @@
+"""The checks of a case that involve more than one field (and the line built from it)."""
+from __future__ import annotations
+
+import math
+
+from .schema import WAVE_SPEED_WARNING_FRACTION, Case, CaseError
+
+
+def check_installation(case: Case, n_droppers: int, n_arms: int) -> None:
+    """The installation lists must have one entry per dropper / steady arm (or none)."""
+    inst = case.catenary.installation
+    for key, values, n, what in (("dropper_length_errors_mm", inst.dropper_length_errors_mm, n_droppers, "droppers"),
+                                 ("stagger_errors_mm", inst.stagger_errors_mm, n_arms, "steady arms"),
+                                 ("height_errors_mm", inst.height_errors_mm, n_arms, "steady arms")):
+        if values and len(values) != n:
+            raise CaseError(case.file, f"catenary.installation.{key}", f"{len(values)} values",
+                            f"one per {what[:-1]}: the line has {n} {what}")
+
+
+def check_consistency(case: Case) -> tuple[str, ...]:
+    """Faults that involve more than one field; returns the warnings."""
+    f, cat, run = case.file, case.catenary, case.run
+    if cat.span_lengths_m is not None:
+        end = cat.start_s_m + sum(cat.span_lengths_m)
+        n_poles = len(cat.span_lengths_m) + 1
+        for field_name, w in [("run.window_m", run.window_m)] + [(f"run.windows.{n}", w) for n, w in run.windows]:
+            if not (cat.start_s_m <= w[0] and w[1] <= end):
+                raise CaseError(f, field_name, list(w),
+                                f"the window must lie inside the catenary [{cat.start_s_m:g}, {end:g}] m")
+        for sec in cat.sections:
+            if sec.last_pole > n_poles - 1:
+                raise CaseError(f, "catenary.sections", [sec.first_pole, sec.last_pole],
+                                f"poles are numbered 0..{n_poles - 1}")
+        for st in cat.staggers:
+            if st.from_pole > n_poles - 1:
+                raise CaseError(f, "catenary.stagger_ranges.from_pole", st.from_pole,
+                                f"poles are numbered 0..{n_poles - 1}")
+    half = min(p.strip_length_m for p in case.pantographs) / 2
+    for st in cat.staggers:
+        for b in (st.b1_mm, st.b2_mm):
+            if abs(b) / 1000 >= half:
+                raise CaseError(f, "catenary.stagger_mm", [st.b1_mm, st.b2_mm],
+                                f"|stagger| must stay below half the strip length ({half * 1000:g} mm)")
+    if run.start_m is not None and run.start_m >= run.window_m[0]:
+        raise CaseError(f, "run.start_m", run.start_m, "the pantograph must start before the window")
+    if cat.span_lengths_m is not None:
+        check_start(case, cat.start_s_m, cat.start_s_m + sum(cat.span_lengths_m))
+    secs = sorted(cat.sections, key=lambda sec: sec.first_pole)
+    for a, b in zip(secs, secs[1:]):
+        if b.first_pole > a.last_pole:
+            raise CaseError(f, "catenary.sections", [b.first_pole, b.last_pole],
+                            f"sections leave a gap after pole {a.last_pole}")
+    return _check_wave_speed(case) + _check_motion_table(case)
+
+
+def _check_motion_table(case: Case) -> tuple[str, ...]:
+    """A base-motion table that does not cover the line holds its end values: a warning."""
+    tb = case.base_excitation.table
+    if tb is None:
+        return ()
+    end = case.track.length_m if tb.axis == "track" else case.track.length_m / (case.run.speed_kmh / 3.6)
+    unit = "m" if tb.axis == "track" else "s"
+    if tb.x[0] > 0.0 or tb.x[-1] < end:
+        return (f"{case.file}: base_excitation.table covers {tb.x[0]:g}-{tb.x[-1]:g} {unit} of 0-{end:g} {unit}; "
+                f"beyond it the base holds the table's end values",)
+    return ()
+
+
+def check_start(case: Case, first_pole_m: float, last_pole_m: float) -> None:
+    """run.start_m must put the pantograph on the wire: past the first pole, before the last.
+    With several pantographs the last one starts there and the leading one offset_m ahead,
+    which must still be on the wire; and the last one must pass the whole window before the
+    leading one reaches the passage's end (2 m before the last pole)."""
+    start = case.run.start_m
+    if start is not None and not first_pole_m < start < last_pole_m - 2.0:
+        raise CaseError(case.file, "run.start_m", start, f"the pantograph must start on the catenary, after its "
+                                                         f"first pole at {first_pole_m:g} m and before the window")
+    if len(case.pantographs) == 1:
+        return
+    k, last = len(case.pantographs) - 1, case.max_offset_m
+    start = start if start is not None else first_pole_m + 2.0
+    end = last_pole_m - 2.0
+    if start + last >= end:
+        raise CaseError(case.file, f"pantographs.{k}.offset_m", last,
+                        f"the last pantograph starts at {start:g} m, so the leading one would start at "
+                        f"{start + last:g} m, past the passage's end at {end:g} m")
+    if case.run.window_m[1] > end - last:
+        raise CaseError(case.file, f"pantographs.{k}.offset_m", last,
+                        f"the run ends when the leading pantograph reaches {end:g} m; the last one is then at "
+                        f"{end - last:g} m and has not passed the window's end at {case.run.window_m[1]:g} m "
+                        f"(at most {end - case.run.window_m[1]:g} m)")
+
+
+def wave_speed_mps(case: Case) -> float:
+    """The contact wire's transverse wave speed c = sqrt(T / rho) [m/s]."""
+    cw = case.catenary.contact_wire
+    return math.sqrt(cw.tension_N / cw.mass_kg_per_m)
+
+
+def _check_wave_speed(case: Case) -> tuple[str, ...]:
+    """At or above the wave speed the wire cannot carry the pantograph's wave ahead of it:
+    an error unless the case asks for it; above 70 % (EN 50119) a warning."""
+    c, v = wave_speed_mps(case), case.run.speed_kmh / 3.6
+    what = (f"{case.run.speed_kmh:g} km/h is {100 * v / c:.0f} % of the contact wire's wave speed "
+            f"sqrt(T/rho) = {3.6 * c:.0f} km/h")
+    if v >= c and not case.run.allow_speed_above_wave_speed:
+        raise CaseError(case.file, "run.speed_kmh", case.run.speed_kmh,
+                        f"{what}; at or above it the results are not meaningful (set "
+                        f"run.allow_speed_above_wave_speed = true to run it anyway)")
+    if v > WAVE_SPEED_WARNING_FRACTION * c:
+        return (f"{case.file}: run.speed_kmh: {what}; EN 50119 asks for at most "
+                f"{100 * WAVE_SPEED_WARNING_FRACTION:.0f} %",)
+    return ()
