@@ -95,7 +95,7 @@ def warm_worker() -> str:
 
 @dataclass(frozen=True)
 class JobResult:
-    """What a job sends back: its row (as sweep.run_job makes it) and its run folder's
+    """What a job sends back: its row (as job.run_job makes it) and its run folder's
     files by name (bytes), summary.json among them only for a finished run."""
 
     row: dict
@@ -103,13 +103,13 @@ class JobResult:
 
 
 def run_remote(job, options, version: str) -> JobResult:
-    """Run `job` (sweep.SweepJob) on this worker into a temporary folder and return its
+    """Run `job` (job.SweepJob) on this worker into a temporary folder and return its
     row and files. version: the client's pantoexu version (a different one here is an
     error row)."""
-    from .sweep import _row, run_job
+    from .job import job_row, run_job
 
     if version != __version__:
-        row = _row(job, ".") | {"status": "error", "job_wall_s": 0.0,
+        row = job_row(job, ".") | {"status": "error", "job_wall_s": 0.0,
                                 "message": f"this worker has pantoexu {__version__}, the client {version}: "
                                            f"install the same version on every worker"}
         return JobResult(row, {})

@@ -2,7 +2,8 @@
 
 Per contact wire: find the element whose xy projection crosses the strip's; evaluate
 the displaced wire point with the beam shape functions (linear axially, Hermite
-transversely); signed gap along the strip normal; force K max(0, -g).
+transversely); signed gap along the strip normal; the force from it is the penalty
+law's (pantoexu.laws.penalty).
 
 The search and the wire point are compiled with numba (`_wire_point`): they run in
 every residual of the monolithic model, where the same code in Python took ~40 us a call.
@@ -17,6 +18,7 @@ from numba import njit
 
 from .catenary.assemble import node_dofs
 from .errors import SimulationError
+from .laws import penalty
 
 
 class Dewirement(SimulationError):
@@ -191,7 +193,7 @@ def contact(wire: WireGeometry, dofs: WireDofs, q: np.ndarray, ra: np.ndarray, r
     if e < 0:
         return None
     on_strip = 0.0 <= mu <= lw
-    f = K * -gap if gap < 0.0 and on_strip else 0.0
+    f = penalty.force(gap, K) if on_strip else 0.0
     return ContactPoint(e, xi, lateral, gap, f, d, nodal_load(wire, e, xi, f * zeta) if loads else None, on_strip)
 
 

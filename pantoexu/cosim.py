@@ -1,5 +1,9 @@
 """Co-simulation reference solver (method.md 9): no Exudyn, written independently.
 
+It keeps its own implementation of the dropper law, the slack rule, the penalty contact
+and the pantograph on purpose, not pantoexu.laws or pantoexu.pantographs: the agreement
+tests compare two code paths, and a fault in a shared law would pass them unseen.
+
 Catenary: M u'' + C u' + K u = f0 + f_c + f_d on the free DOFs, integrated by Newmark
 average acceleration (beta 1/4, gamma 1/2) with a fixed step and one sparse LU of the
 effective matrix K + gamma/(beta h) C + 1/(beta h^2) M for the whole run. Inside each step

@@ -25,11 +25,11 @@ def initialise(case: Case, turbulence: TurbulenceOptions = TurbulenceOptions()) 
     case file would be (a Case built or changed in code too: case.check_case);
     `turbulence`: how the turbulent wind's field is sampled."""
     case = check_case(case)
-    track, layout, mesh = _geometry(case)
+    track, layout, mesh = geometry(case)
     return _initialise(case, track, layout, mesh, turbulence)
 
 
-def _geometry(case: Case) -> tuple[Track, Layout, Mesh]:
+def geometry(case: Case) -> tuple[Track, Layout, Mesh]:
     """Track, layout (with the start position checked against its poles) and mesh."""
     track = Track.from_spec(case.track)
     layout = build_layout(case, track)
@@ -67,7 +67,7 @@ def _wind_summary(state: StaticState) -> dict:
 
 def describe(case: Case) -> dict:
     """What a case describes, for `pantoexu check` (builds the mesh, no statics)."""
-    track, layout, mesh = _geometry(case)
+    track, layout, mesh = geometry(case)
     return {
         "case": case.name, "track_length_m": track.length_m, "poles": layout.n_poles,
         "spans": layout.n_spans, "sections": [asdict(s) for s in layout.sections],

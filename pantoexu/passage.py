@@ -18,6 +18,7 @@ from .catenary.statics import solve_static
 from .contact import WireGeometry, contact, global_dofs, nodal_load, wire_geometry
 from .errors import SimulationError
 from .excitation import base_offset
+from .laws.penalty import penetration_m
 from .pantograph import PantographModel
 
 
@@ -138,7 +139,7 @@ def rigid_wire_head_height(state: StaticState, pant: PantographModel, passage: P
         if not hits:
             raise SimulationError(f"no contact wire above the pantograph at s = {s:.1f} m")
         wire, top = min(hits, key=lambda h: h[1].gap_m)  # the lowest wire touches first
-        z3 += top.gap_m + pant.F0 / passage.contact_stiffness
+        z3 += top.gap_m + penetration_m(pant.F0, passage.contact_stiffness)
     return z3, wire, top, zeta
 
 
@@ -201,7 +202,7 @@ def quasi_static_contact(state: StaticState, pants, passage: Passage, s: float,
         for Fk, bk in zip(F[1:], b[1:]):
             load = load + Fk * bk
         sol = solve_static(K_wires, f_wires + load, state.fixed, drop, state.l0_m, taut, factors=factors)
-        rise = np.array([float(bk @ (sol.u - state.u)) for bk in b]) + (F0 - F) / K_pen
+        rise = np.array([float(bk @ (sol.u - state.u)) for bk in b]) + penetration_m(F0 - F, K_pen)
         return sol, rise
 
     for _ in range(iterations):

@@ -61,6 +61,8 @@ from .banded import BandCholesky, NotBanded
 from .catenary.assemble import node_dofs
 from .catenary.frames import ModelCatenary, element_to_nodal
 from .contact import WireGeometry, nodal_load_basis, shape_basis
+from .laws.dropper import is_slack_after
+from .laws.penalty import is_active
 from .options import StepSolveOptions
 from .pantograph import PantographModel
 
@@ -414,7 +416,8 @@ def _coupled_loads(C, z_a, gap_q, f_q, applied, k_e, m, stiffness, slack, slack_
     Slack dropper: (I - k_e C_dd) dz - k_e C_dc dF = f(q) - f_a (its load is its force);
     taut: no load. Contacts: active dF/K + C_c. dz = -gap(q) - F_a/K, inactive dF = -F_a.
     Both sets are iterated until consistent: a contact is active while it presses
-    (F > 0) or penetrates; a dropper turns slack below -slack_tol, taut above slack_tol."""
+    (F > 0) or penetrates (laws.penalty: its compliance 1/K while active); a dropper's
+    state follows laws.dropper.is_slack_after."""
     n = C.shape[0]
     slack = slack.copy()
     if n == 0:
@@ -426,7 +429,7 @@ def _coupled_loads(C, z_a, gap_q, f_q, applied, k_e, m, stiffness, slack, slack_
         g = gap_q[j]
         for k in range(m):
             g -= C[j, k] * z_a[k]
-        active[j] = g < 0.0
+        active[j] = is_active(g)
     z = z_a.copy()
     for _ in range(2 * n + 1):
         for j in range(m):
@@ -446,14 +449,14 @@ def _coupled_loads(C, z_a, gap_q, f_q, applied, k_e, m, stiffness, slack, slack_
             g = gap_q[j]
             for k in range(n):
                 g += C[j, k] * dz[k]
-            now = z[j] > 0.0 if active[j] else g < 0.0
+            now = z[j] > 0.0 if active[j] else is_active(g)
             same = same and now == active[j]
             active[j] = now
         for i in range(m, n):
             force = f_q[i - m]
             for k in range(n):
                 force += k_e[i - m] * C[i, k] * dz[k]
-            now = force <= slack_tol if slack[i - m] else force < -slack_tol
+            now = is_slack_after(force, slack[i - m], slack_tol)
             same = same and now == slack[i - m]
             slack[i - m] = now
         if same:

@@ -51,18 +51,18 @@ SIGTERM) stops the sweep: the jobs that were running are recorded as "interrupte
 from __future__ import annotations
 
 import copy
-import hashlib
 import itertools
 import json
 import os
 import sys
 import time
 import tomllib
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from .case import Case, CaseError, parse_case, read_case_data, set_field, train_data
+from .job import RunOptions, SweepJob, job_identity, job_row, run_job  # noqa: F401  (run_job: the API)
 from .summary import Summary
 
 RESULTS_JSON = "sweep_results.json"
@@ -76,29 +76,6 @@ class Variation:
 
     field: str
     values: tuple
-
-
-@dataclass(frozen=True)
-class SweepJob:
-    """One run of a sweep: its name (the run directory's), the case file it varies, the
-    varied case's TOML document, that case validated, the (field, value) pairs set in it,
-    and for a tolerance study its sample index ("nominal" for the line as designed)."""
-
-    name: str
-    case_file: str
-    data: dict = field(repr=False)
-    case: Case = field(repr=False)
-    overrides: tuple[tuple[str, Any], ...]
-    sample: int | str | None = None
-
-
-@dataclass(frozen=True)
-class RunOptions:
-    """What every job of a sweep runs with (pantoexu.simulate's options)."""
-
-    solver: str = "exudyn"
-    dt_s: float | None = None
-    dynamic_spans: tuple[int, int] | None | str = "case"
 
 
 @dataclass(frozen=True)
@@ -195,56 +172,13 @@ def _samples(case: Case, tolerance: TolerancePlan | None):
     (None), or for a tolerance study the nominal line and every sample."""
     if tolerance is None:
         return [(None, {})]
-    from .model import _geometry
+    from .model import geometry
     from .tolerance import sample
 
-    mesh = _geometry(case)[2]
+    mesh = geometry(case)[2]
     counts = {"droppers": len(mesh.dropper_layout), "steady arms": len(mesh.arms)}
     return [("nominal", {})] + [(k, sample(tolerance.tolerances, counts, tolerance.seed, k))
                                 for k in range(tolerance.samples)]
-
-
-def job_identity(job: SweepJob, options: RunOptions) -> str:
-    """The hash that says two jobs are the same run: the case as run (its TOML document),
-    the run options and pantoexu's version."""
-    from . import __version__
-
-    text = json.dumps({"case": job.data, "options": asdict(options), "version": __version__},
-                      sort_keys=True, default=str)
-    return hashlib.sha256(text.encode()).hexdigest()
-
-
-def run_job(job: SweepJob, out: str, options: RunOptions) -> dict:
-    """Run one job into out/job.name (on a worker) and return its row: status "ok",
-    "failed" (the simulation went unstable or off the wire), "interrupted" (by a signal:
-    not a failure, the job can run again) or "error"."""
-    from .errors import Interrupted, SimulationError
-    from .output import toml_text
-    from .runner import run_case
-
-    row = _row(job, out)
-    t0 = time.perf_counter()
-    try:
-        _, summary = run_case(job.case, row["dir"], case_toml=toml_text(job.data), solver=options.solver,
-                              dt_s=options.dt_s, dynamic_spans=options.dynamic_spans)
-        row.update(status="ok", message="", summary=summary.to_json())
-    except SimulationError as e:
-        row.update(status="failed", message=str(e))
-    except Interrupted as e:
-        row.update(status="interrupted", message=e.message)
-    except Exception as e:  # a job's error must not stop the other jobs; it is reported with the rest
-        row.update(status="error", message=f"{type(e).__name__}: {e}")
-    row["job_wall_s"] = time.perf_counter() - t0
-    return row
-
-
-def _row(job: SweepJob, out: str | Path) -> dict:
-    """The part of a job's row known before it runs."""
-    row = {"name": job.name, "case_file": job.case_file,
-           "overrides": {f: v for f, v in job.overrides if not isinstance(v, list)}, "dir": str(Path(out) / job.name)}
-    if job.sample is not None:
-        row["sample"] = job.sample
-    return row
 
 
 def worker_count(workers: int | None, n_jobs: int) -> int:
@@ -331,7 +265,7 @@ def _run_on_dask(todo, out, options, identity, rows, jobs, client, scheduler, n_
         running = {k for ks in _processing(client).values() for k in ks}
         for fut, job in futures.items():
             if job.name not in rows and fut.key in running:
-                rows[job.name] = _row(job, out) | {"status": "interrupted", "job_wall_s": 0.0,
+                rows[job.name] = job_row(job, out) | {"status": "interrupted", "job_wall_s": 0.0,
                                                    "message": "the sweep was interrupted while this job ran"}
         client.cancel(list(futures))
         atomic_write_json(out / RESULTS_JSON, _results(jobs, rows, n_workers, time.perf_counter() - t0))
@@ -360,10 +294,10 @@ def _collect(fut, job: SweepJob, out: Path, identity: str, lost: int) -> dict:
     try:
         res = fut.result()
     except KilledWorker:
-        return _row(job, out) | {"status": "error", "job_wall_s": 0.0, "retried": True,
+        return job_row(job, out) | {"status": "error", "job_wall_s": 0.0, "retried": True,
                                  "message": "its worker died twice (the job was retried once elsewhere)"}
     except Exception as e:
-        return _row(job, out) | {"status": "error", "job_wall_s": 0.0, "message": f"{type(e).__name__}: {e}"}
+        return job_row(job, out) | {"status": "error", "job_wall_s": 0.0, "message": f"{type(e).__name__}: {e}"}
     row = dict(res.row, dir=str(out / job.name), retried=lost > 0)
     _write_job(out / job.name, res.files, row, identity)
     return row
@@ -396,7 +330,7 @@ def _done_before(job: SweepJob, out: Path, identity: str) -> dict | None:
         return None
     if record.get("identity") != identity:
         return None
-    row = _row(job, out) | {"job_wall_s": 0.0, "resumed": True}
+    row = job_row(job, out) | {"job_wall_s": 0.0, "resumed": True}
     if record.get("status") == "ok" and (folder / "summary.json").exists():
         return row | {"status": "ok", "message": "", "summary": json.loads((folder / "summary.json").read_text())}
     if record.get("status") == "failed":

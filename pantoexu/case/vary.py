@@ -4,7 +4,7 @@ from __future__ import annotations
 import copy
 from typing import Any
 
-from .reader import load_case, parse_case
+from .reader import load_case, parse_case  # noqa: F401  (load_case: the docstring examples)
 from .schema import Case, CaseError
 from .writer import document
 

@@ -5,7 +5,7 @@ import math
 from dataclasses import asdict
 from typing import Any
 
-from .reader import load_case, parse_case
+from .reader import load_case, parse_case  # noqa: F401  (load_case: the docstring examples)
 from .schema import RIGID, BaseExcitation, Case, Installation, SteadyArm, TrackSpec, WindSpec
 
 

@@ -13,6 +13,7 @@ import scipy.sparse as sp
 
 from ..case import Case
 from ..constants import G
+from ..laws import dropper as dropper_law
 from .beam import bar_matrices, beam_local, local_axes, rotate
 from .mesh import CW, Mesh, wire_of
 
@@ -84,7 +85,8 @@ def assemble_wires(case: Case, mesh: Mesh) -> WireMatrices:
 
 @dataclass(frozen=True)
 class Droppers:
-    """Tension-only droppers, linearised about the mesh: axial force N = N0 + k B u.
+    """Tension-only droppers, linearised about the mesh: axial force N = N0 + k B u
+    (the law: pantoexu.laws.dropper).
 
     B (D, n) sparse: row d holds -e at the CW node and +e at the MW node (e the unit
     axis from CW to MW), so B u is the elongation. N0 = EA (l - l0) / l0 with l the mesh
@@ -97,10 +99,10 @@ class Droppers:
     EA_N: float
 
     def k(self, l0: np.ndarray) -> np.ndarray:
-        return self.EA_N / l0
+        return dropper_law.stiffness_N_per_m(self.EA_N, l0)
 
     def N0(self, l0: np.ndarray) -> np.ndarray:
-        return self.EA_N * (self.length_m - l0) / l0
+        return dropper_law.pretension_N(self.EA_N, self.length_m, l0)
 
     def stiffness(self, l0: np.ndarray, active: np.ndarray) -> sp.csr_matrix:
         w = np.where(active, self.k(l0), 0.0)
@@ -111,7 +113,7 @@ class Droppers:
 
     def axial_force(self, u: np.ndarray, l0: np.ndarray) -> np.ndarray:
         """N if the dropper were taut (positive: tension)."""
-        return self.N0(l0) + self.k(l0) * (self.B @ u)
+        return dropper_law.axial_force(self.N0(l0), self.k(l0), self.B @ u)
 
 
 def droppers(case: Case, mesh: Mesh) -> Droppers:

@@ -23,6 +23,7 @@ from scipy.sparse.linalg import splu
 from ..case import Case
 from ..constants import G
 from ..errors import SimulationError
+from ..laws import dropper as dropper_law
 from ..layout import Layout
 from ..options import TurbulenceOptions
 from ..wind import TurbulentDrag, aerodynamic_damping, turbulent_drag, wind_loads
@@ -123,7 +124,7 @@ def solve_static(K: sp.csr_matrix, f: np.ndarray, fixed: np.ndarray, drop: Dropp
                 factors[taut.tobytes()] = lu
         u = np.zeros(len(f))
         u[free] = lu.solve((f + drop.load(l0, taut))[free])
-        new = drop.axial_force(u, l0) > 0
+        new = dropper_law.is_taut(drop.axial_force(u, l0))
         if np.array_equal(new, taut):
             return _Solution(u, taut, lu, it)
         taut = new

@@ -21,6 +21,7 @@ from numba import njit
 from ..catenary.statics import StaticState
 from ..constants import NEWMARK_BETA, NEWMARK_GAMMA
 from ..errors import SimulationError
+from ..laws.dropper import is_slack_after, total_force
 from ..options import DropperOptions
 from ..step_compliance import DropperLoads
 from .catenary import CatenaryPart
@@ -147,9 +148,9 @@ class DropperPart:
 
 @njit(inline="always")
 def _force(d, N0, k, cw, mw, beta, q, v):
-    """Dropper d's total force N0 + k (e + beta e') [N], e = q[mw] - q[cw] its elongation
-    (inlined where it is used: a call passing the arrays would cost more than it)."""
-    return N0[d] + k[d] * (q[mw[d]] - q[cw[d]] + beta * (v[mw[d]] - v[cw[d]]))
+    """Dropper d's total force (laws.dropper.total_force) [N], e = q[mw] - q[cw] its
+    elongation (inlined where it is used: a call passing the arrays would cost more than it)."""
+    return total_force(N0[d], k[d], q[mw[d]] - q[cw[d]], v[mw[d]] - v[cw[d]], beta)
 
 
 @njit(cache=True)
@@ -163,16 +164,12 @@ def _total_forces(N0, k, cw, mw, beta, q, v, idx):
 
 @njit(cache=True)
 def _slack_update(N, slack, live, tol):
-    """The slack set after a converged step (|N| <= tol keeps a dropper's state) and how
-    many droppers changed."""
+    """The slack set after a converged step (laws.dropper.is_slack_after: |N| <= tol keeps
+    a dropper's state) and how many droppers changed."""
     new = slack.copy()
     changed = 0
     for d in range(len(N)):
-        if N[d] < -tol:
-            new[d] = True
-        elif N[d] > tol:
-            new[d] = False
-        new[d] = new[d] and live[d]
+        new[d] = is_slack_after(N[d], slack[d], tol) and live[d]
         changed += new[d] != slack[d]
     return new, changed
 
