@@ -50,7 +50,7 @@ from .catenary.frames import element_to_nodal, model_catenary, nodal_frames
 from .contact import WireDofs, contact
 from .model import initialise
 from .monolithic import MonolithicModel
-from .passage import base_pose, plan_passage, strip_ends
+from .passage import base_pose, plan_passage
 from .window import simulate_windowed, span_window
 
 CASES = BENCH_CASES  # package data: the bench runs from any install
@@ -110,9 +110,9 @@ def limit_steps_per_s(state, steps: int) -> float:
     free = cat.free
     M, C, K = cat.M, cat.C, cat.K
     lu = splu((K + GAMMA / (BETA * h) * C + 1 / (BETA * h * h) * M).tocsc())
-    from .pantograph import PantographModel
+    from .pantographs import model_of
 
-    pant = PantographModel.from_spec(state.case.pantograph)
+    pant = model_of(state.case.pantograph)
     a_m, b_m = _passage_middle(state, steps)
     pas = plan_passage(state, None, a_m, b_m)
     wire = pas.wires[0]
@@ -128,7 +128,7 @@ def limit_steps_per_s(state, steps: int) -> float:
     t0 = time.perf_counter()
     for k in range(steps):
         r0, A = base_pose(state, pant, float(pas.s_at((k + 1) * h)))
-        ra, rb = strip_ends(r0 + z3 * A[:, 2], A, pant.strip_length_m)
+        ra, rb = pant.strip_ends(r0 + z3 * A[:, 2], A)
         cp = contact(wire, dofs, u, ra, rb, A[:, 2], pas.contact_stiffness, pas.wire_radius_m, element)
         fc = np.zeros(len(free))
         if cp is not None:

@@ -43,9 +43,16 @@ from .constants import G, NEWMARK_BETA, NEWMARK_GAMMA
 from . import interrupt
 from .excitation import max_frequency_hz
 from .passage import (Recorder, Run, SimulationError, SnapshotRecorder, base_pose, quasi_static_contact, solver_inputs,
-                      strip_ends, train_run, train_time_s)
+                      train_run, train_time_s)
 
 BETA, GAMMA = NEWMARK_BETA, NEWMARK_GAMMA
+
+
+def strip_ends(r3: np.ndarray, A: np.ndarray, strip_length: float):
+    """The strip's ends [m] with its centre at r3 along the base frame A's eta (its own)."""
+    half = 0.5 * strip_length * A[:, 1]
+    return r3 - half, r3 + half
+
 TOL_M = 1e-7  # dropper elongation change that ends the slack iteration
 SLACK_TOL_N = 1e-3  # a dropper changes state only when |N| exceeds this
 RUNAWAY_M = 1.5

@@ -19,7 +19,7 @@ from .contact import WireGeometry, contact, global_dofs, nodal_load, wire_geomet
 from .errors import SimulationError
 from .excitation import base_offset
 from .laws.penalty import penetration_m
-from .pantograph import PantographModel
+from .pantographs import Pantograph, model_of
 
 
 @dataclass(frozen=True)
@@ -77,10 +77,10 @@ def solver_inputs(state: StaticState, dt_s: float | None = None, uplift_N=None,
     """The pantographs (tuple, the leading one first; with the uplift override: one force
     for every pantograph, or a sequence of one each) and the passage both solvers run."""
     case = state.case if uplift_N is None else state.case.with_uplift(uplift_N)
-    return tuple(PantographModel.from_spec(p) for p in case.pantographs), plan_passage(state, dt_s, start_m, end_m)
+    return tuple(model_of(p) for p in case.pantographs), plan_passage(state, dt_s, start_m, end_m)
 
 
-def base_pose(state: StaticState, pant: PantographModel, s):
+def base_pose(state: StaticState, pant: Pantograph, s):
     """Base position r_0 [m] and frame A (columns xi, eta, zeta; global) at track position s
     [m] (scalar or array; method.md 7), moved relative to the track frame by the case's
     base excitation (method.md 12). The excitation's time is the train's: t = (s - s_0) / v
@@ -118,12 +118,7 @@ def lead_start_m(state: StaticState) -> float:
     return case_start_m(state) + state.case.max_offset_m
 
 
-def strip_ends(r3: np.ndarray, A: np.ndarray, strip_length: float):
-    half = 0.5 * strip_length * A[:, 1]
-    return r3 - half, r3 + half
-
-
-def rigid_wire_head_height(state: StaticState, pant: PantographModel, passage: Passage, s: float,
+def rigid_wire_head_height(state: StaticState, pant: Pantograph, passage: Passage, s: float,
                            u: np.ndarray | None = None):
     """Head position z3 along zeta_0 above the base at s pressing F0 on the wire u
     (default: the static state) held rigid, and the lowest wire's contact point."""
@@ -132,7 +127,7 @@ def rigid_wire_head_height(state: StaticState, pant: PantographModel, passage: P
     u = state.u if u is None else u
     z3 = state.case.catenary.contact_wire_height_m - pant.roof_height_m
     for _ in range(3):
-        ra, rb = strip_ends(r0 + z3 * zeta, A, pant.strip_length_m)
+        ra, rb = pant.strip_ends(r0 + z3 * zeta, A)
         hits = [(w, contact(w, global_dofs(w), u, ra, rb, zeta, passage.contact_stiffness,
                             passage.wire_radius_m, 0)) for w in passage.wires]
         hits = [h for h in hits if h[1] is not None and h[1].on_strip]
@@ -175,10 +170,10 @@ class QuasiStaticContact:
 
 def quasi_static_contact(state: StaticState, pants, passage: Passage, s: float,
                          iterations: int = 8) -> QuasiStaticContact:
-    """Static equilibrium of the pantographs (one PantographModel or a sequence, each at
+    """Static equilibrium of the pantographs (one Pantograph or a sequence, each at
     its offset_m behind s, the leading one's position [m]) and the catenary (droppers may
     slacken)."""
-    pants = (pants,) if isinstance(pants, PantographModel) else tuple(pants)
+    pants = (pants,) if isinstance(pants, Pantograph) else tuple(pants)
     b, z3_rigid = [], []
     for pant in pants:
         z3, wire, cp, zeta = rigid_wire_head_height(state, pant, passage, s - pant.offset_m)
@@ -193,7 +188,7 @@ def quasi_static_contact(state: StaticState, pants, passage: Passage, s: float,
     f_wires = state.f0 - drop.load(state.l0_m, all_taut)
     K_pen = passage.contact_stiffness
     F0 = np.array([p.F0 for p in pants])
-    k1 = np.array([p.k[0] for p in pants])
+    k1 = np.array([p.static_stiffness_N_per_m for p in pants])
     F, taut = F0.copy(), state.taut
     factors = {}  # the stiffness' LU per taut set: only the load changes between iterations
 

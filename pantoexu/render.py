@@ -33,7 +33,7 @@ import numpy as np
 
 from .catenary.mesh import CW
 from .catenary.statics import StaticState
-from .pantograph import PantographModel
+from .pantographs import model_of
 from .passage import Snapshots, base_pose, plan_passage, rigid_wire_head_height
 from .results import read_snapshots
 
@@ -63,7 +63,7 @@ class Frame:
 
 def static_frame(state: StaticState, s_m: float) -> Frame:
     """The static catenary with the pantograph pressing its static uplift at s (rigid wire)."""
-    pant = PantographModel.from_spec(state.case.pantograph)
+    pant = model_of(state.case.pantograph)
     passage = plan_passage(state)
     z3, _, cp, _ = rigid_wire_head_height(state, pant, passage, s_m)
     r0, A = base_pose(state, pant, s_m)
@@ -218,7 +218,7 @@ def _scene(state: StaticState, frame: Frame, scale: float, reach_m: float):
 
 def _pantograph(gr, state, frame: Frame, scale: float, g: list):
     """Adds the car, frame and head to g; returns the camera centre and the track frame."""
-    pant = PantographModel.from_spec(state.case.pantograph)
+    pant = model_of(state.case.pantograph)
     r0, A = base_pose(state, pant, frame.s_m)
     zeta = A[:, 2]
     z_static = rigid_wire_head_height(state, pant, plan_passage(state), frame.s_m)[0]

@@ -64,7 +64,7 @@ from .contact import WireGeometry, nodal_load_basis, shape_basis
 from .laws.dropper import is_slack_after
 from .laws.penalty import is_active
 from .options import StepSolveOptions
-from .pantograph import PantographModel
+from .pantographs import Pantograph
 
 _ONE = np.ones(1)  # the unit load of a dropper's influence
 
@@ -200,7 +200,7 @@ class StepCompliance:
     def __init__(self, cat: ModelCatenary, pants, h: float, beta: float, gamma: float,
                  reach: dict | None = None, options: StepSolveOptions | None = None):
         """cat: the catenary in the monolithic model's coordinates (nodal frames); pants:
-        the pantograph (PantographModel), or a train's (a sequence, as ContactLoad.pantograph
+        the pantograph (pantographs.Pantograph), or a train's (a sequence, as ContactLoad.pantograph
         numbers them); reach:
         the patches' reach [m] per kind of load found by an earlier model of the same
         catenary (a window's predecessor), instead of growing them from options.reach_m again;
@@ -216,9 +216,9 @@ class StepCompliance:
         self.pos = np.full(cat.n_dofs, -1)
         self.pos[free] = np.arange(len(free))
         self.dof_xyz = cat.xyz[free // 6]
-        pants = (pants,) if isinstance(pants, PantographModel) else tuple(pants)
+        pants = (pants,) if isinstance(pants, Pantograph) else tuple(pants)
         # each head's compliance within a step [m/N]
-        self.heads = [float(np.linalg.inv(p.step_matrix(h, beta, gamma))[2, 2]) for p in pants]
+        self.heads = [p.head_step_compliance(h, beta, gamma) for p in pants]
         self._elements = Recent(o.elements_kept)
         self._droppers = Recent(o.droppers_kept)
         # per kind of load ("element", "dropper"): a dropper's response reaches about twice

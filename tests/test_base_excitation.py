@@ -9,7 +9,7 @@ from conftest import ROOT, edited_case
 from pantoexu import initialise, load_case, simulate
 from pantoexu.case import BaseExcitation, SineMotion
 from pantoexu.monolithic import MonolithicModel
-from pantoexu.pantograph import PantographModel
+from pantoexu.pantographs import model_of
 from pantoexu.excitation import base_offset
 from pantoexu.passage import base_pose, case_start_m
 
@@ -62,7 +62,7 @@ def test_the_case_file_reads_the_sines_and_refuses_what_no_car_body_does(tmp_pat
 
 
 def test_the_base_pose_moves_by_the_sines_in_the_track_frame(state):
-    pant = PantographModel.from_spec(state.case.pantograph)
+    pant = model_of(state.case.pantograph)
     st = _excited(state, SineMotion("vertical", 0.02, 1.0), SineMotion("lateral", 0.01, 0.5, 0.3),
                   SineMotion("roll", math.radians(1.0), 2.0))
     s = np.array([2.0, 30.0, 61.0])
@@ -82,7 +82,7 @@ def test_a_vertical_bounce_against_a_rigid_wire_gives_the_three_mass_models_forc
     """The base moving 20 mm up and down at 1 Hz (and, in a second run, 2 Hz), the wire
     held rigid: the contact force's component at that frequency is the three-mass model's
     base transmissibility F_c/z_b times the amplitude, within 1 % and 1 degree."""
-    pant = PantographModel.from_spec(state.case.pantograph)
+    pant = model_of(state.case.pantograph)
     K = state.case.contact.stiffness_N_per_m
     slow = dataclasses.replace(state.case, run=dataclasses.replace(state.case.run, speed_kmh=0.0036))
     for f in (1.0, 2.0):

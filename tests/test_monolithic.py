@@ -9,7 +9,7 @@ import pytest
 from pantoexu import initialise, load_case, statistics
 from pantoexu.monolithic import MonolithicModel
 from pantoexu.options import JacobianPolicy, ModelOptions
-from pantoexu.pantograph import PantographModel
+from pantoexu.pantographs import model_of
 from pantoexu.passage import plan_passage, quasi_static_contact
 from conftest import ROOT
 
@@ -200,7 +200,7 @@ def test_pantograph_frequency_response_matches_transfer_function():
     """Harmonic force on the head, base at rest: amplitude and phase of the head motion
     against X3/F3 of the three-mass model."""
     st = _state(SHORT, speed_kmh=0.0036)
-    pant = PantographModel.from_spec(st.case.pantograph)
+    pant = model_of(st.case.pantograph)
     freqs = np.array([1.5, 6.0, 14.0])
     amp = 20.0
 
@@ -239,7 +239,7 @@ def test_low_speed_mean_force_equals_quasi_static_value():
     st = _state(SHORT, speed_kmh=3.6)
     m = MonolithicModel(st, dt_s=2e-3, start_m=80.0, end_m=82.0)
     run = m.simulate()
-    pant = PantographModel.from_spec(st.case.pantograph)
+    pant = model_of(st.case.pantograph)
     pas = plan_passage(st, 2e-3, 80.0, 82.0)
     s = np.linspace(80.0, 82.0, 5)
     qs = np.array([quasi_static_contact(st, pant, pas, x).force_N for x in s])

@@ -85,7 +85,7 @@ def test_static_start_balances_the_support_reactions(train_40):
     start = quasi_static_contact(st, pants, pas, pas.start_m)
     assert start.taut.all()  # the balance below is that of the all-taut linear system
     for p, F, rise in zip(pants, start.forces_N, start.rises_m):
-        assert F == pytest.approx(p.F0 - p.k[0] * rise, rel=1e-9)
+        assert F == pytest.approx(p.F0 - p.static_stiffness_N_per_m * rise, rel=1e-9)
     du = start.u - st.u
     K_supports = st.K - assemble_wires(st.case, st.mesh).K - st.droppers.stiffness(st.l0_m, np.ones(len(st.l0_m), bool))
     z = np.arange(st.mesh.n_dofs) % 6 == 2

@@ -10,7 +10,7 @@ from pantoexu.catenary.frames import model_catenary, nodal_frames
 from pantoexu.constants import NEWMARK_BETA, NEWMARK_GAMMA
 from pantoexu.monolithic import MonolithicModel
 from pantoexu.options import DropperOptions, ModelOptions, NewtonOptions, StepSolveOptions
-from pantoexu.pantograph import PantographModel
+from pantoexu.pantographs import model_of
 from pantoexu.passage import plan_passage
 from conftest import ROOT
 
@@ -23,7 +23,7 @@ def state():
 
 
 def _compliance(state, options=StepSolveOptions()):
-    pant = PantographModel.from_spec(state.case.pantograph)
+    pant = model_of(state.case.pantograph)
     cat = model_catenary(state, nodal_frames(state.mesh))
     return step_compliance.StepCompliance(cat, pant, state.case.run.dt_s, NEWMARK_BETA, NEWMARK_GAMMA,
                                           options=options)

@@ -14,7 +14,7 @@ from exudyn.utilities import MarkerNodeCoordinate, NodePointGround, ObjectConnec
 from ..catenary.statics import StaticState
 from ..excitation import max_frequency_hz
 from ..passage import Passage, base_pose
-from ..pantograph import PantographModel
+from ..pantographs import Pantograph
 
 
 class BaseMotion:
@@ -29,7 +29,7 @@ class BaseMotion:
     from the track's by ~2e-8 m per second of passage (5.4e-8 m after the 210 m of
     tests/data/short_curve.toml)."""
 
-    def __init__(self, state: StaticState, pant: PantographModel, passage: Passage, ds_m: float):
+    def __init__(self, state: StaticState, pant: Pantograph, passage: Passage, ds_m: float):
         """ds_m: central-difference spacing of the base's velocity along the track [m]."""
         self.state, self.pant, self.passage, self.ds_m = state, pant, passage, ds_m
         self.excited = state.case.base_excitation.active

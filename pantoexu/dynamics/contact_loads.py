@@ -26,7 +26,8 @@ from ..catenary.frames import element_to_nodal
 from ..catenary.statics import StaticState
 from ..contact import WireDofs, contact
 from ..errors import SimulationError
-from ..passage import Passage, strip_ends
+from ..pantographs import Pantograph
+from ..passage import Passage
 from .catenary import CatenaryPart
 
 MISSING_MARKER = -2  # a coordinate the model has but no marker was made for
@@ -95,10 +96,10 @@ class ContactPart:
                           for w, d in zip(self.passage.wires, self.wire_mesh_dofs)]
         self.wire_to_nodal = [cat.cat.frames.blocks(w.nodes) for w in self.passage.wires]
 
-    def evaluate(self, q, t: float, A: np.ndarray, r3: np.ndarray, strip_length_m: float, converged: bool = False):
+    def evaluate(self, q, t: float, A: np.ndarray, r3: np.ndarray, pantograph: Pantograph, converged: bool = False):
         """Contact points (pantoexu.contact.ContactPoint or None) of every wire with the
-        strip of the head at r3 in the base frame A, from coordinates q at time t."""
-        ra, rb = strip_ends(r3, A, strip_length_m)
+        strip of `pantograph`'s head at r3 in the base frame A, from coordinates q at time t."""
+        ra, rb = pantograph.strip_ends(r3, A)
         zeta = A[:, 2]
         pas = self.passage
         pts = []

@@ -14,28 +14,30 @@ from ..constants import G
 
 @njit(cache=True)
 def head_step(q, v, a, g, ref, k, c, length0, axial, m, zj, turn, r_b, rows, offsets, zeta, inverse, base_k):
-    """PantographPart.head_step's arithmetic: g (4, 3) the ODE2 indices and ref (4, 3)
-    the reference positions of base, m1, m2, m3; k, c, length0 (3,) the stages, axial
-    (3,) the forces along zeta on m1, m2, m3 (preloads, uplift); zj the joints' free
-    direction, turn (3, 3) the turn loads, r_b the base's step end,
-    rows (2, 3) and offsets (2,) the head's held joint, inverse (3,) the head's row of
+    """PantographPart.head_step's arithmetic for a chain of n masses: g (n + 1, 3) the
+    ODE2 indices and ref (n + 1, 3) the reference positions of the base and the masses
+    (the last the head); k, c, length0 (n,) the stages, axial (n,) the forces along zeta
+    on the masses (preloads, uplift); zj the joints' free direction, turn (n, 3) the turn
+    loads, r_b the base's step end,
+    rows (2, 3) and offsets (2,) the head's held joint, inverse (n,) the head's row of
     the pantograph's step matrix inverse, base_k the base stage's step stiffness."""
-    P = np.empty((4, 3))
-    V = np.empty((4, 3))
-    for i in range(4):
+    n = len(k)
+    P = np.empty((n + 1, 3))
+    V = np.empty((n + 1, 3))
+    for i in range(n + 1):
         for j in range(3):
             P[i, j] = ref[i, j] + q[g[i, j]]
             V[i, j] = v[g[i, j]]
     along = zeta[0] * zj[0] + zeta[1] * zj[1] + zeta[2] * zj[2]
-    tension = np.zeros(4)  # the stages' forces along zj (tension positive; none above the head)
-    for s in range(3):
+    tension = np.zeros(n + 1)  # the stages' forces along zj (tension positive; none above the head)
+    for s in range(n):
         stretch, rate = -length0[s] * along, 0.0
         for j in range(3):
             stretch += (P[s + 1, j] - P[s, j]) * zj[j]
             rate += (V[s + 1, j] - V[s, j]) * zj[j]
         tension[s] = k[s] * stretch + c[s] * rate
     step = 0.0
-    for i in range(3):
+    for i in range(n):
         acc = a[g[i + 1, 0]] * zj[0] + a[g[i + 1, 1]] * zj[1] + a[g[i + 1, 2]] * zj[2]
         R = tension[i + 1] - tension[i] + axial[i] * along - m[i] * (G * zj[2] + acc) \
             + turn[i, 0] * zj[0] + turn[i, 1] * zj[1] + turn[i, 2] * zj[2]
@@ -44,7 +46,7 @@ def head_step(q, v, a, g, ref, k, c, length0, axial, m, zj, turn, r_b, rows, off
                            + (r_b[2] - P[0, 2]) * zeta[2])
         step += inverse[i] * R
     for r in range(rows.shape[0]):  # the head's move onto its joint's line, across the held rows
-        off = rows[r, 0] * (r_b[0] - P[3, 0]) + rows[r, 1] * (r_b[1] - P[3, 1]) + rows[r, 2] * (r_b[2] - P[3, 2]) \
+        off = rows[r, 0] * (r_b[0] - P[n, 0]) + rows[r, 1] * (r_b[1] - P[n, 1]) + rows[r, 2] * (r_b[2] - P[n, 2]) \
             - offsets[r]
         step += off * (rows[r, 0] * zeta[0] + rows[r, 1] * zeta[1] + rows[r, 2] * zeta[2])
     return step
@@ -72,17 +74,18 @@ def rows_normal_to(rows, zeta):
 
 @njit(cache=True)
 def joint_holds(q, v, a, ae, g, ref, ae_xy, r_b, zeta, h, rows, axial, lengths):
-    """PantographPart.hold_joints' offsets (3, 2), turn loads (3, 3), the masses' loads
-    (3, 3) and the stage springs' offsets (3, 3) for m1, m2, m3 (ODE2 indices g (3, 3),
-    reference positions ref (3, 3), multipliers at ae[ae_xy] (3, 2)): the held rows'
+    """PantographPart.hold_joints' offsets (n, 2), turn loads (n, 3), the masses' loads
+    (n, 3) and the stage springs' offsets (n, 3) for the n masses (ODE2 indices g (n, 3),
+    reference positions ref (n, 3), multipliers at ae[ae_xy] (n, 2)): the held rows'
     offsets put each mass's line through r_b + z* zeta, z* its predicted height
     q + h v + h^2/2 a along zeta; the turn loads (R(t) - R_J)^T lambda, R(t) the rows
-    normal to zeta; the loads are the turn loads plus axial (3,) along zeta, the springs'
-    offsets lengths (3,) along zeta."""
+    normal to zeta; the loads are the turn loads plus axial (n,) along zeta, the springs'
+    offsets lengths (n,) along zeta."""
+    n = g.shape[0]
     rows_now = rows_normal_to(rows, zeta)
-    offsets = np.empty((3, 2))
-    turn = np.zeros((3, 3))
-    for i in range(3):
+    offsets = np.empty((n, 2))
+    turn = np.zeros((n, 3))
+    for i in range(n):
         z = 0.0
         for j in range(3):
             k = g[i, j]
@@ -92,9 +95,9 @@ def joint_holds(q, v, a, ae, g, ref, ae_xy, r_b, zeta, h, rows, axial, lengths):
             lam = ae[ae_xy[i, r]]
             for j in range(3):
                 turn[i, j] += lam * (rows_now[r, j] - rows[r, j])
-    loads = np.empty((3, 3))
-    springs = np.empty((3, 3))
-    for i in range(3):
+    loads = np.empty((n, 3))
+    springs = np.empty((n, 3))
+    for i in range(n):
         for j in range(3):
             loads[i, j] = turn[i, j] + axial[i] * zeta[j]
             springs[i, j] = lengths[i] * zeta[j]
@@ -123,15 +126,16 @@ def turn_off(rows, zeta):
 
 @njit(cache=True)
 def smoothed_across(a, g, rows, last):
-    """PantographPart._align_with_track's smoothing: the masses' accelerations a[g] (3, 3)
+    """PantographPart._align_with_track's smoothing: the masses' accelerations a[g] (n, 3)
     with their components across the held rows replaced by the mean with the last
     step's (`last`, None at the first step); written into a, and returned."""
-    cur = np.empty((3, 3))
-    for i in range(3):
+    n = g.shape[0]
+    cur = np.empty((n, 3))
+    for i in range(n):
         for j in range(3):
             cur[i, j] = a[g[i, j]]
     if last is not None:
-        for i in range(3):
+        for i in range(n):
             c = np.zeros(rows.shape[0])
             for r in range(rows.shape[0]):
                 for j in range(3):
@@ -139,7 +143,7 @@ def smoothed_across(a, g, rows, last):
             for r in range(rows.shape[0]):
                 for j in range(3):
                     cur[i, j] += 0.5 * c[r] * rows[r, j]
-        for i in range(3):
+        for i in range(n):
             for j in range(3):
                 a[g[i, j]] = cur[i, j]
     return cur

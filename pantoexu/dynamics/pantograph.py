@@ -1,7 +1,10 @@
-"""The pantograph in the Exudyn system: base, three masses on prismatic joints, stages.
+"""The pantograph in the Exudyn system: base, its chain of masses on prismatic joints, stages.
+
+The model is any pantographs.Pantograph: its masses, its chain's springs and dampers,
+its preloads and its head (the last mass) are read through that interface.
 
 - Base: a point whose motion is prescribed along the track (dynamics.base_motion).
-- Masses m1, m2, m3 (m3 the head) as points: each is held on the line base + z zeta(t)
+- Masses m1 ... mn (mn the head) as points: each is held on the line base + z zeta(t)
   by two coordinate constraints (the prismatic joint along the base normal zeta). Their
   rows are held between Jacobian refreshes and kept on zeta(t) by offsets and turn
   loads set every step (`before_step`). No rotational coordinates: the masses only
@@ -26,7 +29,7 @@ from exudyn.utilities import (LoadForceVector, MarkerBodyPosition, MarkerNodeCoo
 
 from ..constants import G, NEWMARK_BETA, NEWMARK_GAMMA
 from ..options import JacobianPolicy
-from ..pantograph import PantographModel
+from ..pantographs import Pantograph
 from .base_motion import BaseMotion
 from .joint_kernels import head_step, joint_holds, moved, rows_normal_to, smoothed_across, turn_off
 
@@ -34,9 +37,9 @@ from .joint_kernels import head_step, joint_holds, moved, rows_normal_to, smooth
 @dataclass
 class PantographHandover:
     """The pantograph's state at the end of a model's passage: chain_r, chain_v, chain_a
-    (4, 3) positions [m], velocities [m/s] and accelerations [m/s^2] of base, m1, m2, m3
-    (global; chain_a None: unknown); z0 (3,) the masses' heights above the base at the
-    start, stage_len, stage_pre (3,) the springs' reference lengths [m] and preloads
+    (n + 1, 3) positions [m], velocities [m/s] and accelerations [m/s^2] of the base and
+    the n masses (global; chain_a None: unknown); z0 (n,) the masses' heights above the
+    base at the start, stage_len, stage_pre (n,) the springs' reference lengths [m] and preloads
     [N]; rows (2, 3) the prismatic joints' held constraint rows."""
 
     chain_r: np.ndarray
@@ -51,20 +54,21 @@ class PantographHandover:
 class PantographPart:
     """The pantograph's Exudyn items and its work before every step.
 
-    After add_to: `base` and `bodies` (Exudyn mass-point object numbers: base, m1, m2,
-    m3), `head_marker` (a body marker at the head, the strip centre), `head_force` (its
-    force load); after index: `chain_xyz` (4, 3) ODE2 indices and `chain_ref` (4, 3)
-    reference positions of base, m1, m2, m3, `head_xyz`, `head_ref`."""
+    After add_to: `base` and `bodies` (Exudyn mass-point object numbers: the base, then
+    m1 ... mn), `head_marker` (a body marker at the head, the strip centre), `head_force` (its
+    force load); after index: `chain_xyz` (n + 1, 3) ODE2 indices and `chain_ref` (n + 1, 3)
+    reference positions of the base and the masses, `head_xyz`, `head_ref` (the head's)."""
 
-    def __init__(self, pant: PantographModel, motion: BaseMotion, start_z3_m: float, preload_N: tuple[float, float],
+    def __init__(self, pant: Pantograph, motion: BaseMotion, start_z3_m: float, preload_N: tuple[float, float],
                  handover: PantographHandover | None, jacobian: JacobianPolicy, stage_gap_m: float):
         """start_z3_m: the head's start height above the base along zeta [m]; preload_N:
         the contact force the stage-1 preload and the stage-2, 3 preloads hold (the second
         differs only for a deliberately disturbed start); handover: go on from it."""
         self.pant, self.motion, self.passage = pant, motion, motion.passage
         self.preload_N, self.ho, self.policy = preload_N, handover, jacobian
+        n = pant.n_dofs
         self.z0 = handover.z0 if handover is not None else \
-            np.array([start_z3_m - 2 * stage_gap_m, start_z3_m - stage_gap_m, start_z3_m])
+            np.array([start_z3_m - (n - 1 - i) * stage_gap_m for i in range(n)])
         self.jacobian_refreshes = 0
         self.refresh_requested = False
 
@@ -81,16 +85,17 @@ class PantographPart:
         if self.ho is not None:  # turned as little as possible from the previous model's
             self.rows = rows_normal_to(self.ho.rows.copy(), zeta)
         self.held_zeta = zeta.copy()  # the direction the held rows are normal to
-        self.offsets = np.zeros((3, 2))  # the joints' offsets and turn loads [N] on m1, m2, m3
-        self.turn_force = np.zeros((3, 3))
-        self._last_joint_acc: np.ndarray | None = None  # m1..m3 accelerations as last used (3, 3)
+        n = self.pant.n_dofs
+        self.offsets = np.zeros((n, 2))  # the joints' offsets and turn loads [N] on the masses
+        self.turn_force = np.zeros((n, 3))
+        self._last_joint_acc: np.ndarray | None = None  # the masses' accelerations as last used (n, 3)
         self._jacobian_step = 0
         self.holding = False  # the rows are held off zeta(t): offsets and turn loads are set
         self.motion.prescribe(mbs, mbs.GetObject(self.base)["nodeNumber"])
-        self.bodies = [self._point(k + 1, r0, zeta, float(self.pant.m[k]), True) for k in range(3)]
+        self.bodies = [self._point(k + 1, r0, zeta, float(m), True) for k, m in enumerate(self.pant.masses_kg)]
         self._add_joints(mbs)
         self._add_stages(mbs, zeta)
-        self.head_marker = mbs.AddMarker(MarkerBodyPosition(bodyNumber=self.bodies[2], localPosition=[0, 0, 0]))
+        self.head_marker = mbs.AddMarker(MarkerBodyPosition(bodyNumber=self.bodies[-1], localPosition=[0, 0, 0]))
         self.head_force = mbs.AddLoad(LoadForceVector(markerNumber=self.head_marker, loadVector=[0, 0, 0]))
 
     def _point(self, k, r0, zeta, mass, gravity):
@@ -140,11 +145,12 @@ class PantographPart:
         self.stage_pre, self.stage_len = pre, lengths
         chain = [self.base] + self.bodies
         self.springs = []
-        for k in range(3):
+        k_stage, c_stage = pant.stage_stiffness_N_per_m, pant.stage_damping_Ns_per_m
+        for k in range(pant.n_dofs):
             ends = [mbs.AddMarker(MarkerBodyPosition(bodyNumber=b, localPosition=[0, 0, 0]))
                     for b in (chain[k], chain[k + 1])]
             self.springs.append(mbs.AddObject(ObjectConnectorCartesianSpringDamper(
-                markerNumbers=ends, stiffness=[float(pant.k[k])] * 3, damping=[float(pant.c[k])] * 3,
+                markerNumbers=ends, stiffness=[float(k_stage[k])] * 3, damping=[float(c_stage[k])] * 3,
                 offset=(float(lengths[k]) * zeta).tolist())))
         # the stages' preloads (compressive: each pushes its upper mass up, its lower one
         # down) and the uplift on m1: constant forces along zeta(t) on m1, m2, m3 [N], set
@@ -157,11 +163,11 @@ class PantographPart:
     def index(self, mbs) -> None:
         """ODE2 indices and reference positions of the chain, the joints' AE indices."""
         chain_nodes = [mbs.GetObject(b)['nodeNumber'] for b in [self.base] + self.bodies]
-        self.chain_xyz = np.array([mbs.GetNodeODE2Index(nd) for nd in chain_nodes])[:, None] + np.arange(3)  # (4, 3)
+        self.chain_xyz = np.array([mbs.GetNodeODE2Index(nd) for nd in chain_nodes])[:, None] + np.arange(3)  # (n + 1, 3)
         self.chain_ref = np.array([mbs.GetNodeOutput(nd, exu.OutputVariableType.Position,
                                                      configuration=exu.ConfigurationType.Reference)
-                                   for nd in chain_nodes])  # (4, 3)
-        self.head_xyz, self.head_ref = self.chain_xyz[3], self.chain_ref[3]
+                                   for nd in chain_nodes])  # (n + 1, 3)
+        self.head_xyz, self.head_ref = self.chain_xyz[-1], self.chain_ref[-1]
         self.line_ae_xy = np.array([mbs.systemData.GetObjectLTGAE(c)[0] for c in self.line_constraints])[:, None] \
             + np.arange(2)
         self.head_step_inverse = np.linalg.inv(self.pant.step_matrix(self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA))
@@ -253,7 +259,7 @@ class PantographPart:
         """The head's height above the base along zeta at t, less its start height [m]."""
         b, A = self.motion.at(t)
         zeta = A[:, 2]
-        return (r3[0] - b[0]) * zeta[0] + (r3[1] - b[1]) * zeta[1] + (r3[2] - b[2]) * zeta[2] - self.z0[2]
+        return (r3[0] - b[0]) * zeta[0] + (r3[1] - b[1]) * zeta[1] + (r3[2] - b[2]) * zeta[2] - self.z0[-1]
 
     def head_step(self, views, zeta) -> float:
         """The head's displacement along zeta [m] that Exudyn's Newton step from the iterate
@@ -263,10 +269,11 @@ class PantographPart:
         pantograph's step matrix, plus the head's move across the held rows onto its
         joint's line."""
         pant, h = self.pant, self.passage.dt_s
-        base_k = pant.k[0] + NEWMARK_GAMMA / (NEWMARK_BETA * h) * pant.c[0]
-        return head_step(views.q, views.v, views.a, self.chain_xyz, self.chain_ref, pant.k, pant.c, self.stage_len,
-                         self.axial_N, pant.m, self.held_zeta, self.turn_force, self.base_end, self.rows,
-                         self.offsets[2], zeta, self.head_step_inverse[2], base_k)
+        base_k = pant.base_stiffness_N_per_m + NEWMARK_GAMMA / (NEWMARK_BETA * h) * pant.base_damping_Ns_per_m
+        return head_step(views.q, views.v, views.a, self.chain_xyz, self.chain_ref, pant.stage_stiffness_N_per_m,
+                         pant.stage_damping_Ns_per_m, self.stage_len,
+                         self.axial_N, pant.masses_kg, self.held_zeta, self.turn_force, self.base_end, self.rows,
+                         self.offsets[-1], zeta, self.head_step_inverse[-1], base_k)
 
     def head_displacement(self) -> np.ndarray:
         """The head's current displacement from its reference position [m] (global)."""

@@ -55,7 +55,7 @@ class StepLoads:
         for pant, contact in zip(self.pantographs, self.contacts):
             A = pant.motion.frame_at(t)
             r3 = pant.head(q)
-            out.append((contact.evaluate(q, t, A, r3, pant.pant.strip_length_m, converged), r3, A[:, 2]))
+            out.append((contact.evaluate(q, t, A, r3, pant.pant, converged), r3, A[:, 2]))
         return out
 
     def _key(self, q, evaluated) -> bytes:
