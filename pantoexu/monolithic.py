@@ -83,7 +83,7 @@ class Handover:
     set and the loads it had; elements, applied_force: per pantograph and contact wire,
     the last element and force [N]; start_forces_N: the run's static start forces per
     pantograph; patch_reach: how far the step solve's influences reach [m] per kind of
-    load (None: not known); ae: the constraints' multipliers (None with a None: the next
+    load (None: not known); multipliers: the constraints' multipliers (Exudyn's AE coordinates) (None with a None: the next
     model has Exudyn compute its accelerations)."""
 
     u: np.ndarray
@@ -96,7 +96,7 @@ class Handover:
     applied_force: list[list]
     start_forces_N: np.ndarray
     patch_reach: dict | None = None
-    ae: np.ndarray | None = None
+    multipliers: np.ndarray | None = None
 
 
 class MonolithicModel:
@@ -127,28 +127,26 @@ class MonolithicModel:
         (sensors, loads) — the parts' locators give their markers and nodes. An error
         Exudyn raises for such an item is a errors.UserItemError."""
         self.state, self.options = state, options if options is not None else ModelOptions()
-        self.pants, self.passage = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
-        self.pant = self.pants[0]
-        self.passages = [self.passage.for_pantograph(k) for k in range(len(self.pants))]
+        self.pantograph_models, self.passage = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
+        self.pantograph_model = self.pantograph_models[0]
+        self.passages = [self.passage.for_pantograph(k) for k in range(len(self.pantograph_models))]
         self.progress, self.snapshot_every_s = progress, snapshot_every_s
         self.rigid_wire, self.head_load, self.handover = rigid_wire, head_load, handover
         self.start = self._static_start(start)
         if preload_force_N is None:  # equilibrium: with the contact force, or none under head_load
             preload_force_N = 0.0 if head_load is not None else self.start.force_N
-        self.cat = catenary if catenary is not None else model_catenary(state, nodal_frames(state.mesh))
+        self.model_catenary = catenary if catenary is not None else model_catenary(state, nodal_frames(state.mesh))
         self._make_parts(preload_force_N)
         self.SC = exu.SystemContainer()
         self.mbs = self.SC.AddSystem()
-        for part in (self.catenary, *self.pantographs, *self.contacts, self.droppers):
+        for part in self.parts:
             part.add_to(self.mbs)
-        self.wind = WindPart(state, self.cat, self.passage)
-        self.wind.add_to(self.mbs, self.catenary.object)
         self._user_items = self._add_user_items(on_build)
         self._assemble()
         self._index()
         self.settings = solver_settings(self.passage, self.options.newton, self._continued)
         # the loads' step solve in the Newton iteration (not with a rigid wire or a head load)
-        self.compliance = (StepCompliance(self.cat, self.pants, self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA,
+        self.compliance = (StepCompliance(self.model_catenary, self.pantograph_models, self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA,
                                           handover.patch_reach if handover is not None else None,
                                           self.options.step_solve)
                            if self._solving_loads else None)
@@ -179,44 +177,44 @@ class MonolithicModel:
 
     def _static_start(self, start: QuasiStaticContact | None) -> QuasiStaticContact:
         """The static equilibrium of pantograph and elastic (or rigid) catenary it starts in."""
-        ho, st = self.handover, self.state
-        n = len(self.pants)
-        if ho is not None:
-            return QuasiStaticContact(np.asarray(ho.start_forces_N, float), np.zeros(n), ho.u,
-                                      np.array([float(p.z0[2]) for p in ho.pantographs]), ~ho.slack)
+        handover, st = self.handover, self.state
+        n = len(self.pantograph_models)
+        if handover is not None:
+            return QuasiStaticContact(np.asarray(handover.start_forces_N, float), np.zeros(n), handover.u,
+                                      np.array([float(p.z0[2]) for p in handover.pantographs]), ~handover.slack)
         if start is not None:
             return start
         if self.rigid_wire or self.head_load is not None:
-            z3 = [rigid_wire_head_height(st, p, pas, pas.start_m)[0] for p, pas in zip(self.pants, self.passages)]
-            return QuasiStaticContact(np.array([p.F0 for p in self.pants]), np.zeros(n), st.u, np.array(z3), st.taut)
-        return quasi_static_contact(st, self.pants, self.passage, self.passage.start_m)
+            z3 = [rigid_wire_head_height(st, p, passage, passage.start_m)[0] for p, passage in zip(self.pantograph_models, self.passages)]
+            return QuasiStaticContact(np.array([p.F0 for p in self.pantograph_models]), np.zeros(n), st.u, np.array(z3), st.taut)
+        return quasi_static_contact(st, self.pantograph_models, self.passage, self.passage.start_m)
 
     def _make_parts(self, preload_force_N: float) -> None:
-        st, ho, o = self.state, self.handover, self.options
-        self.catenary = CatenaryPart(st, self.cat, self.start.u, ho.v if ho is not None else None, o.node_group)
+        st, handover, o = self.state, self.handover, self.options
+        self.catenary = CatenaryPart(st, self.model_catenary, self.start.u, handover.v if handover is not None else None, o.node_group)
         self.pantographs, self.contacts = [], []
-        for k, (pant, pas) in enumerate(zip(self.pants, self.passages)):
-            motion = BaseMotion(st, pant, pas, o.base_velocity_ds_m)
+        for k, (model, passage) in enumerate(zip(self.pantograph_models, self.passages)):
+            motion = BaseMotion(st, model, passage, o.base_velocity_ds_m)
             first = float(self.start.forces_N[k]) if self.head_load is None else 0.0
             preload = preload_force_N if k == 0 else first  # a disturbed start is the leading one's
-            self.pantographs.append(PantographPart(pant, motion, float(self.start.z3s_m[k]), (first, preload),
-                                                   ho.pantographs[k] if ho is not None else None, o.jacobian,
+            self.pantographs.append(PantographPart(model, motion, float(self.start.z3s_m[k]), (first, preload),
+                                                   handover.pantographs[k] if handover is not None else None, o.jacobian,
                                                    o.stage_gap_m))
-            self.contacts.append(ContactPart(st, pas, self.catenary, o.marker_margin_m, o.marker_reach_m,
+            self.contacts.append(ContactPart(st, passage, self.catenary, o.marker_margin_m, o.marker_reach_m,
                                              self.rigid_wire, not self._solving_loads,
-                                             (ho.elements[k], ho.applied_force[k]) if ho is not None else None))
+                                             (handover.elements[k], handover.applied_force[k]) if handover is not None else None))
         self.pantograph, self.contact = self.pantographs[0], self.contacts[0]
-        self.droppers = DropperPart(st, self.catenary, o.droppers, ~self.start.taut,
-                                    ho.drop_applied if ho is not None else None)
+        self.droppers = DropperPart(st, self.catenary, o.droppers, self.passage.dt_s, ~self.start.taut,
+                                    handover.drop_applied if handover is not None else None)
+        self.wind = WindPart(st, self.catenary, self.passage)
+        # in the order their items enter the system
+        self.parts = [self.catenary, *self.pantographs, *self.contacts, self.droppers, self.wind]
 
     def _index(self) -> None:
         """The parts' coordinate indices, after Assemble; the handed-over accelerations."""
         mbs = self.mbs
-        self.catenary.index(mbs)
-        for pantograph, contact in zip(self.pantographs, self.contacts):
-            pantograph.index(mbs)
-            contact.index()
-        self.droppers.index(self.passage.dt_s)
+        for part in self.parts:
+            part.index(mbs)
         self.n_cat = self.catenary.n
         self.residual_calls = 0
         self._continued = self._continue_integration()
@@ -226,15 +224,15 @@ class MonolithicModel:
         steps left them, instead of Exudyn's initial accelerations from the equations (a
         factorisation of the mass matrix and constraints: 10-14 ms per window). The DOFs
         the last model held start at rest. Returns whether it did."""
-        ho, sd = self.handover, self.mbs.systemData
-        if ho is None or ho.a is None or len(ho.ae) != sd.GetAECoordinates().size:
+        handover, sd = self.handover, self.mbs.systemData
+        if handover is None or handover.a is None or len(handover.multipliers) != sd.GetAECoordinates().size:
             return False
         a = np.zeros(len(sd.GetODE2Coordinates()))
-        a[:self.n_cat] = self.catenary.initial_accelerations(ho.a)
-        for pantograph, handed in zip(self.pantographs, ho.pantographs):
+        a[:self.n_cat] = self.catenary.initial_accelerations(handover.a)
+        for pantograph, handed in zip(self.pantographs, handover.pantographs):
             a[pantograph.chain_xyz] = handed.chain_a
         sd.SetODE2Coordinates_tt(a, configuration=exu.ConfigurationType.Initial)
-        sd.SetAECoordinates(np.asarray(ho.ae, float), configuration=exu.ConfigurationType.Initial)
+        sd.SetAECoordinates(np.asarray(handover.multipliers, float), configuration=exu.ConfigurationType.Initial)
         return True
 
     def _pre_newton(self, mbs, t, newton_it, disc_it):
@@ -260,8 +258,8 @@ class MonolithicModel:
     def simulate(self) -> Run:
         """Integrate the passage; returns the time series. Raises SimulationError if the
         run diverges or the wire leaves the strip, errors.Interrupted if a signal stops it."""
-        mbs, pas = self.mbs, self.passage
-        self.record = PassageRecord(pas, self.catenary, self.pantographs, self.droppers, self.loads,
+        mbs, passage = self.mbs, self.passage
+        self.record = PassageRecord(passage, self.catenary, self.pantographs, self.droppers, self.loads,
                                     self.snapshot_every_s, self.options.runaway_m)
         self._failure = None
         self._t_wall = self._last_report = time.perf_counter()
@@ -273,7 +271,7 @@ class MonolithicModel:
         try:
             # loads at t = 0 enter the initial accelerations; a handed-over state has
             # responded to its loads (not a predictor)
-            self.wind.before_step(0.0)
+            self.wind.before_step(self.views, 0.0, 0)
             self._pre_newton(mbs, 0.0, 0 if self.handover is None else 1, 0)
             ok = self._solve()
         except DropperSlotsFull:
@@ -285,14 +283,14 @@ class MonolithicModel:
             for unset in (mbs.SetPreNewtonResidualUserFunction, mbs.SetPreStepUserFunction,
                           mbs.SetPostNewtonUserFunction):
                 unset(0)
-        t_end = self.record.recorder.k * pas.dt_s
-        interrupt.check(t_end, float(pas.s_at(t_end)))
+        t_end = self.record.recorder.k * passage.dt_s
+        interrupt.check(t_end, float(passage.s_at(t_end)))
         if self._failure:
             raise SimulationError(self._failure)
         if not ok:
-            raise SimulationError(f"the Exudyn solver stopped near t = {t_end:.4f} s (s = {float(pas.s_at(t_end)):.2f} m): "
+            raise SimulationError(f"the Exudyn solver stopped near t = {t_end:.4f} s (s = {float(passage.s_at(t_end)):.2f} m): "
                                   f"Newton did not converge")
-        self._record(pas.duration_s)
+        self._record(passage.duration_s)
         return self._run(time.perf_counter() - self._t_wall)
 
     def _solve(self) -> bool:
@@ -316,14 +314,14 @@ class MonolithicModel:
 
     def _run(self, wall_s: float) -> Run:
         t, force, lateral, arm, wire_force = self.record.recorder.trimmed()
-        case, pas = self.state.case, self.passage
-        return train_run(pas, [p.F0 for p in self.pants], t, force, lateral, wire_force, case=case.name,
-                         solver="exudyn", speed_kmh=case.run.speed_kmh, dt_s=pas.dt_s,
+        case, passage = self.state.case, self.passage
+        return train_run(passage, [p.F0 for p in self.pantograph_models], t, force, lateral, wire_force, case=case.name,
+                         solver="exudyn", speed_kmh=case.run.speed_kmh, dt_s=passage.dt_s,
                          dofs=len(self.mbs.systemData.GetODE2Coordinates()), window_m=case.run.window_m,
                          filter_hz=case.run.filter_hz, arm_s_m=self.catenary.arm_s_m, arm_dz=arm, wall_time_s=wall_s,
                          info={"integrator": "Newmark beta=1/4 gamma=1/2, modified Newton",
                                "max_slack_droppers": self.record.max_slack, "start_force_N": self.start.force_N}
-                         | ({"start_forces_N": self.start.forces_N.tolist()} if len(self.pants) > 1 else {}),
+                         | ({"start_forces_N": self.start.forces_N.tolist()} if len(self.pantograph_models) > 1 else {}),
                          snapshots=self.record.snapshots.result())
 
     def _slots_full_error(self) -> DropperSlotsFull:
@@ -342,9 +340,9 @@ class MonolithicModel:
             except SimulationError as e:
                 self._failure = str(e)
                 return False
-        for pantograph in self.pantographs:
-            pantograph.before_step(self.views, t, int(round(t / dt)))
-        self.wind.before_step(t)
+        step = int(round(t / dt))
+        for part in self.parts:
+            part.before_step(self.views, t, step)
         now = time.perf_counter()
         if self.progress and now - self._last_report > 2.0:
             self._last_report = now

@@ -80,7 +80,7 @@ def solver_inputs(state: StaticState, dt_s: float | None = None, uplift_N=None,
     return tuple(model_of(p) for p in case.pantographs), plan_passage(state, dt_s, start_m, end_m)
 
 
-def base_pose(state: StaticState, pant: Pantograph, s):
+def base_pose(state: StaticState, pantograph: Pantograph, s):
     """Base position r_0 [m] and frame A (columns xi, eta, zeta; global) at track position s
     [m] (scalar or array; method.md 7), moved relative to the track frame by the case's
     base excitation (method.md 12). The excitation's time is the train's: t = (s - s_0) / v
@@ -88,14 +88,14 @@ def base_pose(state: StaticState, pant: Pantograph, s):
     moving window's too) sees one motion."""
     exc = state.case.base_excitation
     if not exc.active:
-        return state.track.pose(s, [0.0, 0.0, pant.roof_height_m])
+        return state.track.pose(s, [0.0, 0.0, pantograph.roof_height_m])
     r_t, A_t = state.track.pose(s, [0.0, 0.0, 0.0])
-    t = (np.asarray(s, float) + pant.offset_m - lead_start_m(state)) / (state.case.run.speed_kmh / 3.6)
+    t = (np.asarray(s, float) + pantograph.offset_m - lead_start_m(state)) / (state.case.run.speed_kmh / 3.6)
     y, z, phi = base_offset(exc, t, np.asarray(s, float))
     c, si = np.cos(phi), np.sin(phi)
     o, one = np.zeros_like(phi), np.ones_like(phi)
     R = np.stack([np.stack([one, o, o], -1), np.stack([o, c, -si], -1), np.stack([o, si, c], -1)], -2)  # roll about xi
-    local = np.einsum("...ij,...j->...i", R, np.stack([o, y, pant.roof_height_m + z], -1))
+    local = np.einsum("...ij,...j->...i", R, np.stack([o, y, pantograph.roof_height_m + z], -1))
     return r_t + np.einsum("...ij,...j->...i", A_t, local), A_t @ R
 
 
@@ -118,23 +118,23 @@ def lead_start_m(state: StaticState) -> float:
     return case_start_m(state) + state.case.max_offset_m
 
 
-def rigid_wire_head_height(state: StaticState, pant: Pantograph, passage: Passage, s: float,
+def rigid_wire_head_height(state: StaticState, pantograph: Pantograph, passage: Passage, s: float,
                            u: np.ndarray | None = None):
     """Head position z3 along zeta_0 above the base at s pressing F0 on the wire u
     (default: the static state) held rigid, and the lowest wire's contact point."""
-    r0, A = base_pose(state, pant, s)
+    r0, A = base_pose(state, pantograph, s)
     zeta = A[:, 2]
     u = state.u if u is None else u
-    z3 = state.case.catenary.contact_wire_height_m - pant.roof_height_m
+    z3 = state.case.catenary.contact_wire_height_m - pantograph.roof_height_m
     for _ in range(3):
-        ra, rb = pant.strip_ends(r0 + z3 * zeta, A)
+        ra, rb = pantograph.strip_ends(r0 + z3 * zeta, A)
         hits = [(w, contact(w, global_dofs(w), u, ra, rb, zeta, passage.contact_stiffness,
                             passage.wire_radius_m, 0)) for w in passage.wires]
         hits = [h for h in hits if h[1] is not None and h[1].on_strip]
         if not hits:
             raise SimulationError(f"no contact wire above the pantograph at s = {s:.1f} m")
         wire, top = min(hits, key=lambda h: h[1].gap_m)  # the lowest wire touches first
-        z3 += top.gap_m + penetration_m(pant.F0, passage.contact_stiffness)
+        z3 += top.gap_m + penetration_m(pantograph.F0, passage.contact_stiffness)
     return z3, wire, top, zeta
 
 
@@ -168,15 +168,15 @@ class QuasiStaticContact:
         return float(self.z3s_m[0])
 
 
-def quasi_static_contact(state: StaticState, pants, passage: Passage, s: float,
+def quasi_static_contact(state: StaticState, pantographs, passage: Passage, s: float,
                          iterations: int = 8) -> QuasiStaticContact:
     """Static equilibrium of the pantographs (one Pantograph or a sequence, each at
     its offset_m behind s, the leading one's position [m]) and the catenary (droppers may
     slacken)."""
-    pants = (pants,) if isinstance(pants, Pantograph) else tuple(pants)
+    pantographs = (pantographs,) if isinstance(pantographs, Pantograph) else tuple(pantographs)
     b, z3_rigid = [], []
-    for pant in pants:
-        z3, wire, cp, zeta = rigid_wire_head_height(state, pant, passage, s - pant.offset_m)
+    for pantograph in pantographs:
+        z3, wire, cp, zeta = rigid_wire_head_height(state, pantograph, passage, s - pantograph.offset_m)
         dofs = node_dofs(wire.nodes[cp.element:cp.element + 2])
         bk = np.zeros(len(state.u))
         bk[dofs.ravel()] = nodal_load(wire, cp.element, cp.xi, zeta)
@@ -187,8 +187,8 @@ def quasi_static_contact(state: StaticState, pants, passage: Passage, s: float,
     K_wires = state.K - drop.stiffness(state.l0_m, all_taut)
     f_wires = state.f0 - drop.load(state.l0_m, all_taut)
     K_pen = passage.contact_stiffness
-    F0 = np.array([p.F0 for p in pants])
-    k1 = np.array([p.static_stiffness_N_per_m for p in pants])
+    F0 = np.array([p.F0 for p in pantographs])
+    k1 = np.array([p.static_stiffness_N_per_m for p in pantographs])
     F, taut = F0.copy(), state.taut
     factors = {}  # the stiffness' LU per taut set: only the load changes between iterations
 

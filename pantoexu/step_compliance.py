@@ -197,28 +197,28 @@ class DropperLoads:
 class StepCompliance:
     """The catenary's step matrix, local influences of the loads, and their coupled solve."""
 
-    def __init__(self, cat: ModelCatenary, pants, h: float, beta: float, gamma: float,
+    def __init__(self, model_catenary: ModelCatenary, pantographs, h: float, beta: float, gamma: float,
                  reach: dict | None = None, options: StepSolveOptions | None = None):
-        """cat: the catenary in the monolithic model's coordinates (nodal frames); pants:
+        """model_catenary: the catenary in the monolithic model's coordinates (nodal frames); pantographs:
         the pantograph (pantographs.Pantograph), or a train's (a sequence, as ContactLoad.pantograph
         numbers them); reach:
         the patches' reach [m] per kind of load found by an earlier model of the same
         catenary (a window's predecessor), instead of growing them from options.reach_m again;
         options: the patches' policy (pantoexu.options.StepSolveOptions)."""
         self.options = o = options if options is not None else StepSolveOptions()
-        free = cat.free
-        self.frames = cat.frames
-        K, C, M = cat.K, cat.C, cat.M
+        free = model_catenary.free
+        self.frames = model_catenary.frames
+        K, C, M = model_catenary.K, model_catenary.C, model_catenary.M
         self.S = (K + gamma / (beta * h) * C + M / (beta * h * h)).tocsr()
         self._KCM = [A.tocsr() for A in (K, C, M)]  # the rows of [K C M] are taken per influence
-        self.f0 = cat.f0
+        self.f0 = model_catenary.f0
         self.n = len(free)
-        self.pos = np.full(cat.n_dofs, -1)
+        self.pos = np.full(model_catenary.n_dofs, -1)
         self.pos[free] = np.arange(len(free))
-        self.dof_xyz = cat.xyz[free // 6]
-        pants = (pants,) if isinstance(pants, Pantograph) else tuple(pants)
+        self.dof_xyz = model_catenary.xyz[free // 6]
+        pantographs = (pantographs,) if isinstance(pantographs, Pantograph) else tuple(pantographs)
         # each head's compliance within a step [m/N]
-        self.heads = [p.head_step_compliance(h, beta, gamma) for p in pants]
+        self.heads = [p.head_step_compliance(h, beta, gamma) for p in pantographs]
         self._elements = Recent(o.elements_kept)
         self._droppers = Recent(o.droppers_kept)
         # per kind of load ("element", "dropper"): a dropper's response reaches about twice

@@ -122,57 +122,57 @@ def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float |
             raise ValueError(f"dynamic_spans {name} = {val!r}; allowed: a whole number of spans >= 0")
     options = options if options is not None else WindowOptions()
     t_wall = time.perf_counter()
-    pants, pas = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
-    start = quasi_static_contact(state, pants, pas, pas.start_m)
+    pantographs, passage = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
+    start = quasi_static_contact(state, pantographs, passage, passage.start_m)
     line = model_catenary(state, nodal_frames(state.mesh))  # rotated once: each window takes its part
     setup_s = time.perf_counter() - t_wall  # the whole line's start, once per run
-    poles, step = state.layout.pole_s_m, pas.speed_mps * pas.dt_s
-    cuts = _cuts(poles, pas)
+    poles, step = state.layout.pole_s_m, passage.speed_mps * passage.dt_s
+    cuts = _cuts(poles, passage)
     runs, handover, max_dofs, shown = [], None, 0, time.perf_counter()
     slots = options.dropper_slots
     for j, (a, b) in enumerate(zip(cuts[:-1], cuts[1:])):
-        s_a, s_b = float(pas.s_at(a * pas.dt_s)), float(pas.s_at(b * pas.dt_s))
+        s_a, s_b = float(passage.s_at(a * passage.dt_s)), float(passage.s_at(b * passage.dt_s))
         k = int(np.searchsorted(poles, s_a + 0.5 * step)) - 1
-        k_last = int(np.searchsorted(poles, s_a - pas.offsets_m[-1] + 0.5 * step)) - 1
+        k_last = int(np.searchsorted(poles, s_a - passage.offsets_m[-1] + 0.5 * step)) - 1
         window, sponge = _window(state, *_span_bounds(state, k, int(behind), int(ahead), options.sponge_spans,
                                                       k_last), options.sponge_1ps, with_damping=False)
         catenary = restricted_catenary(line, window, sponge)
-        interrupt.check(a * pas.dt_s, s_a)
+        interrupt.check(a * passage.dt_s, s_a)
         while True:
             model_options = replace(options.model, droppers=replace(options.model.droppers, slots=slots))
-            model = MonolithicModel(window, pas.dt_s, uplift_N, s_a, s_b, start=start if handover is None else None,
+            model = MonolithicModel(window, passage.dt_s, uplift_N, s_a, s_b, start=start if handover is None else None,
                                     handover=handover, catenary=catenary, options=model_options,
                                     on_build=on_build)
             try:
                 runs.append(model.simulate())
                 break
             except Interrupted as e:  # its times count from the window's start
-                raise e.at(a * pas.dt_s + e.t_s, e.s_m) from None
+                raise e.at(a * passage.dt_s + e.t_s, e.s_m) from None
             except SimulationError as e:
                 if isinstance(e, DropperSlotsFull) and len(model.slot_loads) == slots:
                     slots *= 2  # the same window again, from the same handover
                     continue
                 raise SimulationError(f"{e} [moving catenary window {j + 1} of {len(cuts) - 1}: its t = 0 is "
-                                      f"t = {a * pas.dt_s:.4f} s of the passage]") from None
+                                      f"t = {a * passage.dt_s:.4f} s of the passage]") from None
         handover = model.handover_state()
         max_dofs = max(max_dofs, runs[-1].dofs)
         now = time.perf_counter()
-        if progress and (now - shown > 2.0 or b == pas.n_steps):
+        if progress and (now - shown > 2.0 or b == passage.n_steps):
             shown = now
-            print(f"  t = {b * pas.dt_s:6.3f} / {pas.duration_s:.3f} s, s = {s_b:7.1f} m, window {j + 1}/"
+            print(f"  t = {b * passage.dt_s:6.3f} / {passage.duration_s:.3f} s, s = {s_b:7.1f} m, window {j + 1}/"
                   f"{len(cuts) - 1} ({model.n_cat} DOFs), {b / (now - t_wall):6.0f} steps/s", file=sys.stderr)
-    return _joined(runs, cuts, pas.dt_s, max_dofs, time.perf_counter() - t_wall, setup_s, (int(behind), int(ahead)),
+    return _joined(runs, cuts, passage.dt_s, max_dofs, time.perf_counter() - t_wall, setup_s, (int(behind), int(ahead)),
                    options)
 
 
-def _cuts(poles: np.ndarray, pas) -> list[int]:
+def _cuts(poles: np.ndarray, passage) -> list[int]:
     """The steps at which the window moves: the first step on or after each pole, of the
     leading pantograph and (a train's) of the last one."""
-    step = pas.speed_mps * pas.dt_s
-    starts = {pas.start_m, pas.start_m - pas.offsets_m[-1]}
+    step = passage.speed_mps * passage.dt_s
+    starts = {passage.start_m, passage.start_m - passage.offsets_m[-1]}
     moves = {int(math.ceil((p - s) / step - 1e-9)) for s in starts for p in poles
-             if s < p < s + (pas.end_m - pas.start_m)}
-    return sorted({0, pas.n_steps} | {m for m in moves if 0 < m < pas.n_steps})
+             if s < p < s + (passage.end_m - passage.start_m)}
+    return sorted({0, passage.n_steps} | {m for m in moves if 0 < m < passage.n_steps})
 
 
 def _joined(runs: list[Run], cuts: list[int], dt: float, dofs: int, wall: float, setup_s: float, spans,
@@ -180,19 +180,19 @@ def _joined(runs: list[Run], cuts: list[int], dt: float, dofs: int, wall: float,
     """One Run from the windows' runs (each starts where the last ended: drop its first sample)."""
     parts = [runs[0]] + [dataclasses.replace(r, t=r.t + a * dt) for r, a in zip(runs[1:], cuts[1:-1])]
 
-    def cat(name, k=None):
+    def joined(name, k=None):
         arrays = [getattr(r if k is None else r.followers[k], name) for r in parts]
         return np.concatenate([arrays[0]] + [x[1:] for x in arrays[1:]])
 
-    t, arm_dz = cat("t"), cat("arm_dz")
-    followers = tuple(dataclasses.replace(f, dofs=dofs, t=t, s=cat("s", k), force=cat("force", k),
-                                          lateral=cat("lateral", k), arm_dz=arm_dz, wire_force=cat("wire_force", k),
+    t, arm_dz = joined("t"), joined("arm_dz")
+    followers = tuple(dataclasses.replace(f, dofs=dofs, t=t, s=joined("s", k), force=joined("force", k),
+                                          lateral=joined("lateral", k), arm_dz=arm_dz, wire_force=joined("wire_force", k),
                                           wall_time_s=wall) for k, f in enumerate(runs[0].followers))
 
     info = dict(runs[0].info)
     info["max_slack_droppers"] = max(r.info["max_slack_droppers"] for r in runs)
     info["dynamic_spans"] = {"behind": spans[0], "ahead": spans[1], "sponge": options.sponge_spans,
                              "sponge_1ps": options.sponge_1ps, "windows": len(runs), "setup_s": setup_s}
-    return dataclasses.replace(runs[0], dofs=dofs, t=t, s=cat("s"), force=cat("force"), lateral=cat("lateral"),
-                               arm_dz=arm_dz, wire_force=cat("wire_force"), wall_time_s=wall, info=info,
+    return dataclasses.replace(runs[0], dofs=dofs, t=t, s=joined("s"), force=joined("force"), lateral=joined("lateral"),
+                               arm_dz=arm_dz, wire_force=joined("wire_force"), wall_time_s=wall, info=info,
                                snapshots=None, followers=followers)

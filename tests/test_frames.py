@@ -77,7 +77,7 @@ def test_monolithic_model_in_nodal_frames_matches_it_in_global_axes(state):
     for label, frames in (("nodal", nodal_frames(state.mesh)),
                           ("global", NodalFrames(np.tile(np.eye(3), (state.mesh.n_nodes, 1, 1))))):
         model = MonolithicModel(state, catenary=model_catenary(state, frames), options=options)
-        runs[label] = (model.simulate(), model.cat.K.nnz)
+        runs[label] = (model.simulate(), model.model_catenary.K.nnz)
     (a, nnz_a), (b, nnz_b) = runs["nodal"], runs["global"]
     assert nnz_a < 0.6 * nnz_b  # the frames did turn
     assert np.abs(a.force - b.force).max() < 1e-4

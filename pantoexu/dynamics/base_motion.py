@@ -29,16 +29,16 @@ class BaseMotion:
     from the track's by ~2e-8 m per second of passage (5.4e-8 m after the 210 m of
     tests/data/short_curve.toml)."""
 
-    def __init__(self, state: StaticState, pant: Pantograph, passage: Passage, ds_m: float):
+    def __init__(self, state: StaticState, pantograph: Pantograph, passage: Passage, ds_m: float):
         """ds_m: central-difference spacing of the base's velocity along the track [m]."""
-        self.state, self.pant, self.passage, self.ds_m = state, pant, passage, ds_m
+        self.state, self.pantograph, self.passage, self.ds_m = state, pantograph, passage, ds_m
         self.excited = state.case.base_excitation.active
         if self.excited:  # the differences resolve the fastest motion: 1e-4 of its period
             f_max = max_frequency_hz(state.case.base_excitation, passage.speed_mps)
             self.ds_m = min(ds_m, 1e-4 * passage.speed_mps / f_max)
-        self.start = base_pose(state, pant, passage.start_m)  # (r_0, A) where the passage starts
+        self.start = base_pose(state, pantograph, passage.start_m)  # (r_0, A) where the passage starts
         steps = np.arange(passage.n_steps + 1) * passage.dt_s
-        self.pose_r, self.pose_A = base_pose(state, pant, passage.s_at(steps))
+        self.pose_r, self.pose_A = base_pose(state, pantograph, passage.s_at(steps))
         self.pose_v = self.velocity(passage.s_at(steps))
         self._t = None
 
@@ -48,7 +48,7 @@ class BaseMotion:
         s = np.asarray(s, float)
         lo = np.maximum(s - self.ds_m, 0.0)
         hi = np.minimum(s + self.ds_m, self.state.track.length_m)
-        dr = base_pose(self.state, self.pant, hi)[0] - base_pose(self.state, self.pant, lo)[0]
+        dr = base_pose(self.state, self.pantograph, hi)[0] - base_pose(self.state, self.pantograph, lo)[0]
         return self.passage.speed_mps * dr / (hi - lo)[..., None]
 
     def rates_at_start(self) -> tuple[np.ndarray, np.ndarray]:
@@ -56,11 +56,11 @@ class BaseMotion:
         passage's start (the start velocities of the masses that move with it)."""
         r0, A0 = self.start
         if not self.excited:  # the track's own rates (the path every unexcited run has taken)
-            dr, _, dA = self.state.track.pose_rates(self.passage.start_m, [0, 0, self.pant.roof_height_m])
+            dr, _, dA = self.state.track.pose_rates(self.passage.start_m, [0, 0, self.pantograph.roof_height_m])
             omega_skew = self.passage.speed_mps * dA @ A0.T
             return self.passage.speed_mps * dr, np.array([omega_skew[2, 1], omega_skew[0, 2], omega_skew[1, 0]])
         s = np.array([max(self.passage.start_m - self.ds_m, 0.0), self.passage.start_m + self.ds_m])
-        A_lo, A_hi = base_pose(self.state, self.pant, s)[1]
+        A_lo, A_hi = base_pose(self.state, self.pantograph, s)[1]
         omega_skew = self.passage.speed_mps * (A_hi - A_lo) / (s[1] - s[0]) @ A0.T
         return self.velocity(np.array([self.passage.start_m]))[0], \
             np.array([omega_skew[2, 1], omega_skew[0, 2], omega_skew[1, 0]])
@@ -78,7 +78,7 @@ class BaseMotion:
             return self.pose_r[k], self.pose_A[k]
         if t != self._t:
             self._t = t
-            self._pose = base_pose(self.state, self.pant, float(self.passage.s_at(t)))
+            self._pose = base_pose(self.state, self.pantograph, float(self.passage.s_at(t)))
         return self._pose
 
     def frame_at(self, t) -> np.ndarray:

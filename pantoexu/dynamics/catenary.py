@@ -28,6 +28,7 @@ from numba import njit
 from ..catenary.frames import ModelCatenary
 from ..catenary.mesh import CW, MW
 from ..catenary.statics import StaticState
+from .part import Part
 
 
 def sparse_container(csr) -> exu.MatrixContainer:
@@ -59,7 +60,7 @@ class WireCoordinate:
     axis: np.ndarray
 
 
-class CatenaryPart:
+class CatenaryPart(Part):
     """The catenary's Exudyn nodes and object, and the map from mesh DOFs to coordinates.
 
     `nodes` (Exudyn node numbers), `object` (the ObjectGenericODE2), `node_of` (each FE
@@ -67,11 +68,11 @@ class CatenaryPart:
     Exudyn node, -1: fixed) after add_to; `gidx` (each mesh DOF's ODE2 index, -1: fixed),
     `n` (the catenary's coordinates: the first n of the system) after index."""
 
-    def __init__(self, state: StaticState, cat: ModelCatenary, u0: np.ndarray, v0: np.ndarray | None,
+    def __init__(self, state: StaticState, model_catenary: ModelCatenary, u0: np.ndarray, v0: np.ndarray | None,
                  node_group: int):
         """u0, v0 (n_dofs,): the start displacement and velocity (mesh numbering, global
         axes; v0 None: at rest)."""
-        self.state, self.cat, self.node_group = state, cat, int(node_group)
+        self.state, self.model_catenary, self.node_group = state, model_catenary, int(node_group)
         self.u0, self.v0 = u0, v0
         self.mbs = None
         self._markers: dict[int, int] = {}  # mesh DOF -> its NodeCoordinate marker
@@ -79,12 +80,12 @@ class CatenaryPart:
     def add_to(self, mbs) -> None:
         """One Exudyn node per node_group consecutive FE nodes with free DOFs, and the
         GenericODE2 with the sparse M, K, C and the constant load f0."""
-        cat = self.cat
-        free = cat.free
+        model_catenary = self.model_catenary
+        free = model_catenary.free
         self.mbs = mbs
         counts = np.bincount(free // 6, minlength=self.state.mesh.n_nodes)
-        u0 = cat.frames.to_nodal(self.u0)[free]
-        v0 = cat.frames.to_nodal(self.v0)[free] if self.v0 is not None else np.zeros(len(free))
+        u0 = model_catenary.frames.to_nodal(self.u0)[free]
+        v0 = model_catenary.frames.to_nodal(self.v0)[free] if self.v0 is not None else np.zeros(len(free))
         fe_nodes = np.flatnonzero(counts)
         group = np.arange(len(fe_nodes)) // self.node_group
         sizes = np.bincount(group, weights=counts[fe_nodes]).astype(int)  # coordinates per Exudyn node
@@ -99,7 +100,7 @@ class CatenaryPart:
                 "nodeType": "GenericODE2", "numberOfODE2Coordinates": c, "referenceCoordinates": [0.0] * c,
                 "initialCoordinates": u0[start:start + c].tolist(), "initialCoordinates_t": v0[start:start + c].tolist()}))
             start += c
-        self.local = np.full(cat.n_dofs, -1)
+        self.local = np.full(model_catenary.n_dofs, -1)
         self.local[free] = np.arange(len(free)) - np.repeat(np.cumsum(sizes) - sizes, sizes)
         n = len(free)
 
@@ -109,8 +110,8 @@ class CatenaryPart:
             return jac
 
         self.object = mbs.AddObject(ObjectGenericODE2(
-            nodeNumbers=self.nodes, massMatrix=sparse_container(cat.M), stiffnessMatrix=sparse_container(cat.K),
-            dampingMatrix=sparse_container(cat.C), forceVector=cat.f0.tolist(), jacobianUserFunction=jacobian))
+            nodeNumbers=self.nodes, massMatrix=sparse_container(model_catenary.M), stiffnessMatrix=sparse_container(model_catenary.K),
+            dampingMatrix=sparse_container(model_catenary.C), forceVector=model_catenary.f0.tolist(), jacobianUserFunction=jacobian))
 
     def marker(self, dof: int) -> int:
         """A NodeCoordinate marker on mesh DOF `dof` (which must be free): one per DOF,
@@ -146,17 +147,17 @@ class CatenaryPart:
         coordinates x (nodal frames), the fixed DOFs at `held` (nodal frames)."""
         full = held.copy()
         full[self.state.free] = x[:self.n]
-        return self.cat.frames.to_global(full)
+        return self.model_catenary.frames.to_global(full)
 
     def handover(self, q, v, a) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Displacement, velocity and acceleration (n_dofs,) in mesh numbering, global axes
         (a DOF the model does not have: static, at rest)."""
-        zero = np.zeros_like(self.cat.u)
-        return self.in_mesh(q, self.cat.u), self.in_mesh(v, zero), self.in_mesh(a, zero)
+        zero = np.zeros_like(self.model_catenary.u)
+        return self.in_mesh(q, self.model_catenary.u), self.in_mesh(v, zero), self.in_mesh(a, zero)
 
     def initial_accelerations(self, a_mesh: np.ndarray) -> np.ndarray:
         """Exudyn's first n accelerations from a (n_dofs,) in mesh numbering, global axes."""
-        return self.cat.frames.to_nodal(a_mesh)[self.cat.free]
+        return self.model_catenary.frames.to_nodal(a_mesh)[self.model_catenary.free]
 
     def locate(self, s_m: float, wire: str = "contact", direction: int | str = "z",
                section: int = 0) -> WireCoordinate:
@@ -181,13 +182,13 @@ class CatenaryPart:
         if isinstance(direction, str):
             if direction not in ("x", "y", "z"):
                 raise ValueError(f"direction {direction!r}; allowed: 'x', 'y', 'z' or 0-5")
-            direction = int(np.argmax(np.abs(self.cat.frames.R[fe][:, "xyz".index(direction)])))
+            direction = int(np.argmax(np.abs(self.model_catenary.frames.R[fe][:, "xyz".index(direction)])))
         dof = 6 * fe + int(direction)
         if self.local[dof] < 0:
             raise ValueError(f"the {wire} wire's DOF {direction} at s = {mesh.node_s_m[fe]:.2f} m is held "
                              f"(a support, or outside the catenary window): no coordinate to sense")
         index = int(self.gidx[dof]) if hasattr(self, "gidx") else -1
-        axis = self.cat.frames.R[fe][direction % 3]
+        axis = self.model_catenary.frames.R[fe][direction % 3]
         return WireCoordinate(fe, float(mesh.node_s_m[fe]), dof, int(self.nodes[self.node_of[fe]]),
                               int(self.local[dof]), index, int(self.marker(dof)), np.array(axis, float))
 

@@ -29,11 +29,12 @@ from ..errors import SimulationError
 from ..pantographs import Pantograph
 from ..passage import Passage
 from .catenary import CatenaryPart
+from .part import Part
 
 MISSING_MARKER = -2  # a coordinate the model has but no marker was made for
 
 
-class ContactPart:
+class ContactPart(Part):
     """The contact loads on every contact wire and their state between steps.
 
     `elements` (W,): per wire, the element the search starts from (the last converged
@@ -55,8 +56,8 @@ class ContactPart:
 
     def _passage_nodes(self, wire) -> np.ndarray:
         """Which nodes of a contact wire (n,) lie where the strip passes."""
-        pas, track = self.passage, self.state.track
-        s = np.arange(max(pas.start_m - self.margin_m, 0.0), min(pas.end_m + self.margin_m, track.length_m) + 0.5, 0.5)
+        passage, track = self.passage, self.state.track
+        s = np.arange(max(passage.start_m - self.margin_m, 0.0), min(passage.end_m + self.margin_m, track.length_m) + 0.5, 0.5)
         s[-1] = min(s[-1], track.length_m)
         xy_track = track.position(s)[:, :2]
         xy = wire.x0[:, :2]
@@ -87,24 +88,24 @@ class ContactPart:
             self.wire_loads.append([mbs.AddLoad(LoadCoordinate(markerNumber=any_marker, load=0.0))
                                     for _ in range(12)] if any_marker is not None else [])
 
-    def index(self) -> None:
+    def index(self, mbs) -> None:
         """Where each wire's nodal values are read from Exudyn's coordinates (what a DOF the
         model does not have stays at: zero at supports, static outside a window), and each
         wire node's global -> nodal axes (6, 6)."""
-        cat = self.catenary
-        self.wire_dofs = [WireDofs(cat.gidx[d], cat.cat.u[d], cat.cat.frames.R[w.nodes])
+        catenary = self.catenary
+        self.wire_dofs = [WireDofs(catenary.gidx[d], catenary.model_catenary.u[d], catenary.model_catenary.frames.R[w.nodes])
                           for w, d in zip(self.passage.wires, self.wire_mesh_dofs)]
-        self.wire_to_nodal = [cat.cat.frames.blocks(w.nodes) for w in self.passage.wires]
+        self.wire_to_nodal = [catenary.model_catenary.frames.blocks(w.nodes) for w in self.passage.wires]
 
     def evaluate(self, q, t: float, A: np.ndarray, r3: np.ndarray, pantograph: Pantograph, converged: bool = False):
         """Contact points (pantoexu.contact.ContactPoint or None) of every wire with the
         strip of `pantograph`'s head at r3 in the base frame A, from coordinates q at time t."""
         ra, rb = pantograph.strip_ends(r3, A)
         zeta = A[:, 2]
-        pas = self.passage
+        passage = self.passage
         pts = []
-        for w_i, (wire, dofs) in enumerate(zip(pas.wires, self.wire_dofs)):
-            cp = contact(wire, dofs, q, ra, rb, zeta, pas.contact_stiffness, pas.wire_radius_m, self.elements[w_i],
+        for w_i, (wire, dofs) in enumerate(zip(passage.wires, self.wire_dofs)):
+            cp = contact(wire, dofs, q, ra, rb, zeta, passage.contact_stiffness, passage.wire_radius_m, self.elements[w_i],
                          loads=self.node_forces)
             if cp is not None and cp.on_strip and not self.wire_loads[w_i]:
                 raise SimulationError(f"the strip touches contact wire {w_i} at t = {t:.4f} s, but the model "

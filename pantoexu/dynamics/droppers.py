@@ -25,35 +25,37 @@ from ..laws.dropper import is_slack_after, total_force
 from ..options import DropperOptions
 from ..step_compliance import DropperLoads
 from .catenary import CatenaryPart
+from .part import Part
 
 
 class DropperSlotsFull(SimulationError):
     """More droppers slack at once than the model has load slots for (options.DropperOptions.slots)."""
 
 
-class DropperPart:
+class DropperPart(Part):
     """The droppers' slack set, their compensating loads and the pool of load slots.
 
     `slack` (D,): which droppers are slack; `applied`: dropper -> the load [N] set on it;
     `slot_loads`: the pool's Exudyn load pairs."""
 
-    def __init__(self, state: StaticState, catenary: CatenaryPart, options: DropperOptions,
+    def __init__(self, state: StaticState, catenary: CatenaryPart, options: DropperOptions, dt_s: float,
                  slack: np.ndarray, applied: dict | None):
-        """slack (D,): the start's slack droppers; applied: a handed-over state's loads."""
-        self.state, self.catenary, self.options = state, catenary, options
+        """dt_s: the step [s]; slack (D,): the start's slack droppers; applied: a handed-over
+        state's loads."""
+        self.state, self.catenary, self.options, self.dt_s = state, catenary, options, dt_s
         self._start_slack, self._start_applied = slack, applied or {}
         self.full = False  # set when a dropper found no free slot (Exudyn re-raises the error as its own)
 
     def add_to(self, mbs) -> None:
-        st, cat = self.state, self.catenary
+        st, catenary = self.state, self.catenary
         self.mbs = mbs
         B = st.droppers.B
         e = np.asarray(B[:, 6 * st.mesh.dropper_nodes[:, 1] + 2].diagonal()).ravel()
         if not np.allclose(np.abs(e), 1.0, atol=1e-12):
             raise NotImplementedError("the Exudyn dropper path assumes vertical droppers")
         self.dofs = 6 * st.mesh.dropper_nodes + 2  # (D, 2) [CW z, MW z]
-        self.live = (cat.local[self.dofs] >= 0).all(axis=1)
-        self.markers = [[int(cat.marker(int(d))) for d in pair] if live else None
+        self.live = (catenary.local[self.dofs] >= 0).all(axis=1)
+        self.markers = [[int(catenary.marker(int(d))) for d in pair] if live else None
                         for pair, live in zip(self.dofs, self.live)]
         n_slots = min(int(self.live.sum()), self.options.slots)  # a window: only its own droppers can slacken
         first = self.markers[int(np.argmax(self.live))]
@@ -62,7 +64,7 @@ class DropperPart:
         self.free_slots = list(range(n_slots))[::-1]
         self.slot_of: dict[int, int] = {}
 
-    def index(self, dt_s: float) -> None:
+    def index(self, mbs) -> None:
         """Each dropper's coordinates, stiffness and pre-tension, after Assemble."""
         st = self.state
         gidx = self.catenary.gidx
@@ -75,7 +77,7 @@ class DropperPart:
         self._s_sorted = drop_s[self._order]
         self.beta = st.case.catenary.rayleigh_beta_s
         # a dropper's stiffness within one step, elastic plus Rayleigh viscous (step_compliance)
-        self.k_step = self.k * (1.0 + self.beta * NEWMARK_GAMMA / (NEWMARK_BETA * dt_s))
+        self.k_step = self.k * (1.0 + self.beta * NEWMARK_GAMMA / (NEWMARK_BETA * self.dt_s))
         self.slack = self._start_slack & self.live
         self.applied = {d: c for d, c in self._start_applied.items() if self.slack[d]}
 

@@ -32,6 +32,7 @@ from ..options import JacobianPolicy
 from ..pantographs import Pantograph
 from .base_motion import BaseMotion
 from .joint_kernels import head_step, joint_holds, moved, rows_normal_to, smoothed_across, turn_off
+from .part import Part
 
 
 @dataclass
@@ -51,7 +52,7 @@ class PantographHandover:
     chain_a: np.ndarray | None = None
 
 
-class PantographPart:
+class PantographPart(Part):
     """The pantograph's Exudyn items and its work before every step.
 
     After add_to: `base` and `bodies` (Exudyn mass-point object numbers: the base, then
@@ -59,14 +60,14 @@ class PantographPart:
     force load); after index: `chain_xyz` (n + 1, 3) ODE2 indices and `chain_ref` (n + 1, 3)
     reference positions of the base and the masses, `head_xyz`, `head_ref` (the head's)."""
 
-    def __init__(self, pant: Pantograph, motion: BaseMotion, start_z3_m: float, preload_N: tuple[float, float],
+    def __init__(self, pantograph: Pantograph, motion: BaseMotion, start_z3_m: float, preload_N: tuple[float, float],
                  handover: PantographHandover | None, jacobian: JacobianPolicy, stage_gap_m: float):
         """start_z3_m: the head's start height above the base along zeta [m]; preload_N:
         the contact force the stage-1 preload and the stage-2, 3 preloads hold (the second
         differs only for a deliberately disturbed start); handover: go on from it."""
-        self.pant, self.motion, self.passage = pant, motion, motion.passage
-        self.preload_N, self.ho, self.policy = preload_N, handover, jacobian
-        n = pant.n_dofs
+        self.pantograph, self.motion, self.passage = pantograph, motion, motion.passage
+        self.preload_N, self.handed_over, self.policy = preload_N, handover, jacobian
+        n = pantograph.n_dofs
         self.z0 = handover.z0 if handover is not None else \
             np.array([start_z3_m - (n - 1 - i) * stage_gap_m for i in range(n)])
         self.jacobian_refreshes = 0
@@ -79,20 +80,20 @@ class PantographPart:
         zeta = A0[:, 2]
         self._start_rates = self.motion.rates_at_start()
         self.base = self._point(0, r0, zeta, 1.0, False)  # its mass does not matter: all prescribed
-        self.base_end = (self.ho.chain_r[0] if self.ho is not None else r0).copy()  # where the step ends
+        self.base_end = (self.handed_over.chain_r[0] if self.handed_over is not None else r0).copy()  # where the step ends
         self._aligned_frame = A0
         self.rows = A0[:, :2].T.copy()  # the joints' rows, held between Jacobian refreshes
-        if self.ho is not None:  # turned as little as possible from the previous model's
-            self.rows = rows_normal_to(self.ho.rows.copy(), zeta)
+        if self.handed_over is not None:  # turned as little as possible from the previous model's
+            self.rows = rows_normal_to(self.handed_over.rows.copy(), zeta)
         self.held_zeta = zeta.copy()  # the direction the held rows are normal to
-        n = self.pant.n_dofs
+        n = self.pantograph.n_dofs
         self.offsets = np.zeros((n, 2))  # the joints' offsets and turn loads [N] on the masses
         self.turn_force = np.zeros((n, 3))
         self._last_joint_acc: np.ndarray | None = None  # the masses' accelerations as last used (n, 3)
         self._jacobian_step = 0
         self.holding = False  # the rows are held off zeta(t): offsets and turn loads are set
         self.motion.prescribe(mbs, mbs.GetObject(self.base)["nodeNumber"])
-        self.bodies = [self._point(k + 1, r0, zeta, float(m), True) for k, m in enumerate(self.pant.masses_kg)]
+        self.bodies = [self._point(k + 1, r0, zeta, float(m), True) for k, m in enumerate(self.pantograph.masses_kg)]
         self._add_joints(mbs)
         self._add_stages(mbs, zeta)
         self.head_marker = mbs.AddMarker(MarkerBodyPosition(bodyNumber=self.bodies[-1], localPosition=[0, 0, 0]))
@@ -100,8 +101,8 @@ class PantographPart:
 
     def _point(self, k, r0, zeta, mass, gravity):
         """Mass point k (0 the base) at the start, or where the handed-over state left it."""
-        if self.ho is not None:
-            r, vel = self.ho.chain_r[k], self.ho.chain_v[k]
+        if self.handed_over is not None:
+            r, vel = self.handed_over.chain_r[k], self.handed_over.chain_v[k]
         else:  # moving with the base's frame
             v_base, omega = self._start_rates
             r = r0 + (0.0 if k == 0 else self.z0[k - 1]) * zeta
@@ -134,19 +135,19 @@ class PantographPart:
         the masses. Exudyn's SpringDamper along the points' line would do the same, but
         its Jacobian turns with the line: kept between refreshes, it went stale in
         transitions and cost a second Newton solve there."""
-        pant, g_zeta = self.pant, G * zeta[2]
-        pre = pant.stage_preloads(self.preload_N[0], g_zeta)
+        pantograph, g_zeta = self.pantograph, G * zeta[2]
+        pre = pantograph.stage_preloads(self.preload_N[0], g_zeta)
         # a disturbed start changes only the upper stages: their preloads do not move the
         # static equilibrium (stage 1's would: it is the frame spring k1)
-        pre[1:] = pant.stage_preloads(self.preload_N[1], g_zeta)[1:]
+        pre[1:] = pantograph.stage_preloads(self.preload_N[1], g_zeta)[1:]
         lengths = np.diff(np.concatenate([[0.0], self.z0]))
-        if self.ho is not None:
-            pre, lengths = self.ho.stage_pre, self.ho.stage_len
+        if self.handed_over is not None:
+            pre, lengths = self.handed_over.stage_pre, self.handed_over.stage_len
         self.stage_pre, self.stage_len = pre, lengths
         chain = [self.base] + self.bodies
         self.springs = []
-        k_stage, c_stage = pant.stage_stiffness_N_per_m, pant.stage_damping_Ns_per_m
-        for k in range(pant.n_dofs):
+        k_stage, c_stage = pantograph.stage_stiffness_N_per_m, pantograph.stage_damping_Ns_per_m
+        for k in range(pantograph.n_dofs):
             ends = [mbs.AddMarker(MarkerBodyPosition(bodyNumber=b, localPosition=[0, 0, 0]))
                     for b in (chain[k], chain[k + 1])]
             self.springs.append(mbs.AddObject(ObjectConnectorCartesianSpringDamper(
@@ -156,7 +157,7 @@ class PantographPart:
         # down) and the uplift on m1: constant forces along zeta(t) on m1, m2, m3 [N], set
         # with the turn loads on the same load per mass
         self.axial_N = np.asarray(pre, float) - np.append(np.asarray(pre[1:], float), 0.0)
-        self.axial_N[0] += pant.uplift_N
+        self.axial_N[0] += pantograph.uplift_N
         for ld, f in zip(self.mass_loads, np.outer(self.axial_N, zeta).tolist()):
             mbs.SetLoadParameter(ld, "loadVector", f)
 
@@ -170,7 +171,7 @@ class PantographPart:
         self.head_xyz, self.head_ref = self.chain_xyz[-1], self.chain_ref[-1]
         self.line_ae_xy = np.array([mbs.systemData.GetObjectLTGAE(c)[0] for c in self.line_constraints])[:, None] \
             + np.arange(2)
-        self.head_step_inverse = np.linalg.inv(self.pant.step_matrix(self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA))
+        self.head_step_inverse = np.linalg.inv(self.pantograph.step_matrix(self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA))
 
     # ------------------------------------------------------------ each step
     def before_step(self, views, t: float, step: int) -> None:
@@ -268,11 +269,11 @@ class PantographPart:
         loads) and the base's offset from where the step takes it, through the
         pantograph's step matrix, plus the head's move across the held rows onto its
         joint's line."""
-        pant, h = self.pant, self.passage.dt_s
-        base_k = pant.base_stiffness_N_per_m + NEWMARK_GAMMA / (NEWMARK_BETA * h) * pant.base_damping_Ns_per_m
-        return head_step(views.q, views.v, views.a, self.chain_xyz, self.chain_ref, pant.stage_stiffness_N_per_m,
-                         pant.stage_damping_Ns_per_m, self.stage_len,
-                         self.axial_N, pant.masses_kg, self.held_zeta, self.turn_force, self.base_end, self.rows,
+        pantograph, h = self.pantograph, self.passage.dt_s
+        base_k = pantograph.base_stiffness_N_per_m + NEWMARK_GAMMA / (NEWMARK_BETA * h) * pantograph.base_damping_Ns_per_m
+        return head_step(views.q, views.v, views.a, self.chain_xyz, self.chain_ref, pantograph.stage_stiffness_N_per_m,
+                         pantograph.stage_damping_Ns_per_m, self.stage_len,
+                         self.axial_N, pantograph.masses_kg, self.held_zeta, self.turn_force, self.base_end, self.rows,
                          self.offsets[-1], zeta, self.head_step_inverse[-1], base_k)
 
     def head_displacement(self) -> np.ndarray:

@@ -35,31 +35,31 @@ class PassageRecord:
 
     def add(self, q, t: float) -> None:
         """Record the converged state q at t; stop the run if it left the wire or diverged."""
-        pas = self.passage
+        passage = self.passage
         contacts = self.loads.converged_contact(q, t)
         wire_forces, laterals = [], []
-        for k, (pant, (pts, r3, zeta)) in enumerate(zip(self.pantographs, contacts)):
-            wire_force, lateral = self._contact(k, pant, pts, t)
+        for k, (part, (pts, r3, zeta)) in enumerate(zip(self.pantographs, contacts)):
+            wire_force, lateral = self._contact(k, part, pts, t)
             wire_forces.append(wire_force)
             laterals.append(lateral)
         arm, largest = self.catenary.arm_uplift(q)
         if not (all(math.isfinite(sum(w)) for w in wire_forces) and math.isfinite(largest)):
-            raise SimulationError(f"the solution is no longer finite at t = {t:.4f} s (s = {float(pas.s_at(t)):.2f} m)")
-        for pant, (_, r3, _) in zip(self.pantographs, contacts):
-            self._check_runaway(pant.head_rise(r3, t), arm, largest, t)
+            raise SimulationError(f"the solution is no longer finite at t = {t:.4f} s (s = {float(passage.s_at(t)):.2f} m)")
+        for part, (_, r3, _) in zip(self.pantographs, contacts):
+            self._check_runaway(part.head_rise(r3, t), arm, largest, t)
         if self.snapshots.due(self.recorder.k):
-            u = self.catenary.in_mesh(q, self.catenary.cat.u).reshape(-1, 6)[:, :3]
-            self.snapshots.add(t, float(pas.s_at(t)), u, contacts[0][1])
+            u = self.catenary.in_mesh(q, self.catenary.model_catenary.u).reshape(-1, 6)[:, :3]
+            self.snapshots.add(t, float(passage.s_at(t)), u, contacts[0][1])
         self.recorder.add(t, wire_forces, laterals, arm)
         self.max_slack = max(self.max_slack, np.count_nonzero(self.droppers.slack))
 
-    def _contact(self, k: int, pant: PantographPart, pts, t: float) -> tuple[list, float]:
+    def _contact(self, k: int, part: PantographPart, pts, t: float) -> tuple[list, float]:
         """Pantograph k's contact force per wire [N] and contact point on the strip [m]."""
         try:
-            on = check_strip(pts, pant.pant.strip_length_m / 2)
+            on = check_strip(pts, part.pantograph.strip_length_m / 2)
         except SimulationError as e:
-            who = f" (pantograph {k}, {pant.pant.offset_m:g} m behind the leading one)" if k else ""
-            raise type(e)(f"dewirement at t = {t:.4f} s, s = {float(pant.passage.s_at(t)):.2f} m{who}: {e}") from None
+            who = f" (pantograph {k}, {part.pantograph.offset_m:g} m behind the leading one)" if k else ""
+            raise type(e)(f"dewirement at t = {t:.4f} s, s = {float(part.passage.s_at(t)):.2f} m{who}: {e}") from None
         wire_force = [p.force_N if p is not None else 0.0 for p in pts]
         force = sum(wire_force)
         active = [p for p in on if p.force_N > 0] or on
@@ -67,10 +67,10 @@ class PassageRecord:
         return wire_force, lateral
 
     def _check_runaway(self, head_dz: float, arm: np.ndarray, largest: float, t: float) -> None:
-        limit, pas = self.runaway_m, self.passage
+        limit, passage = self.runaway_m, self.passage
         if abs(head_dz) > limit or largest > limit:
             worst = int(np.argmax(np.abs(arm)))
             raise SimulationError(
-                f"runaway displacement at t = {t:.4f} s (s = {float(pas.s_at(t)):.2f} m): head moved "
+                f"runaway displacement at t = {t:.4f} s (s = {float(passage.s_at(t)):.2f} m): head moved "
                 f"{head_dz:+.2f} m, steady arm at {self.catenary.arm_s_m[worst]:.0f} m "
                 f"moved {arm[worst]:+.2f} m (limit {limit} m)")

@@ -52,10 +52,10 @@ class StepLoads:
         """Per pantograph: the contact points of every wire its strip crosses, the head's
         position and the strip normal, from coordinates q at time t."""
         out = []
-        for pant, contact in zip(self.pantographs, self.contacts):
-            A = pant.motion.frame_at(t)
-            r3 = pant.head(q)
-            out.append((contact.evaluate(q, t, A, r3, pant.pant, converged), r3, A[:, 2]))
+        for part, contact in zip(self.pantographs, self.contacts):
+            A = part.motion.frame_at(t)
+            r3 = part.head(q)
+            out.append((contact.evaluate(q, t, A, r3, part.pantograph, converged), r3, A[:, 2]))
         return out
 
     def _key(self, q, evaluated) -> bytes:
@@ -78,9 +78,9 @@ class StepLoads:
         idx, comp = self.droppers.loads(q, v)
         if self.head_load is not None:
             self.droppers.apply(idx, comp)
-            for pant in self.pantographs:
-                f = float(self.head_load(t)) * pant.motion.frame_at(t)[:, 2]
-                pant.mbs.SetLoadParameter(pant.head_force, 'loadVector', f.tolist())
+            for part in self.pantographs:
+                f = float(self.head_load(t)) * part.motion.frame_at(t)[:, 2]
+                part.mbs.SetLoadParameter(part.head_force, 'loadVector', f.tolist())
             return
         # an iterate off the strip carries no contact force there; a converged state off
         # the strip stops the run (the model's record)
@@ -90,8 +90,8 @@ class StepLoads:
             # first iteration: the predictor has not responded to any load yet
             evaluated, idx, comp = self._solve(views, evaluated, idx, comp, t, predictor=newton_it == 0)
         self.droppers.apply(idx, comp)
-        for contact, pant, (pts, _, zeta) in zip(self.contacts, self.pantographs, evaluated):
-            contact.apply(pts, zeta, pant.head_force)
+        for contact, part, (pts, _, zeta) in zip(self.contacts, self.pantographs, evaluated):
+            contact.apply(pts, zeta, part.head_force)
 
     def _solve(self, views, evaluated: list, idx, comp, t, predictor: bool):
         """Contact forces, the slack set and the slack droppers' loads of the step's linear
@@ -116,7 +116,7 @@ class StepLoads:
         if predictor:
             n = self.droppers.catenary.n
             state = (q[:n], v[:n], a[:n])
-            heads = [pant.head_step(views, ev[2]) for pant, ev in zip(self.pantographs, evaluated)]
+            heads = [part.head_step(views, ev[2]) for part, ev in zip(self.pantographs, evaluated)]
             for c in contacts:  # the predictor's own step, without the contact loads
                 c.gap_m -= heads[c.pantograph]
                 c.applied_N = 0.0

@@ -11,29 +11,32 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..catenary.frames import ModelCatenary
 from ..catenary.statics import StaticState
 from ..passage import Passage, train_time_s
+from .catenary import CatenaryPart
+from .part import Part
 
 
-class WindPart:
+class WindPart(Part):
     """The turbulent drag on the catenary's free coordinates; `active` False without
     turbulence (then it does nothing)."""
 
-    def __init__(self, state: StaticState, cat: ModelCatenary, passage: Passage):
-        self.state, self.passage, self.drag = state, passage, state.turbulence
+    def __init__(self, state: StaticState, catenary: CatenaryPart, passage: Passage):
+        self.state, self.passage, self.drag, self.catenary = state, passage, state.turbulence, catenary
+        model_catenary = catenary.model_catenary
         self.active = self.drag is not None
         if not self.active:
             return
-        g = cat.frames.to_nodal(self.drag.f_mean)[cat.free]
+        g = model_catenary.frames.to_nodal(self.drag.f_mean)[model_catenary.free]
         self.coords = np.flatnonzero(g)  # the loaded coordinates (translations of wire nodes)
         self.g = g[self.coords]
-        self.nodes = cat.free[self.coords] // 6
-        self.f0 = np.asarray(cat.f0, float)
+        self.nodes = model_catenary.free[self.coords] // 6
+        self.f0 = np.asarray(model_catenary.f0, float)
         self.mbs = self.object = None
 
-    def add_to(self, mbs, catenary_object: int) -> None:
-        self.mbs, self.object = mbs, catenary_object
+    def add_to(self, mbs) -> None:
+        """Nothing of its own: it writes the catenary object's force vector."""
+        self.mbs, self.object = mbs, self.catenary.object
 
     def load(self, t: float) -> np.ndarray:
         """The catenary object's force vector at model time t: f0 plus the turbulent drag."""
@@ -42,7 +45,7 @@ class WindPart:
         f[self.coords] += self.g * self.drag.factor(t_train, self.nodes)
         return f
 
-    def before_step(self, t: float) -> None:
+    def before_step(self, views, t: float, step: int) -> None:
         """Set the load for the step that ends at t."""
         if self.active:
             self.mbs.SetObjectParameter(self.object, "forceVector", self.load(t))
