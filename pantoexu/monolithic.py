@@ -43,7 +43,6 @@ True
 """
 from __future__ import annotations
 
-import dataclasses
 import sys
 import time
 
@@ -58,45 +57,19 @@ from .dynamics.base_motion import BaseMotion
 from .dynamics.catenary import CatenaryPart
 from .dynamics.contact_loads import ContactPart
 from .dynamics.droppers import DropperPart, DropperSlotsFull
-from .dynamics.pantograph import PantographHandover, PantographPart
+from .dynamics.pantograph import PantographPart
 from .dynamics.record import PassageRecord
 from .dynamics.settings import solver_settings
+from .dynamics.start import Handover, RunStart
 from .dynamics.step_loads import StepLoads
 from .dynamics.views import StateViews
 from .dynamics.wind import WindPart
 from .errors import SimulationError, UserItemError
 from .options import ModelOptions
-from .passage import QuasiStaticContact, Run, quasi_static_contact, rigid_wire_head_height, solver_inputs, train_run
+from .passage import Run, solver_inputs, train_run
 from .step_compliance import StepCompliance
 
-__all__ = ["MonolithicModel", "Handover", "DropperSlotsFull"]
-
-
-@dataclasses.dataclass
-class Handover:
-    """The state a model ends its passage in, for a next model to go on from (the moving
-    catenary window, pantoexu.window): the parts' states.
-
-    u, v, a (n_dofs,): the catenary's displacement [m], velocity [m/s] and acceleration
-    [m/s^2] in mesh numbering, global axes (DOFs a model did not have: static, at rest);
-    pantographs: each one's chain state and set-up; slack (D,), drop_applied: the slack
-    set and the loads it had; elements, applied_force: per pantograph and contact wire,
-    the last element and force [N]; start_forces_N: the run's static start forces per
-    pantograph; patch_reach: how far the step solve's influences reach [m] per kind of
-    load (None: not known); multipliers: the constraints' multipliers (Exudyn's AE coordinates) (None with a None: the next
-    model has Exudyn compute its accelerations)."""
-
-    u: np.ndarray
-    v: np.ndarray
-    a: np.ndarray | None
-    pantographs: list[PantographHandover]
-    slack: np.ndarray
-    drop_applied: dict
-    elements: list[list]
-    applied_force: list[list]
-    start_forces_N: np.ndarray
-    patch_reach: dict | None = None
-    multipliers: np.ndarray | None = None
+__all__ = ["MonolithicModel", "Handover", "RunStart", "DropperSlotsFull"]
 
 
 class MonolithicModel:
@@ -108,35 +81,25 @@ class MonolithicModel:
     leading one's), `droppers`. After it: `residual_calls` and `jacobian_refreshes`."""
 
     def __init__(self, state: StaticState, dt_s: float | None = None, uplift_N: float | None = None,
-                 start_m: float | None = None, end_m: float | None = None, progress: bool = False,
-                 rigid_wire: bool = False, head_load=None, preload_force_N: float | None = None,
-                 snapshot_every_s: float = 0.0, start: QuasiStaticContact | None = None,
-                 handover: Handover | None = None, catenary: ModelCatenary | None = None,
+                 start_m: float | None = None, end_m: float | None = None, progress: bool = False, *,
+                 start: RunStart = RunStart(), snapshot_every_s: float = 0.0, catenary: ModelCatenary | None = None,
                  options: ModelOptions | None = None, on_build=None):
-        """snapshot_every_s: keep the deformed shape this often for images (0: never);
-        rigid_wire: contact with the static wire held rigid (no load on the catenary);
-        head_load(t) -> N: a force on the head along zeta instead of the contact (for
-        frequency responses); preload_force_N: preloads of stages 2 and 3 for this contact
-        force instead of the equilibrium one (a deliberately disturbed start, for tests);
-        start: the static start to use instead of the state's own (a window of the
-        catenary starts from the whole line's); handover: go on from the state another
-        model ended in (the passage must start where that one ended); catenary: the
-        state's catenary in nodal frames if the caller has it; options: the numerical
-        policy (pantoexu.options.ModelOptions); on_build(model): called once the parts'
-        items are in `model.mbs` and before it is assembled, to add your own items
-        (sensors, loads) — the parts' locators give their markers and nodes. An error
-        Exudyn raises for such an item is a errors.UserItemError."""
+        """start: how the run starts (dynamics.start.RunStart: pressed on the static
+        catenary by default; from a given static contact, continued from another model's
+        handover, on a rigid wire, under a head load); snapshot_every_s: keep the deformed
+        shape this often for images (0: never); catenary: the state's catenary in nodal
+        frames if the caller has it; options: the numerical policy
+        (pantoexu.options.ModelOptions); on_build(model): called once the parts' items are
+        in `model.mbs` and before it is assembled, to add your own items (sensors, loads)
+        — the parts' locators give their markers and nodes. An error Exudyn raises for
+        such an item is a errors.UserItemError."""
         self.state, self.options = state, options if options is not None else ModelOptions()
         self.pantograph_models, self.passage = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
-        self.pantograph_model = self.pantograph_models[0]
         self.passages = [self.passage.for_pantograph(k) for k in range(len(self.pantograph_models))]
         self.progress, self.snapshot_every_s = progress, snapshot_every_s
-        self.rigid_wire, self.head_load, self.handover = rigid_wire, head_load, handover
-        self.start = self._static_start(start)
-        if preload_force_N is None:  # equilibrium: with the contact force, or none under head_load
-            preload_force_N = 0.0 if head_load is not None else self.start.force_N
+        self.start = start.resolve(state, self.pantograph_models, self.passages)
         self.model_catenary = catenary if catenary is not None else model_catenary(state, nodal_frames(state.mesh))
-        self._make_parts(preload_force_N)
+        self._make_parts()
         self.SC = exu.SystemContainer()
         self.mbs = self.SC.AddSystem()
         for part in self.parts:
@@ -146,12 +109,14 @@ class MonolithicModel:
         self._index()
         self.settings = solver_settings(self.passage, self.options.newton, self._continued)
         # the loads' step solve in the Newton iteration (not with a rigid wire or a head load)
-        self.compliance = (StepCompliance(self.model_catenary, self.pantograph_models, self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA,
+        handover = self.start.handover
+        self.compliance = (StepCompliance(self.model_catenary, self.pantograph_models, self.passage.dt_s,
+                                          NEWMARK_BETA, NEWMARK_GAMMA,
                                           handover.patch_reach if handover is not None else None,
                                           self.options.step_solve)
                            if self._solving_loads else None)
         self.loads = StepLoads(self.passage, self.pantographs, self.contacts, self.droppers, self.compliance,
-                               self.options, head_load)
+                               self.options, self.start.head_load)
 
     def _add_user_items(self, on_build) -> int:
         """Call on_build(self); returns how many sensors, loads and objects it added."""
@@ -173,38 +138,22 @@ class MonolithicModel:
 
     @property
     def _solving_loads(self) -> bool:
-        return self.options.newton.contact_solve and not self.rigid_wire and self.head_load is None
+        return self.options.newton.contact_solve and self.start.loads_contact
 
-    def _static_start(self, start: QuasiStaticContact | None) -> QuasiStaticContact:
-        """The static equilibrium of pantograph and elastic (or rigid) catenary it starts in."""
-        handover, st = self.handover, self.state
-        n = len(self.pantograph_models)
-        if handover is not None:
-            return QuasiStaticContact(np.asarray(handover.start_forces_N, float), np.zeros(n), handover.u,
-                                      np.array([float(p.z0[2]) for p in handover.pantographs]), ~handover.slack)
-        if start is not None:
-            return start
-        if self.rigid_wire or self.head_load is not None:
-            z3 = [rigid_wire_head_height(st, p, passage, passage.start_m)[0] for p, passage in zip(self.pantograph_models, self.passages)]
-            return QuasiStaticContact(np.array([p.F0 for p in self.pantograph_models]), np.zeros(n), st.u, np.array(z3), st.taut)
-        return quasi_static_contact(st, self.pantograph_models, self.passage, self.passage.start_m)
-
-    def _make_parts(self, preload_force_N: float) -> None:
-        st, handover, o = self.state, self.handover, self.options
-        self.catenary = CatenaryPart(st, self.model_catenary, self.start.u, handover.v if handover is not None else None, o.node_group)
+    def _make_parts(self) -> None:
+        st, start, o = self.state, self.start, self.options
+        handover = start.handover
+        self.catenary = CatenaryPart(st, self.model_catenary, start.contact.u,
+                                     handover.v if handover is not None else None, o.node_group)
         self.pantographs, self.contacts = [], []
         for k, (model, passage) in enumerate(zip(self.pantograph_models, self.passages)):
             motion = BaseMotion(st, model, passage, o.base_velocity_ds_m)
-            first = float(self.start.forces_N[k]) if self.head_load is None else 0.0
-            preload = preload_force_N if k == 0 else first  # a disturbed start is the leading one's
-            self.pantographs.append(PantographPart(model, motion, float(self.start.z3s_m[k]), (first, preload),
-                                                   handover.pantographs[k] if handover is not None else None, o.jacobian,
-                                                   o.stage_gap_m))
+            self.pantographs.append(PantographPart(model, motion, float(start.contact.z3s_m[k]), start.preloads_N(k),
+                                                   start.of_pantograph(k), o.jacobian, o.stage_gap_m))
             self.contacts.append(ContactPart(st, passage, self.catenary, o.marker_margin_m, o.marker_reach_m,
-                                             self.rigid_wire, not self._solving_loads,
-                                             (handover.elements[k], handover.applied_force[k]) if handover is not None else None))
+                                             start.rigid_wire, not self._solving_loads, start.of_contact(k)))
         self.pantograph, self.contact = self.pantographs[0], self.contacts[0]
-        self.droppers = DropperPart(st, self.catenary, o.droppers, self.passage.dt_s, ~self.start.taut,
+        self.droppers = DropperPart(st, self.catenary, o.droppers, self.passage.dt_s, ~start.contact.taut,
                                     handover.drop_applied if handover is not None else None)
         self.wind = WindPart(st, self.catenary, self.passage)
         # in the order their items enter the system
@@ -224,7 +173,7 @@ class MonolithicModel:
         steps left them, instead of Exudyn's initial accelerations from the equations (a
         factorisation of the mass matrix and constraints: 10-14 ms per window). The DOFs
         the last model held start at rest. Returns whether it did."""
-        handover, sd = self.handover, self.mbs.systemData
+        handover, sd = self.start.handover, self.mbs.systemData
         if handover is None or handover.a is None or len(handover.multipliers) != sd.GetAECoordinates().size:
             return False
         a = np.zeros(len(sd.GetODE2Coordinates()))
@@ -272,7 +221,7 @@ class MonolithicModel:
             # loads at t = 0 enter the initial accelerations; a handed-over state has
             # responded to its loads (not a predictor)
             self.wind.before_step(self.views, 0.0, 0)
-            self._pre_newton(mbs, 0.0, 0 if self.handover is None else 1, 0)
+            self._pre_newton(mbs, 0.0, 0 if self.start.handover is None else 1, 0)
             ok = self._solve()
         except DropperSlotsFull:
             raise self._slots_full_error() from None
@@ -320,8 +269,8 @@ class MonolithicModel:
                          dofs=len(self.mbs.systemData.GetODE2Coordinates()), window_m=case.run.window_m,
                          filter_hz=case.run.filter_hz, arm_s_m=self.catenary.arm_s_m, arm_dz=arm, wall_time_s=wall_s,
                          info={"integrator": "Newmark beta=1/4 gamma=1/2, modified Newton",
-                               "max_slack_droppers": self.record.max_slack, "start_force_N": self.start.force_N}
-                         | ({"start_forces_N": self.start.forces_N.tolist()} if len(self.pantograph_models) > 1 else {}),
+                               "max_slack_droppers": self.record.max_slack, "start_force_N": self.start.contact.force_N}
+                         | ({"start_forces_N": self.start.contact.forces_N.tolist()} if len(self.pantograph_models) > 1 else {}),
                          snapshots=self.record.snapshots.result())
 
     def _slots_full_error(self) -> DropperSlotsFull:
@@ -361,7 +310,7 @@ class MonolithicModel:
         return Handover(u_all, v_all, a_all, [p.handover(q, v, a) for p in self.pantographs],
                         self.droppers.slack.copy(), dict(self.droppers.applied),
                         [list(c.elements) for c in self.contacts], [list(c.applied_force) for c in self.contacts],
-                        self.start.forces_N.copy(), dict(self.compliance.reach) if self.compliance is not None else None,
+                        self.start.contact.forces_N.copy(), dict(self.compliance.reach) if self.compliance is not None else None,
                         np.array(sd.GetAECoordinates()))
 
 

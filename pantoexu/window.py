@@ -51,7 +51,7 @@ from .catenary.frames import model_catenary, nodal_frames, restricted_catenary
 from .catenary.statics import StaticState
 from . import interrupt
 from .errors import Interrupted
-from .monolithic import DropperSlotsFull, MonolithicModel
+from .monolithic import DropperSlotsFull, MonolithicModel, RunStart
 from .options import WindowOptions
 from .passage import Run, SimulationError, quasi_static_contact, solver_inputs
 
@@ -61,8 +61,9 @@ def window_state(state: StaticState, lo_m: float, hi_m: float, sponge_lo_m: floa
     dynamic; the others held at their static displacement (fixed, at state.u). The sponge
     layers are the first sponge_lo_m and the last sponge_hi_m [m] of the window (0: none).
 
-    For MonolithicModel with a `start` or `handover` from the whole line: the static
-    solvers (catenary.statics, passage.quasi_static_contact) take fixed DOFs as zero."""
+    For MonolithicModel with a start from the whole line (RunStart.from_contact,
+    RunStart.continued): the static solvers (catenary.statics,
+    passage.quasi_static_contact) take fixed DOFs as zero."""
     return _window(state, lo_m, hi_m, sponge_lo_m, sponge_hi_m, sponge_1ps)[0]
 
 
@@ -140,8 +141,8 @@ def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float |
         interrupt.check(a * passage.dt_s, s_a)
         while True:
             model_options = replace(options.model, droppers=replace(options.model.droppers, slots=slots))
-            model = MonolithicModel(window, passage.dt_s, uplift_N, s_a, s_b, start=start if handover is None else None,
-                                    handover=handover, catenary=catenary, options=model_options,
+            model = MonolithicModel(window, passage.dt_s, uplift_N, s_a, s_b, start=RunStart.from_contact(start) if handover is None
+                                    else RunStart.continued(handover), catenary=catenary, options=model_options,
                                     on_build=on_build)
             try:
                 runs.append(model.simulate())

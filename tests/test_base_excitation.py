@@ -8,7 +8,7 @@ import pytest
 from conftest import ROOT, edited_case
 from pantoexu import initialise, load_case, simulate
 from pantoexu.case import BaseExcitation, SineMotion
-from pantoexu.monolithic import MonolithicModel
+from pantoexu.monolithic import MonolithicModel, RunStart
 from pantoexu.pantographs import model_of
 from pantoexu.excitation import base_offset
 from pantoexu.passage import base_pose, case_start_m
@@ -87,7 +87,7 @@ def test_a_vertical_bounce_against_a_rigid_wire_gives_the_three_mass_models_forc
     slow = dataclasses.replace(state.case, run=dataclasses.replace(state.case.run, speed_kmh=0.0036))
     for f in (1.0, 2.0):
         st = _excited(dataclasses.replace(state, case=slow), SineMotion("vertical", 0.02, f))
-        m = MonolithicModel(st, dt_s=2e-3, start_m=100.0, end_m=100.0 + 8.0 * 0.001, rigid_wire=True)
+        m = MonolithicModel(st, dt_s=2e-3, start_m=100.0, end_m=100.0 + 8.0 * 0.001, start=RunStart.rigid_wire())
         run = m.simulate()
         keep = run.t > 3.0
         z_b = base_offset(st.case.base_excitation, _excitation_time(st, run.s))[1]

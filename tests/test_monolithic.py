@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from pantoexu import initialise, load_case, statistics
-from pantoexu.monolithic import MonolithicModel
+from pantoexu.monolithic import MonolithicModel, RunStart
 from pantoexu.options import JacobianPolicy, ModelOptions
 from pantoexu.pantographs import model_of
 from pantoexu.passage import plan_passage, quasi_static_contact
@@ -182,8 +182,8 @@ def test_pantograph_on_rigid_wire_settles_to_the_static_force():
     F = F0 - k1 * dz1, dz1 = (F - 0.7 F0)(1/k2 + 1/k3) is the rise of m1 as the stage
     springs take their static loads; so F = F0 (1 + 0.7 k1 c) / (1 + k1 c)."""
     st = _state(SHORT, speed_kmh=0.36)  # 0.1 m/s: the wire shape hardly changes
-    m = MonolithicModel(st, dt_s=2e-3, start_m=100.0, end_m=100.6, rigid_wire=True,
-                        preload_force_N=0.7 * st.case.pantograph.static_force_N)
+    m = MonolithicModel(st, dt_s=2e-3, start_m=100.0, end_m=100.6,
+                        start=RunStart.rigid_wire(preload_force_N=0.7 * st.case.pantograph.static_force_N))
     run = m.simulate()
     F0 = st.case.pantograph.static_force_N
     assert abs(run.force[0] - F0) < 1e-6  # placed on the wire with the penetration F0 / K
@@ -208,7 +208,7 @@ def test_pantograph_frequency_response_matches_transfer_function():
         return amp * np.sin(2 * np.pi * freqs * t).sum()
 
     dt = 1e-3
-    m = MonolithicModel(st, dt_s=dt, start_m=100.0, end_m=100.0 + 5.0 * 0.001, head_load=load)
+    m = MonolithicModel(st, dt_s=dt, start_m=100.0, end_m=100.0 + 5.0 * 0.001, start=RunStart.under_head_load(load))
     zs = []
     base_step = m.settings.timeIntegration.numberOfSteps
 
@@ -276,7 +276,7 @@ def test_pantograph_stays_on_a_long_curve():
     """Regression for the rotation-node finding (notes/dynamics.md): 15 s on R = 1500 m
     against the rigid wire; rotation-vector nodes ran away at 14.3 s. About 2 minutes."""
     st = _state(CURVE, speed_kmh=52.0)
-    run = MonolithicModel(st, rigid_wire=True).simulate()
+    run = MonolithicModel(st, start=RunStart.rigid_wire()).simulate()
     assert run.t[-1] > 14.9
     assert np.all(run.force > 0.5 * st.case.pantograph.static_force_N)
 

@@ -8,7 +8,7 @@ import pytest
 from pantoexu import initialise, load_case, simulate, statistics
 from pantoexu.bench import CASES, case_with_spans
 from pantoexu.cli import main
-from pantoexu.monolithic import DropperSlotsFull, MonolithicModel
+from pantoexu.monolithic import DropperSlotsFull, MonolithicModel, RunStart
 from pantoexu.catenary.frames import model_catenary, nodal_frames, restricted_catenary
 from pantoexu.options import DropperOptions, ModelOptions, WindowOptions
 from pantoexu.window import _span_bounds, _window, span_window, window_state
@@ -152,7 +152,7 @@ def test_a_section_wholly_outside_the_window_carries_no_load():
     first_s1 = min(st.mesh.node_s_m[c.nodes].min() for c in st.mesh.cw_chains()[1:])
     w = window_state(st, -np.inf, first_s1 - 5.0)
     pant, pas = solver_inputs(st, start_m=2.0, end_m=30.0)
-    model = MonolithicModel(w, start_m=2.0, end_m=30.0, start=quasi_static_contact(st, pant, pas, 2.0))
+    model = MonolithicModel(w, start_m=2.0, end_m=30.0, start=RunStart.from_contact(quasi_static_contact(st, pant, pas, 2.0)))
     assert model.contact.wire_loads[1] == [] and len(model.contact.wire_loads[0]) == 12
     run = model.simulate()
     assert np.all(run.wire_force[:, 1] == 0.0) and run.wire_force[:, 0].min() > 0.0
