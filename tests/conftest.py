@@ -9,6 +9,17 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+def pytest_collection_modifyitems(config, items):
+    """The validation runs (marked `validation`) run only when -m names them: neither the
+    full suite (CI) nor the quick tier (-m "not slow") takes them."""
+    if "validation" in (config.getoption("-m") or ""):
+        return
+    kept = [item for item in items if item.get_closest_marker("validation") is None]
+    if len(kept) < len(items):
+        config.hook.pytest_deselected(items=[item for item in items if item not in kept])
+        items[:] = kept
 CASES = ROOT / "cases"
 
 

@@ -78,6 +78,7 @@ def test_the_base_pose_moves_by_the_sines_in_the_track_frame(state):
     assert z[0] == 0.0 and phi[0] == 0.0 and y[0] == pytest.approx(0.01 * math.sin(0.3))  # at the start: the phases
 
 
+@pytest.mark.slow
 def test_a_vertical_bounce_against_a_rigid_wire_gives_the_three_mass_models_force(state):
     """The base moving 20 mm up and down at 1 Hz (and, in a second run, 2 Hz), the wire
     held rigid: the contact force's component at that frequency is the three-mass model's
@@ -110,6 +111,7 @@ def test_a_lateral_sway_moves_the_contact_point_along_the_strip(state):
     assert np.ptp(y) > 0.035  # a whole period
 
 
+@pytest.mark.slow
 def test_both_solvers_agree_with_a_bouncing_base(state):
     """A 20 mm bounce at 2 Hz on the short straight case: the monolithic model and the
     co-simulation reference agree within the agreement tests' tolerances, and the bounce

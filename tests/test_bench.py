@@ -93,6 +93,7 @@ def test_the_bench_cases_shipped_with_the_package_are_the_bundled_cases():
         assert (BENCH_CASES / f"{name}.toml").read_bytes() == (CASES / "curve_insertion" / f"{name}.toml").read_bytes()
 
 
+@pytest.mark.slow
 def test_bench_runs_from_a_plain_install_outside_the_checkout(tmp_path):
     """`pip install .` puts the bench's cases in the package: from a folder that is not the
     checkout, with the package installed into a folder of its own, the bench runs."""
@@ -115,6 +116,7 @@ def test_bench_runs_from_a_plain_install_outside_the_checkout(tmp_path):
     assert "r4000" in done.stdout
 
 
+@pytest.mark.slow
 def test_bench_train_rows(tmp_path):
     """With --pantographs the window rows get a train's row each, measured against the
     one-pantograph window; without the window it is a usage error."""

@@ -1,8 +1,15 @@
-"""The package stays readable: no class over 300 lines and no function over 60 lines
-(a class that grows past that is several things; split it by physical part)."""
+"""The package stays readable: no module over 600 lines, no class over 300 and no function
+over 60 (a class that grows past that is several things; split it by physical part), and
+no import circle."""
 import ast
 
 from conftest import ROOT
+
+
+def test_no_module_over_600_lines():
+    long = [f"{p.relative_to(ROOT)}: {n}" for p in sorted((ROOT / "pantoexu").rglob("*.py"))
+            if (n := len(p.read_text().splitlines())) > 600]
+    assert not long, long
 
 
 def test_no_class_over_300_lines_and_no_function_over_60():

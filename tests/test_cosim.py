@@ -14,6 +14,8 @@ from pantoexu import initialise, load_case, simulate, statistics
 from pantoexu.case import vary
 from conftest import ROOT, assert_solvers_agree
 
+pytestmark = pytest.mark.slow  # whole passages and scripts: the full suite, not the quick tier
+
 DATA = ROOT / "tests" / "data"
 CASES = {"straight": lambda: load_case(DATA / "short_straight.toml"),
          "curve": lambda: load_case(DATA / "short_curve.toml"),

@@ -162,6 +162,7 @@ def _run_and_signal(argv, sig, tmp_path):
     return proc.wait(60), "".join(lines)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
 def test_an_interrupted_run_says_when_exits_128_plus_the_signal_and_leaves_no_summary(sig, code, tmp_path):
     out = tmp_path / "run"

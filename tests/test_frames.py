@@ -62,6 +62,7 @@ def test_a_partly_fixed_node_in_its_own_axes_is_refused(state):
         model_catenary(dataclasses.replace(state, fixed=fixed), fr)
 
 
+@pytest.mark.slow
 def test_monolithic_model_in_nodal_frames_matches_it_in_global_axes(state):
     """The same passage on the canted curve, Exudyn's coordinates in nodal frames and in
     the global axes (identity frames): contact force and steady-arm uplift agree to the

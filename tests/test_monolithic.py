@@ -271,7 +271,7 @@ def test_same_case_gives_the_same_numbers_twice(short_state, short_run):
     assert np.array_equal(again.arm_dz, short_run.arm_dz)
 
 
-@pytest.mark.slow
+@pytest.mark.validation
 def test_pantograph_stays_on_a_long_curve():
     """Regression for the rotation-node finding (notes/dynamics.md): 15 s on R = 1500 m
     against the rigid wire; rotation-vector nodes ran away at 14.3 s. About 2 minutes."""

@@ -64,6 +64,7 @@ def runs(state):
     return simulate(state, "exudyn"), simulate(state, "cosim")
 
 
+@pytest.mark.slow
 def test_strip_touches_both_wires_and_hands_over(runs):
     for run in runs:
         w0, w1 = run.wire_force[:, 0] > 0, run.wire_force[:, 1] > 0

@@ -128,6 +128,7 @@ def pair(train_40):
     return simulate(train_40, "exudyn", dynamic_spans=None), simulate(train_40, "cosim")
 
 
+@pytest.mark.slow
 def test_reference_agrees_per_pantograph(pair):
     mono, ref = pair
     assert len(mono.pantographs) == len(ref.pantographs) == 2
@@ -136,6 +137,7 @@ def test_reference_agrees_per_pantograph(pair):
         assert_solvers_agree(a, b)
 
 
+@pytest.mark.slow
 def test_window_agrees_with_the_whole_line_per_pantograph(train_40, pair):
     whole, _ = pair
     win = simulate(train_40, dynamic_spans=(1, 1))
@@ -147,6 +149,7 @@ def test_window_agrees_with_the_whole_line_per_pantograph(train_40, pair):
 
 # ------------------------------------------------------------------ outputs
 
+@pytest.mark.slow
 def test_outputs_have_every_pantograph(tmp_path):
     from pantoexu.runner import run_case
     from pantoexu.report import write_report
@@ -167,6 +170,7 @@ def test_outputs_have_every_pantograph(tmp_path):
     assert "pantograph 0 (leading)" in md and "pantograph 1 (+40 m)" in md
 
 
+@pytest.mark.slow
 def test_tune_leading_alone_keeps_the_others(train_40):
     from pantoexu.simulate import tune_uplift
 

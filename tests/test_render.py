@@ -64,6 +64,7 @@ def test_case_frames_from_the_command_line(tmp_path):
     assert (tmp_path / "seq_000.png").exists() and (tmp_path / "seq_001.png").exists()
 
 
+@pytest.mark.slow
 def test_run_directory_snapshots_render(tmp_path):
     from pantoexu import simulate
     from pantoexu.results import read_snapshots, write_run

@@ -7,6 +7,8 @@ import pytest
 
 from conftest import ROOT
 
+pytestmark = pytest.mark.slow  # whole passages and scripts: the full suite, not the quick tier
+
 
 def _main(path):
     spec = importlib.util.spec_from_file_location(path.stem, path)

@@ -19,6 +19,7 @@ def states():
             for name in ("straight", "r6000", "r4000", "r4000_stagger_200_0")}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["straight", "r6000", "r4000", "r4000_stagger_200_0"])
 def test_released_wire_on_design_and_droppers_taut(states, name):
     st = states[name]

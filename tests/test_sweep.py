@@ -85,6 +85,7 @@ def test_cli_refuses_bad_sweeps_with_status_2(tmp_path, capsys):
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_a_sweep_runs_each_job_as_pantoexu_run_would(tmp_path, capsys):
     """Two speeds of two cases in two processes, the second case's runs leaving the wire:
     the first case's agree bit for bit with runs of the varied case in this process; the
@@ -127,6 +128,7 @@ def test_a_sweep_runs_each_job_as_pantoexu_run_would(tmp_path, capsys):
     assert "2 of 4 run(s) finished" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_an_interrupted_sweep_stops_its_jobs_and_says_it_is_incomplete(tmp_path, monkeypatch):
     """Ctrl-C in the parent (raised here when the first job is reported): the other job
     is stopped at once, its directory has no summary.json, and sweep_results.json lists
@@ -161,6 +163,7 @@ def _short_jobs(speeds=(250, 300)):
 WINDOW = RunOptions(dynamic_spans=(1, 1))
 
 
+@pytest.mark.slow
 def test_a_finished_job_is_not_run_again_and_a_changed_one_is(tmp_path):
     """The same sweep again runs nothing (rows "resumed"); a changed case (another
     uplift in the same folder name) and --force run again."""
@@ -180,6 +183,7 @@ def test_a_finished_job_is_not_run_again_and_a_changed_one_is(tmp_path):
     assert forced["resumed"] == 0 and forced["rows"][0]["status"] == "ok"
 
 
+@pytest.mark.slow
 def test_a_killed_worker_loses_only_its_job_which_runs_again(tmp_path):
     """SIGKILL to the worker while its job runs: the nanny starts a new worker, the job
     runs again there and its row says it was retried."""
@@ -212,6 +216,7 @@ def test_a_killed_worker_loses_only_its_job_which_runs_again(tmp_path):
     assert (tmp_path / "sw" / row["name"] / "summary.json").exists()
 
 
+@pytest.mark.slow
 def test_a_sweep_on_a_scheduler_and_worker_started_apart(tmp_path, capsys):
     """`dask scheduler` and `dask worker ADDRESS --nthreads 1` as separate processes on
     localhost, the sweep through --scheduler: the files come back to the client."""
@@ -243,6 +248,7 @@ def test_a_sweep_on_a_scheduler_and_worker_started_apart(tmp_path, capsys):
     assert f"on the cluster at {address}" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_an_unreachable_scheduler_is_one_line_exit_2(tmp_path, capsys):
     assert main(["sweep", str(SHORT), "--scheduler", "tcp://127.0.0.1:9", "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
@@ -291,6 +297,7 @@ def test_a_bad_tolerance_is_one_line_exit_2(tmp_path, capsys, argv, words):
     assert len(err) == 1 and words in err[0]
 
 
+@pytest.mark.slow
 def test_tolerance_samples_are_reproducible_and_recorded(tmp_path):
     """The same seed gives the same errors; each sample's case.toml holds them; the
     nominal line comes first; the tolerance report has the percentiles."""

@@ -145,6 +145,7 @@ def test_turbulent_drag_has_the_gusts_statistics():
     assert not np.allclose(again.load(5.0), other.load(5.0))
 
 
+@pytest.mark.slow
 def test_both_solvers_carry_the_gusts_alike():
     """In turbulent wind (25 m/s, 15 %) the wire sways and the force changes against the
     steady wind's run: over these 0.6 s (gusts last ~L/U = 2 s) the contact point moves
@@ -201,6 +202,7 @@ def test_drag_on_the_droppers_when_asked_for():
     assert initialise(both).C.nnz >= st.C.nnz
 
 
+@pytest.mark.slow
 def test_the_moving_window_carries_the_gusts():
     """The moving window (1, 1) builds a model per pole, each with the same turbulent
     field at the train's time: its contact point sways against the steady wind as the

@@ -84,6 +84,7 @@ def test_a_window_over_the_whole_line_reproduces_the_whole_line_run(short):
     assert np.abs(win.arm_dz - full.arm_dz).max() < 1e-12  # m
 
 
+@pytest.mark.slow
 def test_a_window_of_two_behind_three_ahead_keeps_the_statistics(eleven):
     """Eleven spans, the pantograph over spans 1..6: the (2, 3) window (8 of 11 spans
     dynamic) keeps the statistics of spans 4..6 within 1 %, and it has fewer DOFs."""
