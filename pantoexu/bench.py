@@ -112,10 +112,10 @@ def limit_steps_per_s(state, steps: int) -> float:
     lu = splu((K + GAMMA / (BETA * h) * C + 1 / (BETA * h * h) * M).tocsc())
     from .pantographs import model_of
 
-    pant = model_of(state.case.pantograph)
+    pantograph = model_of(state.case.pantograph)
     a_m, b_m = _passage_middle(state, steps)
-    pas = plan_passage(state, None, a_m, b_m)
-    wire = pas.wires[0]
+    passage = plan_passage(state, None, a_m, b_m)
+    wire = passage.wires[0]
     pos = np.full(state.mesh.n_dofs, -1)
     pos[free] = np.arange(len(free))
     idx = pos[node_dofs(wire.nodes)]
@@ -123,13 +123,13 @@ def limit_steps_per_s(state, steps: int) -> float:
     dofs = WireDofs(idx, np.zeros(idx.shape), cat.frames.R[wire.nodes])
     u, v, acc = cat.u[free].copy(), np.zeros(len(free)), np.zeros(len(free))
     f0 = cat.f0
-    z3 = state.case.catenary.contact_wire_height_m - pant.roof_height_m + 0.01
+    z3 = state.case.catenary.contact_wire_height_m - pantograph.roof_height_m + 0.01
     element = 0
     t0 = time.perf_counter()
     for k in range(steps):
-        r0, A = base_pose(state, pant, float(pas.s_at((k + 1) * h)))
-        ra, rb = pant.strip_ends(r0 + z3 * A[:, 2], A)
-        cp = contact(wire, dofs, u, ra, rb, A[:, 2], pas.contact_stiffness, pas.wire_radius_m, element)
+        r0, A = base_pose(state, pantograph, float(passage.s_at((k + 1) * h)))
+        ra, rb = pantograph.strip_ends(r0 + z3 * A[:, 2], A)
+        cp = contact(wire, dofs, u, ra, rb, A[:, 2], passage.contact_stiffness, passage.wire_radius_m, element)
         fc = np.zeros(len(free))
         if cp is not None:
             element = e = cp.element

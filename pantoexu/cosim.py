@@ -131,15 +131,15 @@ class CoSimulation:
                  start_m: float | None = None, end_m: float | None = None, progress: bool = False,
                  snapshot_every_s: float = 0.0):
         self.state = state
-        self.pants, self.passage = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
-        self.pant = self.pants[0]
-        self.passages = [self.passage.for_pantograph(k) for k in range(len(self.pants))]
+        self.pantograph_models, self.passage = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
+        self.leading_model = self.pantograph_models[0]
+        self.passages = [self.passage.for_pantograph(k) for k in range(len(self.pantograph_models))]
         self.progress = progress
         self.snapshot_every_s = snapshot_every_s
-        self.start = quasi_static_contact(state, self.pants, self.passage, self.passage.start_m)
+        self.start = quasi_static_contact(state, self.pantograph_models, self.passage, self.passage.start_m)
         self._setup_catenary()
-        self.pantographs = [PantographBDF(state, p, pas, float(self.start.z3s_m[k]), float(self.start.forces_N[k]))
-                            for k, (p, pas) in enumerate(zip(self.pants, self.passages))]
+        self.pantographs = [PantographBDF(state, p, passage, float(self.start.z3s_m[k]), float(self.start.forces_N[k]))
+                            for k, (p, passage) in enumerate(zip(self.pantograph_models, self.passages))]
         self.pantograph = self.pantographs[0]
 
     # ------------------------------------------------------------------ catenary
@@ -163,7 +163,7 @@ class CoSimulation:
         self.N0 = st.droppers.N0(st.l0_m)
         self.beta_r = st.case.catenary.rayleigh_beta_s
         # each pantograph's own copy of the wires (their contact searches start where its last ended)
-        self.wires_of = [[_Wire(c.nodes, st.mesh.xyz) for c in st.mesh.cw_chains()] for _ in self.pants]
+        self.wires_of = [[_Wire(c.nodes, st.mesh.xyz) for c in st.mesh.cw_chains()] for _ in self.pantograph_models]
         self.wires = self.wires_of[0]
         arm_nodes = np.array([a.cw_node for a in st.mesh.arms], int)
         self.arm_pos = self.pos[6 * arm_nodes + 2]
@@ -322,12 +322,12 @@ class CoSimulation:
 
     # -------------------------------------------------------------------- the run
     def simulate(self) -> Run:
-        st, pas = self.state, self.passage
-        h, n = pas.dt_s, pas.n_steps
-        Kp, r_w = pas.contact_stiffness, pas.wire_radius_m
+        st, passage = self.state, self.passage
+        h, n = passage.dt_s, passage.n_steps
+        Kp, r_w = passage.contact_stiffness, passage.wire_radius_m
         n_wires = len(self.wires)
-        rec = Recorder(n + 1, len(self.arm_pos), n_wires, len(self.pants))
-        rec.add(0.0, self._start_loads(r_w), [0.0] * len(self.pants), self.u[self.arm_pos] - self.arm_static)
+        rec = Recorder(n + 1, len(self.arm_pos), n_wires, len(self.pantograph_models))
+        rec.add(0.0, self._start_loads(r_w), [0.0] * len(self.pantograph_models), self.u[self.arm_pos] - self.arm_static)
         snaps = SnapshotRecorder(self.snapshot_every_s, h)
         self._snapshot(snaps, 0, 0.0, self.pantograph.z_ref[2])
         self.max_slack = int(self.slack.sum())
@@ -336,7 +336,7 @@ class CoSimulation:
             bdf.advance(h)
         for k in range(n):
             t1 = (k + 1) * h
-            interrupt.check(k * h, float(pas.s_at(k * h)))
+            interrupt.check(k * h, float(passage.s_at(k * h)))
             z3 = [bdf.head_at(t1) for bdf in self.pantographs]
             strips = [self._strip(j, t1, z) for j, z in enumerate(z3)]
             contacts = self._catenary_step(t1, strips, r_w, Kp)
@@ -353,13 +353,13 @@ class CoSimulation:
             now = time.perf_counter()
             if self.progress and now - last > 2.0:
                 last = now
-                print(f"  t = {t1:6.3f} / {pas.duration_s:.3f} s, s = {float(pas.s_at(t1)):7.1f} m, "
+                print(f"  t = {t1:6.3f} / {passage.duration_s:.3f} s, s = {float(passage.s_at(t1)):7.1f} m, "
                       f"{(k + 1) / (now - wall0):6.0f} steps/s", file=sys.stderr)
         wall = time.perf_counter() - wall0
         t, force, lateral, arm, wire_force = rec.trimmed()
         case = st.case
-        return train_run(pas, [p.F0 for p in self.pants], t, force, lateral, wire_force, case=case.name,
-                         solver="cosim", speed_kmh=case.run.speed_kmh, dt_s=h, dofs=len(self.u) + 3 * len(self.pants),
+        return train_run(passage, [p.F0 for p in self.pantograph_models], t, force, lateral, wire_force, case=case.name,
+                         solver="cosim", speed_kmh=case.run.speed_kmh, dt_s=h, dofs=len(self.u) + 3 * len(self.pantograph_models),
                          window_m=case.run.window_m, filter_hz=case.run.filter_hz,
                          arm_s_m=st.layout.pole_s_m[[a.pole for a in st.mesh.arms]], arm_dz=arm, wall_time_s=wall,
                          info={"integrator": "Newmark beta=1/4 gamma=1/2 (catenary) + scipy BDF (pantograph)",
@@ -398,7 +398,7 @@ class CoSimulation:
     def _snapshot(self, snaps, step, t, z3):
         if snaps.due(step):
             s = float(self.passage.s_at(t))
-            r0, A = base_pose(self.state, self.pant, s)
+            r0, A = base_pose(self.state, self.leading_model, s)
             snaps.add(t, s, self._full(self.u).reshape(-1, 6)[:, :3], r0 + z3 * A[:, 2])
 
     def _slack_load_static(self):
@@ -410,9 +410,9 @@ class CoSimulation:
 
     def _strip(self, j, t, z3):
         """Pantograph j's strip ends and normal at t with its head z3 [m] above its base."""
-        pant = self.pants[j]
-        r0, A = base_pose(self.state, pant, float(self.passages[j].s_at(t)))
-        ra, rb = strip_ends(r0 + z3 * A[:, 2], A, pant.strip_length_m)
+        model = self.pantograph_models[j]
+        r0, A = base_pose(self.state, model, float(self.passages[j].s_at(t)))
+        ra, rb = strip_ends(r0 + z3 * A[:, 2], A, model.strip_length_m)
         return ra, rb, A[:, 2]
 
 
@@ -423,33 +423,33 @@ class PantographBDF:
     linearly from the last two catenary steps (f_hist: (t, force) newest first), clipped
     at zero."""
 
-    def __init__(self, state: StaticState, pant, pas, z3_m: float, force_N: float):
-        """pas: the pantograph's own passage; z3_m [m], force_N [N]: its static start."""
-        self.pant = pant
+    def __init__(self, state: StaticState, model, passage, z3_m: float, force_N: float):
+        """passage: the pantograph's own passage; z3_m [m], force_N [N]: its static start."""
+        self.model = model
         st = state
         if state.case.base_excitation.active:
-            self._excited_base(state, pant, pas)
+            self._excited_base(state, model, passage)
         else:
-            self._track_base(state, pant, pas)
-        _, A0 = base_pose(st, pant, pas.start_m)
+            self._track_base(state, model, passage)
+        _, A0 = base_pose(st, model, passage.start_m)
         z3 = z3_m
         gap = 0.15
         self.z_ref = np.array([z3 - 2 * gap, z3 - gap, z3])
         F = force_N
-        self.pre = pant.stage_preloads(F, G * A0[2, 2])
+        self.pre = model.stage_preloads(F, G * A0[2, 2])
         self.lengths = np.diff(np.concatenate([[0.0], self.z_ref]))
-        self.f_hist = [(0.0, F), (-pas.dt_s, F)]  # (t, force), newest first
+        self.f_hist = [(0.0, F), (-passage.dt_s, F)]  # (t, force), newest first
         y0 = np.concatenate([self.z_ref, np.zeros(3)])
-        self.ode = BDF(self._rhs, 0.0, y0, t_bound=pas.duration_s + 2 * pas.dt_s, max_step=pas.dt_s, rtol=1e-8,
+        self.ode = BDF(self._rhs, 0.0, y0, t_bound=passage.duration_s + 2 * passage.dt_s, max_step=passage.dt_s, rtol=1e-8,
                        atol=1e-10)
         self.dense = None
 
-    def _track_base(self, st, pant, pas):
+    def _track_base(self, st, model, passage):
         """r_0'' . zeta + g zeta_z and |zeta'|^2 of a base on the track, in time (splines)."""
-        s = np.linspace(pas.start_m, pas.end_m, max(8, int((pas.end_m - pas.start_m) / 0.25) + 1))
-        v = pas.speed_mps
+        s = np.linspace(passage.start_m, passage.end_m, max(8, int((passage.end_m - passage.start_m) / 0.25) + 1))
+        v = passage.speed_mps
         acc, w2, gz = [], [], []
-        h = [0.0, 0.0, pant.roof_height_m]
+        h = [0.0, 0.0, model.roof_height_m]
         for x in s:
             _, d2r, dA = st.track.pose_rates(x, h)
             A = st.track.frame(x)
@@ -457,18 +457,18 @@ class PantographBDF:
             acc.append(v * v * d2r @ zeta)
             w2.append(v * v * dzeta @ dzeta)
             gz.append(G * zeta[2])
-        t = (s - pas.start_m) / v
+        t = (s - passage.start_m) / v
         self.base_acc = CubicSpline(t, np.array(acc) + np.array(gz))  # r_0'' . zeta + g zeta_z
         self.omega2 = CubicSpline(t, np.array(w2))
 
-    def _excited_base(self, st, pant, pas):
+    def _excited_base(self, st, model, passage):
         """The same for an excited base, from its pose in time: splines through it on a grid
         fine for the track (0.25 m) and for the fastest sine (40 samples per period)."""
-        f_max = max_frequency_hz(st.case.base_excitation, pas.speed_mps)
-        h = min(0.25 / pas.speed_mps, 1.0 / (40.0 * f_max))
-        t = np.arange(0.0, pas.duration_s + 2 * pas.dt_s + 2 * h, h)
-        s = np.clip(pas.s_at(t), 0.0, st.track.length_m)
-        r0, A = base_pose(st, pant, s)
+        f_max = max_frequency_hz(st.case.base_excitation, passage.speed_mps)
+        h = min(0.25 / passage.speed_mps, 1.0 / (40.0 * f_max))
+        t = np.arange(0.0, passage.duration_s + 2 * passage.dt_s + 2 * h, h)
+        s = np.clip(passage.s_at(t), 0.0, st.track.length_m)
+        r0, A = base_pose(st, model, s)
         zeta = A[:, :, 2]
         acc = np.einsum("ij,ij->i", CubicSpline(t, r0)(t, 2), zeta) + G * zeta[:, 2]
         dzeta = CubicSpline(t, zeta)(t, 1)
@@ -480,7 +480,7 @@ class PantographBDF:
         return max(0.0, f1 + (f1 - f0) * (t - t1) / (t1 - t0))
 
     def _rhs(self, t, y):
-        p = self.pant
+        p = self.model
         z, zd = y[:3], y[3:]
         L = np.diff(np.concatenate([[0.0], z]))
         Ld = np.diff(np.concatenate([[0.0], zd]))

@@ -63,11 +63,11 @@ class Frame:
 
 def static_frame(state: StaticState, s_m: float) -> Frame:
     """The static catenary with the pantograph pressing its static uplift at s (rigid wire)."""
-    pant = model_of(state.case.pantograph)
+    pantograph = model_of(state.case.pantograph)
     passage = plan_passage(state)
-    z3, _, cp, _ = rigid_wire_head_height(state, pant, passage, s_m)
-    r0, A = base_pose(state, pant, s_m)
-    return Frame(0.0, s_m, state.u.reshape(-1, 6)[:, :3], r0 + z3 * A[:, 2], pant.F0)
+    z3, _, cp, _ = rigid_wire_head_height(state, pantograph, passage, s_m)
+    r0, A = base_pose(state, pantograph, s_m)
+    return Frame(0.0, s_m, state.u.reshape(-1, 6)[:, :3], r0 + z3 * A[:, 2], pantograph.F0)
 
 
 def frames_from_snapshots(snaps: Snapshots, run_t=None, run_force=None) -> list[Frame]:
@@ -218,18 +218,18 @@ def _scene(state: StaticState, frame: Frame, scale: float, reach_m: float):
 
 def _pantograph(gr, state, frame: Frame, scale: float, g: list):
     """Adds the car, frame and head to g; returns the camera centre and the track frame."""
-    pant = model_of(state.case.pantograph)
-    r0, A = base_pose(state, pant, frame.s_m)
+    pantograph = model_of(state.case.pantograph)
+    r0, A = base_pose(state, pantograph, frame.s_m)
     zeta = A[:, 2]
-    z_static = rigid_wire_head_height(state, pant, plan_passage(state), frame.s_m)[0]
+    z_static = rigid_wire_head_height(state, pantograph, plan_passage(state), frame.s_m)[0]
     z = float((frame.head_m - r0) @ zeta)
     head = r0 + (z_static + scale * (z - z_static)) * zeta
     # the car body up to the roof, a single-arm frame, the head bar with its strip
-    body_h = pant.roof_height_m - 0.5
+    body_h = pantograph.roof_height_m - 0.5
     body = _box(gr, r0 - 0.5 * body_h * zeta - 0.5 * A[:, 0], A, (9.0, 2.9, body_h), (0.85, 0.85, 0.88, 1.0))
     knee = 0.5 * (r0 + head) + 0.9 * A[:, 0]
     g += [body, _rod(gr, r0 - 0.8 * A[:, 0], knee, 0.04, _DARK), _rod(gr, knee, head - 0.15 * zeta, 0.03, _DARK),
-          _box(gr, head - 0.05 * zeta, A, (0.12, pant.strip_length_m, 0.06), _RED)]
+          _box(gr, head - 0.05 * zeta, A, (0.12, pantograph.strip_length_m, 0.06), _RED)]
     return head + 0.4 * zeta, A
 
 

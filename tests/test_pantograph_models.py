@@ -47,3 +47,40 @@ def test_preloads_balance_the_static_force_on_level_track():
     assert pre[2] == pytest.approx(p.F0 + G * p.m[2], rel=1e-12)
     assert pre[1] == pytest.approx(p.F0 + G * (p.m[1] + p.m[2]), rel=1e-12)
     assert p.static_stiffness_N_per_m == p.k[0] and p.strips == 1
+
+
+@pytest.mark.parametrize("n", [2, 4])
+def test_the_exudyn_model_takes_a_chain_of_n_stages(n, monkeypatch):
+    """The monolithic model reads only the Pantograph interface: a chain of n stages (the
+    case's three-stage pantograph with its head stage split in two springs in series, or
+    its frame and middle mass merged) against a rigid wire, on the short straight case at
+    0.1 m/s, starts with its static force F0 and follows the three-stage model's force
+    as the wire's shape moves it: the same mean over the second half (the static
+    stiffness is the same; only the masses between differ, which the start's transient
+    feels)."""
+    import dataclasses
+
+    from pantoexu import initialise, load_case, passage
+    from pantoexu.monolithic import MonolithicModel, RunStart
+
+    case = load_case("tests/data/short_straight.toml")
+    state = initialise(dataclasses.replace(case, run=dataclasses.replace(case.run, speed_kmh=0.36)))
+    three = model_of(case.pantograph)
+
+    def run():
+        model = MonolithicModel(state, dt_s=2e-3, start_m=100.0, end_m=100.4, start=RunStart.rigid_wire())
+        return model, model.simulate()
+    _, ref = run()
+    if n == 4:
+        m, k, c = [*three.m[:2], 0.5, three.m[2] - 0.5], [*three.k[:2], 2 * three.k[2], 2 * three.k[2]], \
+            [*three.c[:2], 2 * three.c[2], 2 * three.c[2]]
+    else:
+        m, k, c = [three.m[0] + three.m[1], three.m[2]], [three.k[0], three.k[2]], [three.c[0], three.c[2]]
+    chain_n = chain(m, k, c, F0=three.F0)
+    monkeypatch.setattr(passage, "model_of", lambda spec: chain_n)
+    model, got = run()
+    assert len(model.pantograph.bodies) == n and len(model.pantograph.chain_xyz) == n + 1
+    assert abs(got.force[0] - three.F0) < 1e-6
+    assert np.abs(ref.force - three.F0).max() > 0.1  # the wire's shape moves the force
+    half = len(ref.force) // 2
+    assert abs(got.force[half:].mean() - ref.force[half:].mean()) < 0.05 * np.abs(ref.force - three.F0).max()
