@@ -13,7 +13,7 @@ its preloads and its head (the last mass) are read through that interface.
 - Stages: linear Cartesian spring-dampers k_i, c_i between consecutive points, their
   rest offset turned with zeta (their Jacobian never goes stale), preloaded for static
   equilibrium at the start's contact force; the uplift on m1 along zeta; gravity.
-- The head carries a force load (`head_force`): the contact's (dynamics.contact) or a
+- The head carries a force load (`head_force`): the contact's (dynamics.contact_loads) or a
   prescribed one.
 
 Frames: all coordinates are global (x along the initial track tangent, z up).
