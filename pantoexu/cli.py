@@ -67,6 +67,14 @@ def _cmd_check(args) -> int:
     if len(offsets) > 1:
         print(f"  train      {len(offsets)} pantographs, at " + ", ".join(f"{o:g}" for o in offsets)
               + " m behind the leading one")
+    from .catenary.design_checks import arm_checks, checks_summary
+    from .model import initialise
+
+    state = initialise(case)  # the statics: the steady arms' design checks need their forces
+    checks = checks_summary(arm_checks(state))
+    print(f"  statics    steady arms {'meet' if checks['ok'] else 'do not all meet'} |f_lat| >= "
+          f"{checks['f_lat_min_N']:g} N and angle <= {checks['angle_max_deg']:g} deg")
+    _print_design_checks(state)
     return 0
 
 
@@ -82,12 +90,23 @@ def _cmd_statics(args) -> int:
     summary = statics_summary(state)
     plot_statics(state, out / "statics.png")
     atomic_write_json(out / "statics.json", summary)
-    worst = max(state.poles, key=lambda p: p.angle_deg) if state.poles else None
+    worst = max(state.arms, key=lambda p: p.angle_deg) if state.arms else None
     print(f"max CW deviation {summary['max_cw_deviation_m'] * 1000:.3f} mm, all droppers taut: "
           f"{summary['all_droppers_taut']}" + (f", steepest arm {worst.angle_deg:.1f} deg at "
                                                f"{worst.s_m:.0f} m" if worst else ""))
+    _print_design_checks(state)
     print(f"wrote {out / 'statics.json'} and {out / 'statics.png'}")
     return 0
+
+
+def _print_design_checks(state) -> None:
+    """The steady arms' design checks (a line per failing group of poles) and the wind's
+    blow-out, on stderr like every warning."""
+    from .catenary.design_checks import arm_checks, wind_line
+    from .catenary.design_checks import warnings as arm_warnings
+
+    for line in arm_warnings(arm_checks(state)) + [w for w in [wind_line(state)] if w]:
+        print(line, file=sys.stderr)
 
 
 def _positive(name):
@@ -451,9 +470,15 @@ def _one_line(text: str, limit: int = 600) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
+    import warnings
+
+    from .results import PartialWindowWarning
+
     args = build_parser().parse_args(argv)
     try:
-        with interrupt.handled():
+        with interrupt.handled(), warnings.catch_warnings():
+            warnings.simplefilter("always", PartialWindowWarning)
+            warnings.showwarning = _print_warning
             return args.func(args)
     except (CaseError, UsageError, OutputError) as e:
         print(f"error: {_one_line(e)}", file=sys.stderr)
@@ -467,6 +492,11 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+
+
+def _print_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """A warning as one line on stderr, like the case's."""
+    print(f"warning: {message}", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import asdict
 
 from .case import Case, check_case, check_installation, check_start
+from .catenary.design_checks import arm_checks, checks_summary
 from .catenary.mesh import Mesh, build_mesh
 from .catenary.statics import StaticState
 from .catenary.statics import initialise as _initialise
@@ -40,12 +41,17 @@ def geometry(case: Case) -> tuple[Track, Layout, Mesh]:
 
 
 def statics_summary(state: StaticState) -> dict:
-    """The content of statics.json (a public format: its keys do not change)."""
+    """The content of statics.json (a public format: its keys are kept; new ones are added).
+    Per steady arm ("poles", in state.arms' order) its pole number, forces, angle and
+    whether it meets the design rules (catenary.design_checks); "arm_checks" sums them up."""
     lay = state.layout
+    checks = arm_checks(state)
     return {
         "case": state.case.name,
-        "poles": [{"s_m": p.s_m, "stagger_m": p.stagger_m, "f_lat_N": p.f_lat_N, "f_z_N": p.f_z_N,
-                   "angle_deg": p.angle_deg, "config": p.config} for p in state.poles],
+        "poles": [{"pole": p.pole, "s_m": p.s_m, "stagger_m": p.stagger_m, "f_lat_N": p.f_lat_N, "f_z_N": p.f_z_N,
+                   "angle_deg": p.angle_deg, "config": p.config, "f_lat_ok": c["f_lat_ok"], "angle_ok": c["angle_ok"]}
+                  for p, c in zip(state.arms, checks)],
+        "arm_checks": checks_summary(checks),
         "droppers": [{"span": int(lay.dropper_span[j]), "s_m": float(lay.dropper_s_m[j]),
                       "length_m": float(state.l0_m[d])}
                      for d, j in enumerate(state.mesh.dropper_layout)],

@@ -59,7 +59,7 @@ from .dynamics.contact_loads import ContactPart
 from .dynamics.droppers import DropperPart, DropperSlotsFull
 from .dynamics.pantograph import PantographPart
 from .dynamics.record import PassageRecord
-from .dynamics.settings import solver_settings
+from .dynamics.settings import HOOK_SETTINGS, changed_numerics, flat_settings, solver_settings
 from .dynamics.start import Handover, RunStart
 from .dynamics.step_loads import StepLoads
 from .dynamics.views import StateViews
@@ -83,7 +83,7 @@ class MonolithicModel:
     def __init__(self, state: StaticState, dt_s: float | None = None, uplift_N: float | None = None,
                  start_m: float | None = None, end_m: float | None = None, progress: bool = False, *,
                  start: RunStart = RunStart(), snapshot_every_s: float = 0.0, catenary: ModelCatenary | None = None,
-                 options: ModelOptions | None = None, on_build=None):
+                 options: ModelOptions | None = None, on_build=None, time_offset_s: float = 0.0):
         """start: how the run starts (dynamics.start.RunStart: pressed on the static
         catenary by default; from a given static contact, continued from another model's
         handover, on a rigid wire, under a head load); snapshot_every_s: keep the deformed
@@ -91,12 +91,17 @@ class MonolithicModel:
         frames if the caller has it; options: the numerical policy
         (pantoexu.options.ModelOptions); on_build(model): called once the parts' items are
         in `model.mbs` and before it is assembled, to add your own items (sensors, loads)
-        — the parts' locators give their markers and nodes. An error Exudyn raises for
-        such an item is a errors.UserItemError."""
+        — the parts' locators give their markers and nodes — and to set the output
+        settings of `model.settings` (dynamics.settings.HOOK_SETTINGS: the sensors' write
+        period, files, what is shown; a change to any other is a errors.UserItemError). An
+        error Exudyn raises for such an item is a errors.UserItemError too.
+        time_offset_s: the passage's time at this model's start [s] (a moving window's
+        model: where its piece of the passage starts): Exudyn's time, which user functions
+        and sensors see, runs from it, so that it is the passage's time in every model."""
         self.state, self.options = state, options if options is not None else ModelOptions()
         self.pantograph_models, self.passage = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
         self.passages = [self.passage.for_pantograph(k) for k in range(len(self.pantograph_models))]
-        self.progress, self.snapshot_every_s = progress, snapshot_every_s
+        self.progress, self.snapshot_every_s, self.time_offset_s = progress, snapshot_every_s, float(time_offset_s)
         self.start = start.resolve(state, self.pantograph_models, self.passages)
         self.model_catenary = catenary if catenary is not None else model_catenary(state, nodal_frames(state.mesh))
         self._make_parts()
@@ -104,10 +109,11 @@ class MonolithicModel:
         self.mbs = self.SC.AddSystem()
         for part in self.parts:
             part.add_to(self.mbs)
-        self._user_items = self._add_user_items(on_build)
+        self.settings = solver_settings(self.passage, self.options.newton, False, self.time_offset_s)
+        self._user_items, self._user_sensors = self._add_user_items(on_build)
         self._assemble()
         self._index()
-        self.settings = solver_settings(self.passage, self.options.newton, self._continued)
+        self.settings.timeIntegration.generalizedAlpha.computeInitialAccelerations = not self._continued
         # the loads' step solve in the Newton iteration (not with a rigid wire or a head load)
         handover = self.start.handover
         self.compliance = (StepCompliance(self.model_catenary, self.pantograph_models, self.passage.dt_s,
@@ -118,14 +124,24 @@ class MonolithicModel:
         self.loads = StepLoads(self.passage, self.pantographs, self.contacts, self.droppers, self.compliance,
                                self.options, self.start.head_load)
 
-    def _add_user_items(self, on_build) -> int:
-        """Call on_build(self); returns how many sensors, loads and objects it added."""
+    def _add_user_items(self, on_build) -> tuple[int, range]:
+        """Call on_build(self); returns how many sensors, loads and objects it added, and
+        its sensors' numbers. A change to a setting that is not output (HOOK_SETTINGS) is
+        refused."""
         if on_build is None:
-            return 0
+            return 0, range(0)
         sd = self.mbs.systemData
-        before = sd.NumberOfSensors() + sd.NumberOfLoads() + sd.NumberOfObjects() + sd.NumberOfMarkers()
+        sensors = sd.NumberOfSensors()
+        before = sensors + sd.NumberOfLoads() + sd.NumberOfObjects() + sd.NumberOfMarkers()
+        settings = flat_settings(self.settings)
         on_build(self)
-        return sd.NumberOfSensors() + sd.NumberOfLoads() + sd.NumberOfObjects() + sd.NumberOfMarkers() - before
+        changed = changed_numerics(settings, self.settings)
+        if changed:
+            raise UserItemError(f"on_build changed model.settings.{changed[0]}, which sets the numerics (pantoexu's "
+                                f"options do: pantoexu.options); the hook may set only output: "
+                                f"{', '.join(h.rstrip('.') for h in HOOK_SETTINGS)}")
+        added = sd.NumberOfSensors() + sd.NumberOfLoads() + sd.NumberOfObjects() + sd.NumberOfMarkers() - before
+        return added, range(sensors, sd.NumberOfSensors())
 
     def _assemble(self) -> None:
         try:
@@ -149,7 +165,8 @@ class MonolithicModel:
         for k, (model, passage) in enumerate(zip(self.pantograph_models, self.passages)):
             motion = BaseMotion(st, model, passage, o.base_velocity_ds_m)
             self.pantographs.append(PantographPart(model, motion, float(start.contact.z3s_m[k]), start.preloads_N(k),
-                                                   start.of_pantograph(k), o.jacobian, o.stage_gap_m))
+                                                   start.of_pantograph(k), o.jacobian, o.stage_gap_m,
+                                                   self.time_offset_s))
             self.contacts.append(ContactPart(st, passage, self.catenary, o.marker_margin_m, o.marker_reach_m,
                                              start.rigid_wire, not self._solving_loads, start.of_contact(k)))
         self.pantograph, self.contact = self.pantographs[0], self.contacts[0]
@@ -185,11 +202,18 @@ class MonolithicModel:
         return True
 
     def _pre_newton(self, mbs, t, newton_it, disc_it):
+        t = t - self.time_offset_s  # the model's own time, from its start
         self.residual_calls += 1
         self.loads.pre_newton(self.views, t, newton_it, disc_it)
 
     def _post_newton(self, mbs, t):
+        t = t - self.time_offset_s
         return [self.loads.post_newton(self.views, t), -1.0]
+
+    def s_at(self, t):
+        """The leading pantograph's track position [m] at the passage's time t [s] (the time
+        Exudyn gives user functions and sensors in every model of a run)."""
+        return self.passage.s_at(np.asarray(t) - self.time_offset_s)
 
     @property
     def predictions_refused(self) -> int:
@@ -221,7 +245,7 @@ class MonolithicModel:
             # loads at t = 0 enter the initial accelerations; a handed-over state has
             # responded to its loads (not a predictor)
             self.wind.before_step(self.views, 0.0, 0)
-            self._pre_newton(mbs, 0.0, 0 if self.start.handover is None else 1, 0)
+            self._pre_newton(mbs, self.time_offset_s, 0 if self.start.handover is None else 1, 0)
             ok = self._solve()
         except DropperSlotsFull:
             raise self._slots_full_error() from None
@@ -271,7 +295,16 @@ class MonolithicModel:
                          info={"integrator": "Newmark beta=1/4 gamma=1/2, modified Newton",
                                "max_slack_droppers": self.record.max_slack, "start_force_N": self.start.contact.force_N}
                          | ({"start_forces_N": self.start.contact.forces_N.tolist()} if len(self.pantograph_models) > 1 else {}),
-                         snapshots=self.record.snapshots.result())
+                         snapshots=self.record.snapshots.result(), sensors=self._sensor_data())
+
+    def _sensor_data(self) -> dict:
+        """The on_build's sensors that store their data (storeInternal=True), by name:
+        (T, 1 + k) arrays [t, values...], t the passage's time."""
+        out = {}
+        for s in self._user_sensors:
+            if self.mbs.GetSensor(s).get("storeInternal"):
+                out[self.mbs.GetSensor(s)["name"]] = np.array(self.mbs.GetSensorStoredData(s))
+        return out
 
     def _slots_full_error(self) -> DropperSlotsFull:
         return DropperSlotsFull(f"more than {len(self.droppers.slot_loads)} droppers slack at once near t = "
@@ -279,6 +312,7 @@ class MonolithicModel:
 
     def _pre_step(self, mbs, t) -> bool:
         # t is the end of the step about to be taken: the stored state is at t - dt
+        t = t - self.time_offset_s
         if self._failure or interrupt.pending() is not None:
             return False
         self.views.check()

@@ -259,6 +259,9 @@ class Run:
     wall_time_s: float = 0.0
     info: dict = field(default_factory=dict)
     snapshots: Snapshots | None = None
+    # the sensors a user's on_build added, by name: (T, 1 + k) arrays [t, values...], t the
+    # passage's time (one series over the whole passage, a moving window's pieces joined)
+    sensors: dict = field(default_factory=dict)
     offset_m: float = 0.0
     followers: tuple["Run", ...] = ()
 
@@ -278,7 +281,8 @@ def train_run(passage: Passage, uplift_N, t, force, lateral, wire_force, **field
                    offset_m=off, **fields, **extra)
     lead = one(0)
     if len(passage.offsets_m) > 1:
-        lead.followers = tuple(replace(one(k), info={}, snapshots=None) for k in range(1, len(passage.offsets_m)))
+        lead.followers = tuple(replace(one(k), info={}, snapshots=None, sensors={})
+                               for k in range(1, len(passage.offsets_m)))
     return lead
 
 

@@ -16,6 +16,7 @@ summary.json is a complete one.
 from __future__ import annotations
 
 import io
+import warnings
 from dataclasses import replace
 from pathlib import Path
 
@@ -59,10 +60,27 @@ def statistics(run: Run, window_m: tuple[float, float] | None = None) -> Summary
                  for i, s in enumerate(run.arm_s_m) if a - 1e-6 <= s <= b + 1e-6)
     each = tuple(pantograph_statistics(p) for p in run.pantographs)
     lead = each[0]
+    covered = all(p.window_covered for p in each)
+    if not covered:
+        parts = [f"pantograph {k} ({r.s[0]:.1f}..{r.s[-1]:.1f} m)" if len(each) > 1 else f"{r.s[0]:.1f}..{r.s[-1]:.1f} m"
+                 for k, (r, p) in enumerate(zip(run.pantographs, each)) if not p.window_covered]
+        warnings.warn(f"the run covers only part of the window {a:g}..{b:g} m ({', '.join(parts)}): its statistics "
+                      f"are of that part (window_covered false)", PartialWindowWarning, stacklevel=2)
     return Summary(
         run.case, run.solver, float(run.speed_kmh), float(run.dt_s), int(run.dofs), float(run.uplift_force_N),
         (float(a), float(b)), lead.contact_force_N, lead.contact_loss_percent, arms, lead.strip_sweep_m, lead.limits,
-        float(run.t[-1] - run.t[0]), float(run.wall_time_s), each)
+        float(run.t[-1] - run.t[0]), float(run.wall_time_s), each, covered)
+
+
+class PartialWindowWarning(UserWarning):
+    """Statistics of a run that covers only part of its analysis window."""
+
+
+def covers_window(run: Run) -> bool:
+    """Whether the pantograph of `run` passes the whole window (to within half a step)."""
+    a, b = run.window_m
+    half_step = 0.5 * abs(float(run.s[1] - run.s[0])) if len(run.s) > 1 else 0.0
+    return bool(run.s[0] <= a + half_step and run.s[-1] >= b - half_step)
 
 
 def pantograph_statistics(run: Run) -> PantographSummary:
@@ -80,7 +98,7 @@ def pantograph_statistics(run: Run) -> PantographSummary:
         float(100.0 * np.mean(run.force[w] <= 0.0)), passing_uplift(run),
         StripSweep(float(run.lateral[w].min()), float(run.lateral[w].max())),
         Limits(FMAX_LIMIT_N, bool(f.max() <= FMAX_LIMIT_N), STD_LIMIT_FRACTION * mean,
-               bool(std <= STD_LIMIT_FRACTION * mean)))
+               bool(std <= STD_LIMIT_FRACTION * mean)), covers_window(run))
 
 
 def passing_uplift(run: Run) -> tuple[ArmUplift, ...]:

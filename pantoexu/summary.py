@@ -79,6 +79,7 @@ class PantographSummary:
     steady_arm_uplift_m: tuple[ArmUplift, ...]
     strip_sweep_m: StripSweep
     limits: Limits
+    window_covered: bool = True  # False: the run covers only part of the window (the figures are partial)
 
     def to_json(self) -> dict:
         d = asdict(self)
@@ -89,7 +90,7 @@ class PantographSummary:
     def from_json(cls, d: dict) -> "PantographSummary":
         return cls(float(d["offset_m"]), float(d["uplift_force_N"]), ForceStatistics(**d["contact_force_N"]), float(d["contact_loss_percent"]),
                    tuple(ArmUplift(**a) for a in d["steady_arm_uplift_m"]), StripSweep(**d["strip_sweep_m"]),
-                   Limits(**d["limits"]))
+                   Limits(**d["limits"]), bool(d.get("window_covered", True)))
 
 
 @dataclass(frozen=True)
@@ -115,6 +116,9 @@ class Summary:
     simulated_time_s: float
     wall_time_s: float
     pantographs: tuple[PantographSummary, ...] = ()
+    # False: the run covers only part of the window (of some pantograph): the figures are
+    # of that part only (results.statistics warns)
+    window_covered: bool = True
 
     @property
     def max_uplift_m(self) -> float | None:
@@ -137,4 +141,5 @@ class Summary:
                    ForceStatistics(**d["contact_force_N"]), float(d["contact_loss_percent"]),
                    tuple(ArmUplift(**a) for a in d["steady_arm_uplift_m"]), StripSweep(**d["strip_sweep_m"]),
                    Limits(**d["limits"]), float(d["simulated_time_s"]), float(d["wall_time_s"]),
-                   tuple(PantographSummary.from_json(p) for p in d.get("pantographs", [])))
+                   tuple(PantographSummary.from_json(p) for p in d.get("pantographs", [])),
+                   bool(d.get("window_covered", True)))

@@ -143,7 +143,7 @@ def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float |
             model_options = replace(options.model, droppers=replace(options.model.droppers, slots=slots))
             model = MonolithicModel(window, passage.dt_s, uplift_N, s_a, s_b, start=RunStart.from_contact(start) if handover is None
                                     else RunStart.continued(handover), catenary=catenary, options=model_options,
-                                    on_build=on_build)
+                                    on_build=on_build, time_offset_s=a * passage.dt_s)
             try:
                 runs.append(model.simulate())
                 break
@@ -191,9 +191,25 @@ def _joined(runs: list[Run], cuts: list[int], dt: float, dofs: int, wall: float,
                                           wall_time_s=wall) for k, f in enumerate(runs[0].followers))
 
     info = dict(runs[0].info)
+    sensors = _joined_sensors([r.sensors for r in runs])
     info["max_slack_droppers"] = max(r.info["max_slack_droppers"] for r in runs)
     info["dynamic_spans"] = {"behind": spans[0], "ahead": spans[1], "sponge": options.sponge_spans,
                              "sponge_1ps": options.sponge_1ps, "windows": len(runs), "setup_s": setup_s}
     return dataclasses.replace(runs[0], dofs=dofs, t=t, s=joined("s"), force=joined("force"), lateral=joined("lateral"),
                                arm_dz=arm_dz, wire_force=joined("wire_force"), wall_time_s=wall, info=info,
-                               snapshots=None, followers=followers)
+                               snapshots=None, followers=followers, sensors=sensors)
+
+
+def _joined_sensors(pieces: list[dict]) -> dict:
+    """Each sensor's series over the whole passage: the windows' pieces by name, in time
+    order, each piece's first sample dropped where the last piece already has its time
+    (the models' times are the passage's: MonolithicModel's time_offset_s)."""
+    out: dict[str, np.ndarray] = {}
+    for piece in pieces:
+        for name, data in piece.items():
+            if name in out and len(data) and len(out[name]):
+                data = data[data[:, 0] > out[name][-1, 0] + 1e-9]
+                out[name] = np.concatenate([out[name], data])
+            elif len(data) or name not in out:
+                out[name] = data
+    return out

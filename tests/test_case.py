@@ -91,6 +91,11 @@ FAULTS = {
     "misspelt table": ([(r"^\[catenary.steady_arm\]", "[catenary.steadyarm]")], "catenary.steadyarm"),
     "a 200 000-character name": ([(r'^name = "curve_insertion_straight"', 'name = "' + "a" * 200_000 + '"')], "name"),
     "a 200 000-character speed": ([(r"^speed_kmh = 300.0", 'speed_kmh = "' + "9" * 200_000 + '"')], "run.speed_kmh"),
+    "speed in m/s in place of km/h": ([(r"^speed_kmh = 300.0", "speed_m_per_s = 83.3")], "run.speed_kmh"),
+    "a span of 2 m": ([(r"^span_m = 55.0", "span_m = 2.0")], "catenary.span_m"),
+    "a negative span": ([(r"^span_m = 55.0", "span_m = -55.0")], "catenary.span_m"),
+    "stagger in metres": ([(r"^stagger_mm = \[200.0, -200.0\]", "stagger_mm = [0.2, -0.2]")], "catenary.stagger_mm"),
+    "time step of 0.1 us": ([(r"^dt_s = 0.001", "dt_s = 1e-7")], "run.dt_s"),
 }
 # what else the one line must say
 SAYS = {
@@ -100,6 +105,14 @@ SAYS = {
     "speed above the wave speed": "wave speed sqrt(T/rho) = 460 km/h",
     "filter above the step's Nyquist frequency": "Nyquist frequency 500 Hz",
     "static force beyond the head's stroke": "k3_N_per_m = 1000",
+    "speed in m/s in place of km/h": "this field is required; the table has 'speed_m_per_s': is it meant for "
+                                     "'speed_kmh'?",
+    "bad TOML": "'<syntax>' = 'line 76, column 13': not valid TOML: Invalid value",  # speed_kmh's line
+    "a span of 2 m": "must be >= 5; allowed: 5-150 (real spans are 20-80 m)",
+    "a negative span": "must be > 0; allowed: 5-150",
+    "stagger in metres": "0.2 mm looks like metres: write 200",
+    "time step of 0.1 us": "must be >= 1e-05; allowed: 1e-05-0.01",
+    "tension of 100 N": "must be >= 2000; allowed: 2000-60000",
 }
 
 
@@ -151,3 +164,12 @@ def test_check_describes_the_mesh(capsys):
     assert main(["check", str(STRAIGHT)]) == 0
     out = capsys.readouterr().out
     assert "spans 22" in out and "15852 DOFs" in out and "droppers   198" in out
+
+
+def test_an_empty_file_is_called_empty(tmp_path, capsys):
+    for text in ("", "# only a comment\n"):
+        path = tmp_path / "empty.toml"
+        path.write_text(text)
+        assert main(["check", str(path)]) == 2
+        err = capsys.readouterr().err.strip()
+        assert "\n" not in err and "the file is empty" in err and "[track]" in err, err

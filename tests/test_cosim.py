@@ -27,7 +27,7 @@ CASES = {"straight": lambda: load_case(DATA / "short_straight.toml"),
 def pair(request):
     st = initialise(CASES[request.param]())
     if request.param == "steep_arms":
-        assert max(p.angle_deg for p in st.poles) > 60 and st.case.catenary.steady_arm.support_stiffness_N_per_m == "tube"
+        assert max(p.angle_deg for p in st.arms) > 60 and st.case.catenary.steady_arm.support_stiffness_N_per_m == "tube"
     return simulate(st, "exudyn"), simulate(st, "cosim")
 
 

@@ -38,13 +38,18 @@ def test_sections_have_their_own_supports(state):
 
 def test_overlap_statics_is_mirror_symmetric(state):
     """Section 1 is section 0 mirrored: its steady arms carry the same forces in reverse."""
-    arms = [(a.section, p) for a, p in zip(state.mesh.arms, state.poles)]
+    arms = [(a.section, p) for a, p in zip(state.mesh.arms, state.arms)]
     f0 = [(p.f_lat_N, p.f_z_N) for s, p in arms if s == 0]
     f1 = [(p.f_lat_N, p.f_z_N) for s, p in arms if s == 1]
     assert np.allclose(f0, f1[::-1], rtol=1e-6)
     assert state.cw_deviation_m < 1e-4 and state.taut.all()
     # the arm before a raised end holds its wire down (negative vertical force)
     assert [round(z) < 0 for _, z in f0] == [False, False, True]
+    # per pole as the layout numbers them: none at the line's ends, two where the sections meet
+    per_pole = [len(arms) for arms in state.poles]
+    assert len(per_pole) == state.layout.n_poles and per_pole[0] == per_pole[-1] == 0 and max(per_pole) == 2
+    for k, arms in enumerate(state.poles):
+        assert all(a.pole == k and a.s_m == state.layout.pole_s_m[k] for a in arms)
 
 
 def test_raised_wire_off_the_strip_is_not_a_dewirement():

@@ -56,7 +56,7 @@ def test_write_run_keys(tmp_path):
     assert Summary.from_json(data) == summary
     assert set(data) == {"case", "solver", "speed_kmh", "dt_s", "dofs", "uplift_force_N", "window_m",
                          "contact_force_N", "contact_loss_percent", "steady_arm_uplift_m", "strip_sweep_m",
-                         "limits", "simulated_time_s", "wall_time_s", "pantographs"}
+                         "limits", "simulated_time_s", "wall_time_s", "pantographs", "window_covered"}
     assert set(data["contact_force_N"]) == {"mean", "std", "max", "min", "amplitude", "stat_max", "stat_min"}
     assert set(data["limits"]) == {"fmax_N", "fmax_ok", "std_max_N", "std_ok"}
     header = (tmp_path / "contact_force.csv").read_text().splitlines()[0]
@@ -85,3 +85,21 @@ def test_run_command_bad_option(capsys):
         main(["run", "x.toml", "--out", "o", "--dt", "-1"])
     assert e.value.code == 2
     assert "--dt must be > 0" in capsys.readouterr().err
+
+
+def test_a_run_over_part_of_its_window_is_marked_and_warned():
+    """Window 100-200 m at 83.3 m/s: 4000 steps of 1 ms reach 333 m (covered); 2000 steps
+    end at 167 m, so the statistics are of 100-167 m only: window_covered false, a warning
+    naming the run's extent, and the key in summary.json."""
+    import warnings
+
+    from pantoexu.results import PartialWindowWarning
+
+    f = 150 + 10 * np.sin(np.arange(4000) * 1e-2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert statistics(_run(f)).window_covered is True
+    with pytest.warns(PartialWindowWarning, match=r"covers only part of the window 100..200 m \(0.0..166.6 m\)"):
+        part = statistics(_run(f[:2000]))
+    assert part.window_covered is False and part.pantographs[0].window_covered is False
+    assert part.to_json()["window_covered"] is False and Summary.from_json(part.to_json()) == part

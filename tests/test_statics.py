@@ -1,6 +1,7 @@
 """Static initialisation and release (method.md 5) on the curve-insertion tracks."""
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -8,7 +9,7 @@ import pytest
 from pantoexu import initialise, load_case
 from pantoexu.catenary.statics import solve_static
 from pantoexu.cli import main
-from conftest import CASES, STRAIGHT
+from conftest import CASES, STRAIGHT, edited_case
 
 CURVES = CASES / "curve_insertion"
 
@@ -34,30 +35,31 @@ def test_straight_lateral_force_equals_hand_value(states):
     st = states["straight"]
     T, b, l = 22000.0, 0.2, 55.0
     hand = 2 * T * math.sin(math.atan(2 * b / l))  # zig-zag kink of the CW at each pole
-    for p in st.poles:
+    for p in st.arms:
         assert math.isclose(p.f_lat_N, hand, rel_tol=1e-3)
     # the CW zig-zags away from the pole at push-off poles and towards it at pull-off poles
-    assert {p.config for p in st.poles} == {"pull-off", "push-off"}
+    assert {p.config for p in st.arms} == {"pull-off", "push-off"}
 
 
 def test_vertical_support_force_is_the_weight_share(states):
     """With pre-sag zero at the end droppers, each arm carries the CW between it and the
     neighbouring droppers' midpoints plus clamp and half the arm: about 66 N."""
     st = states["straight"]
-    p = st.poles[10]
+    (p,) = st.poles[11]
+    assert p.pole == 11 and p.s_m == st.layout.pole_s_m[11]  # state.poles[k] is the layout's pole k
     share = 1.35 * 9.81 * 4.5 + (0.2 + 0.5) * 9.81
     assert abs(p.f_z_N - share) < 8.0  # the rest: bending and dropper-load redistribution
 
 
 def test_inner_side_pole_on_r4000_is_a_hard_spot(states):
-    inner = [p for p in states["r4000"].poles if p.s_m > 500 and p.stagger_m > 0]
+    inner = [p for p in states["r4000"].arms if p.s_m > 500 and p.stagger_m > 0]
     assert inner and all(p.f_lat_N < 80 and p.angle_deg > 45 for p in inner)
 
 
 def test_stagger_200_0_brings_curve_arms_to_20_deg(states):
     st = states["r4000_stagger_200_0"]
     # poles with both adjacent spans on the circular curve (which starts at pole 9, 495 m)
-    curve = [p for p in st.poles if p.s_m > 495.0 + 1]
+    curve = [p for p in st.arms if p.s_m > 495.0 + 1]
     assert len(curve) == 12 and max(p.angle_deg for p in curve) <= 20.0
     assert min(p.f_lat_N for p in curve) >= 80.0
 
@@ -75,11 +77,14 @@ def test_droppers_slacken_under_an_upward_load(states):
     assert np.all(N[sol.taut] > 0) and np.all(N[~sol.taut] <= 0)
 
 
-def test_statics_command_writes_json_and_png(tmp_path):
+def test_statics_command_writes_json_and_png(tmp_path, capsys):
     assert main(["statics", str(STRAIGHT), "--out", str(tmp_path)]) == 0
     data = json.loads((tmp_path / "statics.json").read_text())
-    assert set(data) == {"case", "poles", "droppers", "max_cw_deviation_m", "all_droppers_taut"}
-    assert set(data["poles"][0]) == {"s_m", "stagger_m", "f_lat_N", "f_z_N", "angle_deg", "config"}
+    assert set(data) == {"case", "poles", "droppers", "max_cw_deviation_m", "all_droppers_taut", "arm_checks"}
+    assert set(data["poles"][0]) == {"pole", "s_m", "stagger_m", "f_lat_N", "f_z_N", "angle_deg", "config",
+                                     "f_lat_ok", "angle_ok"}
+    assert [p["pole"] for p in data["poles"]] == list(range(1, 22))  # the end poles anchor the wires
+    assert data["arm_checks"]["ok"] is True and "warning" not in capsys.readouterr().err
     assert set(data["droppers"][0]) == {"span", "s_m", "length_m"}
     assert len(data["droppers"]) == 198 and data["all_droppers_taut"] is True
     assert (tmp_path / "statics.png").stat().st_size > 10000
@@ -114,7 +119,7 @@ def test_installation_errors_move_the_line_as_built():
 
     case = load_case(Path(__file__).parent / "data" / "short_straight.toml")
     st0 = initialise(case)
-    n, arms = len(st0.l0_m), len(st0.poles)
+    n, arms = len(st0.l0_m), len(st0.arms)
     err = [0.0] * n
     err[13] = 5.0
     st = initialise(vary(case, {"catenary.installation.dropper_length_errors_mm": err}))
@@ -246,3 +251,43 @@ def test_hinge_mass_and_damping_condensed_onto_the_wire_node():
     # a rigid support: the hinge fixed, the node carries a third of the arm, no damper
     K, M, C = ground_bars(np.array([0]), e, np.array([1.0]), ka, np.array([0.0]), m_arm, 6, None)
     assert M.toarray()[0, 0] == pytest.approx(m_arm / 3) and C.nnz == 0
+
+
+def test_the_statics_state_their_design_checks(tmp_path, capsys):
+    """method.md 5's rules per steady arm: on R = 4000 m (+200, -200) the inner-side arms on
+    the curve turn steep (63.8 deg); statics.json marks them, names them in arm_checks, and
+    `pantoexu statics` and `check` print one line per group of consecutive poles."""
+    from pantoexu.constants import ARM_ANGLE_MAX_DEG, ARM_LATERAL_MIN_N
+
+    r4000 = STRAIGHT.parent / "r4000.toml"
+    assert main(["statics", str(r4000), "--out", str(tmp_path)]) == 0
+    err = capsys.readouterr().err.strip().splitlines()
+    data = json.loads((tmp_path / "statics.json").read_text())
+    steep = [p for p in data["poles"] if p["angle_deg"] > ARM_ANGLE_MAX_DEG]
+    assert steep and all(not p["angle_ok"] for p in steep) and max(p["angle_deg"] for p in steep) > 60
+    assert all(p["f_lat_ok"] == (p["f_lat_N"] >= ARM_LATERAL_MIN_N) for p in data["poles"])
+    checks = data["arm_checks"]
+    assert checks["ok"] is False and checks["angle_failing_poles"] == sorted(p["pole"] for p in steep)
+    angle_lines = [line for line in err if "arm angle" in line]
+    assert angle_lines == ["warning: steady arms at poles 9-21, every second (7 arms, 495-1155 m, stagger +200 mm): "
+                           "arm angle up to 63.8 deg, above the 20 deg maximum (a hard spot) (method.md 5)"]
+    assert [p["pole"] for p in steep] == list(range(9, 22, 2))
+    assert main(["check", str(r4000)]) == 0
+    out = capsys.readouterr()
+    assert "do not all meet" in out.out and [line for line in out.err.splitlines() if "arm angle" in line] == angle_lines
+
+
+def test_a_weak_lateral_force_is_reported_and_the_wind_blows_the_line_out(tmp_path, capsys):
+    """A short case in a 25 m/s crosswind: arms whose lateral force falls below 80 N are
+    named, and the statics say how far the line was blown out."""
+    case = edited_case(tmp_path, [(r"^\[run\]", "[wind]\nmean_speed_m_per_s = 25.0\n\n[run]")],
+                       base=Path(__file__).parent / "data" / "short_straight.toml")
+    assert main(["statics", str(case), "--out", str(tmp_path / "o")]) == 0
+    err = capsys.readouterr().err
+    data = json.loads((tmp_path / "o" / "statics.json").read_text())
+    weak = [p["pole"] for p in data["poles"] if not p["f_lat_ok"]]
+    assert weak == [1, 3] and data["arm_checks"]["f_lat_failing_poles"] == weak
+    assert "steady arms at poles 1-3, every second (2 arms, 55-165 m, stagger +200 mm): lateral force down to 68 N" \
+        in err
+    assert "wind 25 m/s: the line was blown out statically, up to 81 mm at mid-span" in err
+    assert "within the strip's usable 400 mm" in err

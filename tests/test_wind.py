@@ -65,7 +65,7 @@ def test_statics_reports_the_blowout_and_checks_the_strip(states, tmp_path):
     assert 0.2 < summary["max_lateral_m"] < 0.21
     assert "wind_blowout_m" not in statics_summary(still)  # no wind: statics.json as it was
     # the steady arms hold the wire against the wind: their lateral forces change
-    assert [p.f_lat_N for p in windy.poles] != pytest.approx([p.f_lat_N for p in still.poles], rel=0.1)
+    assert [p.f_lat_N for p in windy.arms] != pytest.approx([p.f_lat_N for p in still.arms], rel=0.1)
     path = edited_case(tmp_path, [(r"\Z", "\n[wind]\nmean_speed_m_per_s = 40.0\nusable_half_length_m = 0.25\n")],
                        base=SHORT)
     assert main(["statics", str(path), "--out", str(tmp_path / "st")]) == 0

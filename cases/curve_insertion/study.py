@@ -24,7 +24,7 @@ TRACKS = ["straight", "r6000", "r4000", "r4000_stagger_200_0"]
 def report(name, state, run):
     s = pantoexu.statistics(run)
     cf = s.contact_force_N
-    pole = next(p for p in state.poles if abs(p.s_m - 715.0) < 1.0)
+    pole = next(p for p in state.arms if abs(p.s_m - 715.0) < 1.0)
     print(f"{name:28s} F_m {cf.mean:6.1f} N  sigma {cf.std:5.1f} N  max {cf.max:6.1f} N  "
           f"loss {s.contact_loss_percent:5.2f} %  | arm at 715 m: {pole.f_lat_N:6.1f} N, {pole.angle_deg:4.1f} deg")
 

@@ -34,9 +34,19 @@ class Reader:
                 typo = misspelling_of(key, set(self.table) - self.used)
                 if typo is not None:
                     raise self.fail(typo, self.table[typo], f"unknown field; did you mean '{key}'?")
-                raise self.fail(key, "<missing>", "this field is required")
+                raise self.fail(key, "<missing>", "this field is required" + self._unknown_like(key))
             return default
         return self.table[key]
+
+    def _unknown_like(self, key: str) -> str:
+        """For a missing required key: the keys of the table nothing has read yet that name
+        the same quantity (the same first word), as a question (speed_m_per_s for speed_kmh)."""
+        word = key.split("_")[0]
+        like = sorted(k for k in set(self.table) - self.used if k.split("_")[0] == word)
+        if not like:
+            return ""
+        return f"; the table has {', '.join(repr(k) for k in like)}: is it meant for '{key}'? (a field's name " \
+               f"gives its unit)"
 
     def sub(self, key: str, default: Any = ...) -> "Reader":
         return Reader(self.file, self.raw(key, default), self._name(key))
@@ -55,12 +65,13 @@ class Reader:
         if integer and int(v) != v:
             raise self.fail(key, v, "expected a whole number")
         reason = f" ({why})" if why else ""
+        allowed = f"; allowed: {allowed_range(min, max, positive)}" if (min is not None or max is not None) else ""
         if positive and not v > 0:
-            raise self.fail(key, v, "must be > 0" + reason)
+            raise self.fail(key, v, "must be > 0" + allowed + reason)
         if min is not None and v < min:
-            raise self.fail(key, v, f"must be >= {min:g}" + reason)
+            raise self.fail(key, v, f"must be >= {min:g}" + allowed + reason)
         if max is not None and v > max:
-            raise self.fail(key, v, f"must be <= {max:g}" + reason)
+            raise self.fail(key, v, f"must be <= {max:g}" + allowed + reason)
         return int(v) if integer else float(v)
 
     def boolean(self, key: str, default: bool) -> bool:
@@ -123,3 +134,16 @@ def misspelling_of(key: str, candidates: set[str]) -> str | None:
     digits = [c for c in sorted(candidates) if [d for d in c if d.isdigit()] == [d for d in key if d.isdigit()]]
     near = difflib.get_close_matches(key, digits, n=1, cutoff=0.8)
     return near[0] if near else None
+
+
+def allowed_range(min: float | None, max: float | None, positive: bool = False) -> str:
+    """The range a bounded number may take, as a message gives it.
+
+    >>> allowed_range(None, 600.0, True), allowed_range(5.0, 150.0), allowed_range(0.0, None)
+    ('> 0 and <= 600', '5-150', '>= 0')
+    """
+    if min is not None and max is not None and not (positive and min <= 0):
+        return f"{min:g}-{max:g}"
+    low = "> 0" if positive and (min is None or min <= 0) else (f">= {min:g}" if min is not None else "")
+    high = f"<= {max:g}" if max is not None else ""
+    return " and ".join(x for x in (low, high) if x)

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 import tomllib
 from dataclasses import replace
 from pathlib import Path
@@ -14,7 +15,8 @@ from pathlib import Path
 from ..rules import rule_names
 from .checks import check_consistency
 from .fields import Reader
-from .schema import (DIRECTIONS, MAX_INSTALLATION_ERROR_MM, MAX_REGISTRATION_MASS_KG, MAX_STAGE_STROKE_M,
+from .schema import (DIRECTIONS, MAX_INSTALLATION_ERROR_MM, MAX_SPAN_M, MIN_SPAN_M, MIN_STAGGER_MM, SPAN_WHY,
+                     MIN_DT_S, MAX_REGISTRATION_MASS_KG, MAX_STAGE_STROKE_M,
                      MAX_SUPPORT_DAMPING, MAX_SUPPORT_STIFFNESS, MIN_PANTOGRAPH_SPACING_M, MIN_SUPPORT_STIFFNESS,
                      RIGID, SPECTRA, TUBE, BaseExcitation, CaseError, Case, CatenarySpec, ContactSpec, Droppers,
                      Installation, MessengerSupport, MotionPSD, MotionTable, PantographSpec, RunSpec, Section,
@@ -160,15 +162,15 @@ def _read_spans(r: Reader) -> tuple[tuple[float, ...] | None, str | None]:
     spans = r.numbers("span_lengths_m", None)
     span_rule = r.text("span_rule", None)
     if spans is None and r.has("n_spans"):
-        n = r.number("n_spans", integer=True, min=1)
-        spans = (r.number("span_m", positive=True),) * n
+        n = r.number("n_spans", integer=True, min=1, max=500, why="a tension section has ~20-30 spans")
+        spans = (r.number("span_m", positive=True, min=MIN_SPAN_M, max=MAX_SPAN_M, why=SPAN_WHY),) * n
     if spans is not None:
         for i, l in enumerate(spans):
             if not l > 0:
                 raise r.fail("span_lengths_m", list(spans), f"span {i} is {l:g} m; every span must be > 0")
-            if not 5.0 <= l <= 150.0:
+            if not MIN_SPAN_M <= l <= MAX_SPAN_M:
                 raise r.fail("span_lengths_m", list(spans), f"span {i} is {l:g} m; spans must lie in "
-                                                            f"[5, 150] m (real spans are 20-80 m)")
+                                                            f"[{MIN_SPAN_M:g}, {MAX_SPAN_M:g}] m ({SPAN_WHY})")
         if span_rule is not None:
             raise r.fail("span_rule", span_rule, "give either span lengths or span_rule, not both")
     elif span_rule is None:
@@ -183,10 +185,10 @@ def _read_staggers(r: Reader) -> tuple[tuple[StaggerRange, ...], str | None]:
     stagger_rule = r.text("stagger_rule", None)
     staggers = []
     if r.has("stagger_mm"):
-        b = r.numbers("stagger_mm", length=2)
+        b = _stagger_pair(r)
         staggers.append(StaggerRange(0, b[0], b[1]))
     for t in r.tables("stagger_ranges"):
-        b = t.numbers("stagger_mm", length=2)
+        b = _stagger_pair(t)
         staggers.append(StaggerRange(t.number("from_pole", integer=True, min=0), b[0], b[1]))
         t.finish()
     staggers.sort(key=lambda st: st.from_pole)
@@ -199,6 +201,18 @@ def _read_staggers(r: Reader) -> tuple[tuple[StaggerRange, ...], str | None]:
     if stagger_rule is not None and stagger_rule not in rule_names():
         raise r.fail("stagger_rule", stagger_rule, f"allowed: {', '.join(rule_names())}")
     return tuple(staggers), stagger_rule
+
+
+def _stagger_pair(r: Reader) -> tuple[float, float]:
+    """stagger_mm = [b1, b2] in mm: a non-zero stagger under MIN_STAGGER_MM is taken for
+    metres given by mistake."""
+    b = r.numbers("stagger_mm", length=2)
+    for x in b:
+        if x != 0.0 and abs(x) < MIN_STAGGER_MM:
+            raise r.fail("stagger_mm", list(b), f"staggers are in millimetres (100-400 mm in practice); "
+                                                f"{x:g} mm looks like metres: write {1000 * x:g} (0 for none; "
+                                                f"a non-zero stagger is at least {MIN_STAGGER_MM:g} mm)")
+    return b[0], b[1]
 
 
 def _read_sections(r: Reader) -> tuple[Section, ...]:
@@ -320,7 +334,9 @@ def _read_run(r: Reader, line_m: float) -> RunSpec:
         raise r.fail("window_m", list(window), "the window must be [start, end] with end > start")
     run = RunSpec(
         speed_kmh=r.number("speed_kmh", positive=True, max=600.0),
-        dt_s=r.number("dt_s", positive=True, max=0.01),
+        dt_s=r.number("dt_s", positive=True, min=MIN_DT_S, max=0.01,
+                      why="1-1.4 ms is converged (notes/performance.md); far smaller steps only cost time, "
+                          "larger ones miss the 20 Hz band"),
         window_m=(window[0], window[1]),
         filter_hz=r.number("filter_hz", 20.0, positive=True),
         start_m=r.number("start_m", None),
@@ -504,9 +520,17 @@ def read_case_data(path: str | Path) -> dict:
     except OSError as e:
         raise CaseError(file, "<file>", file, f"cannot be read: {e.strerror or e}") from None
     except tomllib.TOMLDecodeError as e:
-        raise CaseError(file, "<syntax>", str(e), "valid TOML") from None
+        where = re.search(r"\(at line (\d+), column (\d+)\)", str(e))
+        what = str(e)[:where.start()].strip() if where else str(e)
+        raise CaseError(file, "<syntax>", f"line {where[1]}, column {where[2]}" if where else "the file",
+                        f"not valid TOML: {what}") from None
 
 
 def load_case(path: str | Path) -> Case:
     """Read and validate a TOML case file."""
-    return parse_case(read_case_data(path), str(path))
+    data = read_case_data(path)
+    if not data:
+        raise CaseError(str(path), "<file>", "an empty document", "the file is empty (or holds only comments); a "
+                                                                  "case has at least [track], [catenary], "
+                                                                  "[pantograph] and [run]")
+    return parse_case(data, str(path))

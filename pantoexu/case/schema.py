@@ -26,6 +26,12 @@ DIRECTIONS = ("lateral", "vertical", "roll")
 MAX_INSTALLATION_ERROR_MM = 100.0
 # the least distance between two raised pantographs [m]: a head is ~0.5 m long along the track
 MIN_PANTOGRAPH_SPACING_M = 1.0
+# the span lengths a case may give [m] and why
+MIN_SPAN_M, MAX_SPAN_M, SPAN_WHY = 5.0, 150.0, "real spans are 20-80 m"
+# the least magnitude of a non-zero stagger [mm]: below it the value is metres by mistake
+MIN_STAGGER_MM = 10.0
+# the smallest time step a case may give [s] (1e-5 s: 1.5 million steps for a 22-span line)
+MIN_DT_S = 1e-5
 # EN 50119: the speed should not exceed 70 % of the contact wire's wave speed
 WAVE_SPEED_WARNING_FRACTION = 0.7
 

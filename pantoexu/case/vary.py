@@ -52,7 +52,7 @@ def vary(case: Case, overrides: dict[str, Any]) -> Case:
     >>> vary(case, {"run.speed_kmh": -5})
     Traceback (most recent call last):
     ...
-    pantoexu.case.CaseError: tests/data/short_straight.toml: field 'run.speed_kmh' = -5: must be > 0
+    pantoexu.case.CaseError: tests/data/short_straight.toml: field 'run.speed_kmh' = -5: must be > 0; allowed: > 0 and <= 600
     """
     data = copy.deepcopy(document(case))
     for path, value in overrides.items():

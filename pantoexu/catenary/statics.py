@@ -69,7 +69,7 @@ class StaticState:
     l0_m: np.ndarray  # unstressed dropper lengths
     u: np.ndarray  # static displacement from the mesh reference
     taut: np.ndarray  # (D,) bool
-    poles: tuple[PoleResult, ...]
+    arms: tuple[PoleResult, ...]  # one per steady arm, in mesh.arms' order (by section, then pole)
     arm_hinge: np.ndarray  # (A, 3)
     arm_force_N: np.ndarray  # (A,) arm pre-stress
     cw_deviation_m: float  # max distance of the released CW from design at droppers and supports
@@ -84,6 +84,15 @@ class StaticState:
     @property
     def free(self) -> np.ndarray:
         return np.flatnonzero(~self.fixed)
+
+    @property
+    def poles(self) -> tuple[tuple[PoleResult, ...], ...]:
+        """Per pole, numbered as layout.pole_s_m: the results of its steady arms (none at a
+        line's end poles, which anchor the wires; two at a pole an overlap's sections share)."""
+        out = [[] for _ in range(self.layout.n_poles)]
+        for arm in self.arms:
+            out[arm.pole].append(arm)
+        return tuple(tuple(a) for a in out)
 
 
 def fixed_dofs(mesh: Mesh, pinned_supports: bool) -> np.ndarray:

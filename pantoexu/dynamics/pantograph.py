@@ -61,12 +61,15 @@ class PantographPart(Part):
     reference positions of the base and the masses, `head_xyz`, `head_ref` (the head's)."""
 
     def __init__(self, pantograph: Pantograph, motion: BaseMotion, start_z3_m: float, preload_N: tuple[float, float],
-                 handover: PantographHandover | None, jacobian: JacobianPolicy, stage_gap_m: float):
+                 handover: PantographHandover | None, jacobian: JacobianPolicy, stage_gap_m: float,
+                 time_offset_s: float = 0.0):
         """start_z3_m: the head's start height above the base along zeta [m]; preload_N:
         the contact force the stage-1 preload and the stage-2, 3 preloads hold (the second
-        differs only for a deliberately disturbed start); handover: go on from it."""
+        differs only for a deliberately disturbed start); handover: go on from it;
+        time_offset_s: Exudyn's time at the model's start (the passage's time there)."""
         self.pantograph, self.motion, self.passage = pantograph, motion, motion.passage
         self.preload_N, self.handed_over, self.policy = preload_N, handover, jacobian
+        self.time_offset_s = time_offset_s
         n = pantograph.n_dofs
         self.z0 = handover.z0 if handover is not None else \
             np.array([start_z3_m - (n - 1 - i) * stage_gap_m for i in range(n)])
@@ -172,6 +175,33 @@ class PantographPart(Part):
         self.line_ae_xy = np.array([mbs.systemData.GetObjectLTGAE(c)[0] for c in self.line_constraints])[:, None] \
             + np.arange(2)
         self.head_step_inverse = np.linalg.inv(self.pantograph.step_matrix(self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA))
+        self.user_loads = self._user_loads(mbs)
+
+    def _user_loads(self, mbs) -> list[tuple[int, np.ndarray, object]]:
+        """The force loads of a user's own (on_build) on the chain's masses: (mass index,
+        load vector, its Python user function or None). head_step takes them into the
+        head's predicted step, as it takes the model's own loads."""
+        own = {int(ld) for ld in self.mass_loads} | {int(self.head_force)}
+        index = {int(b): i for i, b in enumerate(self.bodies)}
+        found = []
+        for ld in range(mbs.systemData.NumberOfLoads()):
+            load = mbs.GetLoad(ld) if ld not in own else {}
+            if load.get("loadType") != "ForceVector":
+                continue
+            marker = mbs.GetMarker(load["markerNumber"])
+            i = index.get(int(marker["bodyNumber"])) if marker.get("markerType") == "BodyPosition" else None
+            if i is not None:
+                fn = load.get("loadVectorUserFunction")
+                found.append((i, np.asarray(load["loadVector"], float),
+                              fn.get("function") if isinstance(fn, dict) and fn.get("type") == "Python" else None))
+        return found
+
+    def _user_forces(self, t: float) -> np.ndarray:
+        """The user's loads on the masses (n, 3) [N] at the model's time t."""
+        forces = np.zeros_like(self.turn_force)
+        for i, vector, fn in self.user_loads:
+            forces[i] += np.asarray(fn(self.mbs, t + self.time_offset_s, vector) if fn is not None else vector, float)
+        return forces
 
     # ------------------------------------------------------------ each step
     def before_step(self, views, t: float, step: int) -> None:
@@ -262,18 +292,20 @@ class PantographPart(Part):
         zeta = A[:, 2]
         return (r3[0] - b[0]) * zeta[0] + (r3[1] - b[1]) * zeta[1] + (r3[2] - b[2]) * zeta[2] - self.z0[-1]
 
-    def head_step(self, views, zeta) -> float:
+    def head_step(self, views, zeta, t: float) -> float:
         """The head's displacement along zeta [m] that Exudyn's Newton step from the iterate
         makes without a contact force: the three masses' residuals along their joints'
         free direction (stages, preloads and uplift along zeta, gravity, inertia, turn
         loads) and the base's offset from where the step takes it, through the
         pantograph's step matrix, plus the head's move across the held rows onto its
-        joint's line."""
+        joint's line; and the user's own loads on the masses at the model's time t
+        (_user_loads: without them a load on the head spoilt every step's prediction)."""
         pantograph, h = self.pantograph, self.passage.dt_s
+        turn = self.turn_force if not self.user_loads else self.turn_force + self._user_forces(t)
         base_k = pantograph.base_stiffness_N_per_m + NEWMARK_GAMMA / (NEWMARK_BETA * h) * pantograph.base_damping_Ns_per_m
         return head_step(views.q, views.v, views.a, self.chain_xyz, self.chain_ref, pantograph.stage_stiffness_N_per_m,
                          pantograph.stage_damping_Ns_per_m, self.stage_len,
-                         self.axial_N, pantograph.masses_kg, self.held_zeta, self.turn_force, self.base_end, self.rows,
+                         self.axial_N, pantograph.masses_kg, self.held_zeta, turn, self.base_end, self.rows,
                          self.offsets[-1], zeta, self.head_step_inverse[-1], base_k)
 
     def head_displacement(self) -> np.ndarray:
@@ -284,7 +316,7 @@ class PantographPart(Part):
         """The base's current position [m] and frame (the track frame at its position)."""
         node = self.mbs.GetObject(self.base)['nodeNumber']
         r = np.array(self.mbs.GetNodeOutput(node, exu.OutputVariableType.Position))
-        return r, self.motion.frame_at(self.mbs.systemData.GetTime())
+        return r, self.motion.frame_at(self.mbs.systemData.GetTime() - self.time_offset_s)
 
     def handover(self, q, v, a) -> PantographHandover:
         return PantographHandover(self.chain_ref + q[self.chain_xyz], v[self.chain_xyz], self.z0.copy(),

@@ -116,7 +116,7 @@ class StepLoads:
         if predictor:
             n = self.droppers.catenary.n
             state = (q[:n], v[:n], a[:n])
-            heads = [part.head_step(views, ev[2]) for part, ev in zip(self.pantographs, evaluated)]
+            heads = [part.head_step(views, ev[2], t) for part, ev in zip(self.pantographs, evaluated)]
             for c in contacts:  # the predictor's own step, without the contact loads
                 c.gap_m -= heads[c.pantograph]
                 c.applied_N = 0.0
