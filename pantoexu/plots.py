@@ -9,7 +9,7 @@ import numpy as np  # noqa: E402
 
 from .catenary.mesh import CW  # noqa: E402
 from .catenary.statics import StaticState  # noqa: E402
-from .constants import FMAX_LIMIT_N  # noqa: E402
+from .constants import ARM_ANGLE_MAX_DEG, ARM_LATERAL_MIN_N, FMAX_LIMIT_N, STD_LIMIT_FRACTION  # noqa: E402
 from .output import atomic_save_figure  # noqa: E402
 
 
@@ -45,7 +45,7 @@ def plot_statics(state: StaticState, path) -> None:
     ax[1].legend(loc="center right", fontsize=8)
     ps = np.array([p.s_m for p in state.arms])
     ax[2].bar(ps, [p.f_lat_N for p in state.arms], width=8, color="C0", label="lateral force [N]")
-    ax[2].axhline(80, color="C0", ls="--", lw=0.8, label="80 N minimum")
+    ax[2].axhline(ARM_LATERAL_MIN_N, color="C0", ls="--", lw=0.8, label=f"{ARM_LATERAL_MIN_N:g} N minimum")
     ax[2].set_ylabel("steady-arm lateral\nforce [N]")
     ax2 = ax[2].twinx()
     ax2.plot(ps, [p.angle_deg for p in state.arms], "o-", color="C3", ms=4, label="arm angle [deg]")
@@ -67,14 +67,17 @@ def plot_contact_force(run, filtered, summary, path) -> None:
     """Raw and filtered contact force against track position, window and limits drawn;
     a train's pantographs each against its own position (filtered: the list of each
     one's filtered force, or the leading one's alone)."""
-    fig, ax = plt.subplots(figsize=(11, 4.5))
-    pants = run.pantographs
+    pantographs = run.pantographs
+    train = len(pantographs) > 1
+    fig, ax = plt.subplots(figsize=(12.5 if train else 11, 4.5))
     filtered = filtered if isinstance(filtered, (list, tuple)) else [filtered]
-    for k, (p, ff) in enumerate(zip(pants, filtered)):
-        who = "" if len(pants) == 1 else f"pantograph {k} ({p.offset_m:g} m behind), "
-        ax.plot(p.s, p.force, color="0.7" if len(pants) == 1 else f"C{k}", lw=0.6, alpha=1.0 if k == 0 else 0.35,
+    for k, (p, ff) in enumerate(zip(pantographs, filtered)):
+        who = "" if not train else f"pantograph {k} ({p.offset_m:g} m behind), "
+        colour = f"C{k + 4}" if train else "C0"  # C2, C3 draw the window and the limit
+        # raw: thin and pale in the pantograph's colour; filtered: its colour, solid
+        ax.plot(p.s, p.force, color=colour if train else "0.7", lw=0.5, alpha=0.3 if train else 1.0,
                 label=f"{who}raw")
-        ax.plot(p.s, ff, color=f"C{k}", lw=1.2, label=f"{who}filtered 0-{run.filter_hz:g} Hz")
+        ax.plot(p.s, ff, color=colour, lw=1.2, label=f"{who}filtered 0-{run.filter_hz:g} Hz")
     a, b = run.window_m
     ax.axvspan(a, b, color="C2", alpha=0.12, label=f"analysis window {a:g}-{b:g} m")
     cf = summary.contact_force_N
@@ -83,17 +86,28 @@ def plot_contact_force(run, filtered, summary, path) -> None:
     ax.axhline(0.0, color="k", lw=0.5)
     ax.set_xlabel("pantograph position s [m]")
     ax.set_ylabel("contact force [N]")
-    title = f"{run.case} ({run.solver}, {run.speed_kmh:g} km/h): "
-    if len(pants) == 1:
-        title += f"sigma = {cf.std:.1f} N, max {cf.max:.0f} N, loss {summary.contact_loss_percent:.2f} %"
-    else:
-        title += ", ".join(f"#{k} sigma {p.contact_force_N.std:.1f} N, max {p.contact_force_N.max:.0f} N"
-                           for k, p in enumerate(summary.pantographs))
-    ax.set_title(title, fontsize=10)
-    ax.legend(loc="upper right", fontsize=8, ncol=2)
+    ax.set_title(f"{run.case} ({run.solver}, {run.speed_kmh:g} km/h): " + pantograph_statistics_text(summary),
+                 fontsize=10)
+    # the legend beside the axes, not over the data
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, borderaxespad=0.0)
     fig.tight_layout()
     atomic_save_figure(fig, path, dpi=110)
     plt.close(fig)
+
+
+def pantograph_statistics_text(summary) -> str:
+    """Every pantograph's sigma and maximum, each one that breaks a limit marked (a
+    train's; one pantograph's with its contact loss)."""
+    def marks(p):
+        broken = [m for m, ok in ((f"max > {p.limits.fmax_N:g} N", p.limits.fmax_ok),
+                                  (f"sigma > {STD_LIMIT_FRACTION:g} F_m", p.limits.std_ok)) if not ok]
+        return f" [BREAKS {', '.join(broken)}]" if broken else ""
+    if len(summary.pantographs) <= 1:
+        cf = summary.contact_force_N
+        return (f"sigma = {cf.std:.1f} N, max {cf.max:.0f} N, loss {summary.contact_loss_percent:.2f} %"
+                + marks(summary))
+    return "; ".join(f"#{k} sigma {p.contact_force_N.std:.1f} N, max {p.contact_force_N.max:.0f} N{marks(p)}"
+                     for k, p in enumerate(summary.pantographs))
 
 
 MAX_REPORT_PANELS = 12  # more runs than this share one panel
@@ -109,16 +123,24 @@ def plot_report_forces(runs, path) -> None:
     for ax, r in zip(axes[:, 0], runs):
         s = r["summary"]
         a, b = s.window_m
-        ax.plot(r["s"], r["filtered"], lw=0.9, color="C0")
-        for k, (s_k, f_k) in enumerate(r.get("followers", []), start=1):  # a train's others, by their positions
-            ax.plot(s_k, f_k, lw=0.9, color=f"C{k}", label=f"pantograph {k}")
+        followers = r.get("followers", [])
+        train = bool(followers)
+        ax.plot(r["s"], r["filtered"], lw=0.9, color="C4" if train else "C0",
+                label="pantograph 0 (leading)" if train else None)
+        for k, (s_k, f_k) in enumerate(followers, start=1):  # a train's others, by their positions
+            ax.plot(s_k, f_k, lw=0.9, color=f"C{k + 4}", label=f"pantograph {k} (+{s.pantographs[k].offset_m:g} m)")
         ax.axvspan(a, b, color="C2", alpha=0.12)
         ax.axhline(s.limits.fmax_N, color="C3", ls="--", lw=0.8)
-        ax.axhline(s.contact_force_N.mean, color="C0", ls=":", lw=0.8)
+        ax.axhline(s.contact_force_N.mean, color="C4" if train else "C0", ls=":", lw=0.8)
         ax.set_ylabel("force [N]")
-        ax.set_title(f"{r['label']} ({s.solver}): F_m {s.contact_force_N.mean:.1f} N, "
-                     f"σ {s.contact_force_N.std:.1f} N in the window (green); red: {s.limits.fmax_N:g} N limit",
-                     fontsize=9)
+        if train:
+            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, borderaxespad=0.0)
+            ax.set_title(f"{r['label']} ({s.solver}), in the window (green): " + pantograph_statistics_text(s)
+                         + f"; red: {s.limits.fmax_N:g} N limit", fontsize=8)
+        else:
+            ax.set_title(f"{r['label']} ({s.solver}): F_m {s.contact_force_N.mean:.1f} N, "
+                         f"σ {s.contact_force_N.std:.1f} N in the window (green); red: {s.limits.fmax_N:g} N limit",
+                         fontsize=9)
     axes[-1, 0].set_xlabel("pantograph position s [m]")
     fig.tight_layout()
     atomic_save_figure(fig, path, dpi=110)
@@ -141,8 +163,9 @@ def _plot_report_forces_together(runs, path) -> None:
     plt.close(fig)
 
 
-def plot_report_sweep(runs, path) -> None:
-    """Contact point on the strip against track position: stagger and sweep."""
+def plot_report_strip_plan(runs, path) -> None:
+    """The strip's plan view: the contact point on the strip against track position (the
+    wire's stagger and the strip's sweep)."""
     fig, ax = plt.subplots(figsize=(11, 4))
     for i, r in enumerate(runs):
         ax.plot(r["s"], 1000 * r["lateral"], lw=0.8, color=f"C{i}", label=r["label"])
@@ -170,8 +193,8 @@ def plot_report_supports(runs, path) -> None:
         s = [p["s_m"] for p in poles]
         ax[0].plot(s, [p["f_lat_N"] for p in poles], "o-", ms=3, color=f"C{i}", label=r["label"])
         ax[1].plot(s, [p["angle_deg"] for p in poles], "o-", ms=3, color=f"C{i}")
-    ax[0].axhline(80, color="k", ls="--", lw=0.7, label="80 N minimum")
-    ax[1].axhline(20, color="k", ls="--", lw=0.7, label="20° maximum")
+    ax[0].axhline(ARM_LATERAL_MIN_N, color="k", ls="--", lw=0.7, label=f"{ARM_LATERAL_MIN_N:g} N minimum")
+    ax[1].axhline(ARM_ANGLE_MAX_DEG, color="k", ls="--", lw=0.7, label=f"{ARM_ANGLE_MAX_DEG:g}° maximum")
     ax[0].set_ylabel("lateral force on\nthe steady arm [N]")
     ax[1].set_ylabel("steady-arm angle [deg]")
     ax[1].set_xlabel("pole position s [m]")
@@ -210,5 +233,47 @@ def plot_report_wire_forces(runs, path) -> None:
                      f"{s[both].min():.0f}-{s[both].max():.0f} m" if both.any() else r["label"], fontsize=9)
         ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
+    atomic_save_figure(fig, path, dpi=110)
+    plt.close(fig)
+
+
+def plot_statistics_against(points: list[tuple[dict, object]], field: str, path) -> None:
+    """F_m, sigma (with 0.3 F_m), the filtered maximum (with 350 N) and the contact loss
+    against a numeric varied field, a line per pantograph and per combination of the
+    other varied fields' values. points: (the run's varied values by field, its Summary)."""
+    groups: dict[tuple, list] = {}
+    for values, summary in points:
+        others = tuple((f, str(v)) for f, v in values.items() if f != field)
+        groups.setdefault(others, []).append((float(values[field]), summary))
+    fig, ax = plt.subplots(2, 2, figsize=(11, 6.5), sharex=True)
+    for g, (others, group) in enumerate(sorted(groups.items())):
+        group.sort(key=lambda p: p[0])
+        x = [p[0] for p in group]
+        n = max(len(s.pantographs) for _, s in group)
+        for k in range(max(n, 1)):
+            each = [s.pantographs[k] if len(s.pantographs) > k else s for _, s in group]
+            label = ", ".join(f"{f.split('.')[-1]} {v}" for f, v in others)
+            label = (label + ", " if label else "") + (f"pantograph {k}" if n > 1 else "")
+            style = dict(marker="o", ms=4, color=f"C{(g * max(n, 1) + k) % 10}", label=label.strip(", ") or None)
+            ax[0, 0].plot(x, [p.contact_force_N.mean for p in each], **style)
+            ax[0, 1].plot(x, [p.contact_force_N.std for p in each], **style)
+            ax[0, 1].plot(x, [STD_LIMIT_FRACTION * p.contact_force_N.mean for p in each], ls="--", lw=0.8,
+                          color=style["color"])
+            ax[1, 0].plot(x, [p.contact_force_N.max for p in each], **style)
+            ax[1, 1].plot(x, [p.contact_loss_percent for p in each], **style)
+    ax[1, 0].axhline(FMAX_LIMIT_N, color="C3", ls="--", lw=0.8, label=f"{FMAX_LIMIT_N:g} N limit")
+    for a, title in zip(ax.ravel(), ("mean F_m [N]", f"σ [N] (dashed: {STD_LIMIT_FRACTION:g} F_m, the limit)",
+                                     "filtered maximum [N]", "contact loss [%]")):
+        a.set_ylabel(title)
+        a.grid(alpha=0.3)
+    for a in ax[1]:
+        a.set_xlabel(field)
+    handles, labels = ax[0, 0].get_legend_handles_labels()
+    handles2, labels2 = ax[1, 0].get_legend_handles_labels()
+    if labels or labels2:
+        fig.legend(handles + handles2[-1:], labels + labels2[-1:], loc="lower center", ncol=4, fontsize=8,
+                   frameon=False)
+    fig.suptitle(f"The statistics in the window against {field}", fontsize=10)
+    fig.tight_layout(rect=(0, 0.07, 1, 0.97))
     atomic_save_figure(fig, path, dpi=110)
     plt.close(fig)

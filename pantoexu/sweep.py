@@ -63,10 +63,10 @@ from typing import Any
 
 from .case import Case, CaseError, parse_case, read_case_data, set_field, train_data
 from .job import RunOptions, SweepJob, job_identity, job_row, run_job  # noqa: F401  (run_job: the API)
+from .sweep_output import RESULTS_CSV, write_results
 from .summary import Summary
 
 RESULTS_JSON = "sweep_results.json"
-RESULTS_CSV = "sweep_results.csv"
 JOB_JSON = "job.json"
 
 
@@ -222,7 +222,7 @@ def run_sweep(jobs: list[SweepJob], out: str | Path, workers: int | None = None,
                                  timing)
     results = _results(jobs, rows, n_workers, time.perf_counter() - t0) | timing
     atomic_write_json(out / RESULTS_JSON, results)
-    _finish(out, results["rows"])
+    write_results(out, results["rows"], {job.name: job for job in jobs}, options)
     return results
 
 
@@ -349,47 +349,6 @@ def _results(jobs, rows, workers, wall_s) -> dict:
             "wall_time_s": wall_s, "simulated_time_s": simulated,
             "throughput": simulated / wall_s if wall_s > 0 else 0.0,  # simulated s per wall s, all runs together
             "rows": [rows[j.name] for j in jobs if j.name in rows]}
-
-
-# the leading pantograph's statistics, then a train's last pantograph's (empty for one)
-CSV_COLUMNS = ("name", "status", "sample", "overrides", "mean_N", "std_N", "max_N", "min_N", "stat_max_N", "stat_min_N",
-               "loss_percent", "max_arm_uplift_mm", "fmax_ok", "std_ok", "last_pantograph_offset_m",
-               "last_pantograph_mean_N", "last_pantograph_std_N", "last_pantograph_max_N",
-               "last_pantograph_loss_percent", "simulated_s", "run_wall_s", "message")
-
-
-def _csv_row(r: dict) -> list:
-    over = ";".join(f"{f}={v}" for f, v in r["overrides"].items())
-    if r["status"] != "ok":
-        return [r["name"], r["status"], r.get("sample", ""), over] + [""] * (len(CSV_COLUMNS) - 5) + [r["message"]]
-    s = Summary.from_json(r["summary"])
-    cf, uplift = s.contact_force_N, s.max_uplift_m
-    last = s.pantographs[-1] if len(s.pantographs) > 1 else None
-    train = ([last.offset_m, last.contact_force_N.mean, last.contact_force_N.std, last.contact_force_N.max,
-              last.contact_loss_percent] if last is not None else [""] * 5)
-    return [r["name"], "ok", r.get("sample", ""), over, cf.mean, cf.std, cf.max, cf.min, cf.stat_max, cf.stat_min,
-            s.contact_loss_percent, 1000 * uplift if uplift is not None else "", s.limits.fmax_ok,
-            s.limits.std_ok] + train + [s.simulated_time_s, s.wall_time_s, ""]
-
-
-def _finish(out: Path, rows: list[dict]) -> None:
-    import csv
-    import io
-
-    from .output import atomic_write_text
-    from .report import write_report
-
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(CSV_COLUMNS)
-    w.writerows(_csv_row(r) for r in rows)
-    atomic_write_text(out / RESULTS_CSV, buf.getvalue())
-    ok = [r["dir"] for r in rows if r["status"] == "ok"]
-    if ok:
-        write_report(ok, out)
-    from .tolerance import write_tolerance_report
-
-    write_tolerance_report(rows, out)
 
 
 def _line(r: dict) -> str:

@@ -23,7 +23,7 @@ def test_report_table_and_figures(tmp_path, capsys):
     for d in ("run0", "run1"):  # two runs of one case: told apart by their directories
         assert md.count(f"| synthetic ({d}) | exudyn | 100–200 |") == 1
         assert md.count(f"| synthetic ({d}) | exudyn | 120–180 (second) |") == 1
-    for f in ("contact_force.png", "sweep.png", "supports.png"):
+    for f in ("contact_force.png", "strip_plan.png", "supports.png"):
         assert (out / f).stat().st_size > 5000 and f in md
 
 
@@ -46,3 +46,25 @@ def test_report_draws_each_wire_of_an_overlap(tmp_path):
     assert main(["report", str(tmp_path / "run"), "--out", str(tmp_path / "report")]) == 0
     assert (tmp_path / "report" / "wire_forces.png").stat().st_size > 5000
     assert "wire_forces.png" in (tmp_path / "report" / "report.md").read_text()
+
+
+def test_a_trains_figures_name_every_pantograph_and_mark_who_breaks_a_limit(tmp_path):
+    """Two pantographs, the trailing one breaking sigma <= 0.3 F_m: the titles give both
+    and mark the trailing one; the report's legend names both."""
+    import dataclasses
+
+    from pantoexu.plots import pantograph_statistics_text
+    from pantoexu.results import statistics
+
+    t = np.arange(4000) * 1e-3
+    lead = _run(150 + 10 * np.sin(2 * np.pi * 2.5 * t))
+    trail = dataclasses.replace(_run(150 + 80 * np.sin(2 * np.pi * 2.5 * t)), offset_m=40.0)
+    trail = dataclasses.replace(trail, s=trail.s - 40.0)
+    run = dataclasses.replace(lead, followers=(trail,))
+    text = pantograph_statistics_text(statistics(run, (100.0, 160.0)))
+    assert text.startswith("#0 sigma 7.1 N") and "#1 sigma 57.1 N" in text  # about 10 / sqrt 2 and 80 / sqrt 2
+    assert text.count("BREAKS") == 1 and text.index("BREAKS") > text.index("#1")
+    write_run(run, tmp_path / "train")
+    assert main(["report", str(tmp_path / "train"), "--out", str(tmp_path / "r")]) == 0
+    md = (tmp_path / "r" / "report.md").read_text()
+    assert "pantograph 0 (leading)" in md and "pantograph 1 (+40 m)" in md and "**σ > 0.3 F_m**" in md

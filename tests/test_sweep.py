@@ -123,8 +123,13 @@ def test_a_sweep_runs_each_job_as_pantoexu_run_would(tmp_path, capsys):
             assert float(r["mean_N"]) == rows[r["name"]]["summary"]["contact_force_N"]["mean"]
         else:
             assert r["message"] == rows[r["name"]]["message"] and r["mean_N"] == ""
+    for r in table:  # read by value: the varied field, and what each job ran with
+        assert float(r["run.speed_kmh"]) == float(r["name"].split("kmh")[1])
+        assert (r["solver"], r["dt_s"], r["dynamic_spans"]) == ("exudyn", "0.001", "whole line")
     md = (out / "report.md").read_text()
-    assert "short_straight (short_straight_speed_kmh250)" in md
+    assert "short_straight (short_straight_speed_kmh250) | 250 | exudyn" in md and "| run.speed_kmh |" in md
+    assert (out / "statistics_vs_run.speed_kmh.png").stat().st_size > 5000 and "statistics_vs_run.speed_kmh.png" in md
+    assert (out / "strip_plan.png").exists() and not (out / "sweep.png").exists()
     assert "2 of 4 run(s) finished" in capsys.readouterr().out
 
 
