@@ -15,7 +15,7 @@ from pathlib import Path
 from . import interrupt
 from .case import Case, CaseError, load_case, vary, with_pantograph_offsets
 from .constants import STD_LIMIT_FRACTION
-from .errors import Interrupted, SimulationError
+from .errors import Interrupted, SimulationError, UsageError
 from .output import OutputError, output_file, output_folder
 
 
@@ -161,10 +161,6 @@ def _cmd_run(args) -> int:
           f"({time.perf_counter() - t0:.1f} s in all); wrote {args.out}/summary.json, contact_force.csv, "
           f"contact_force.png")
     return 0
-
-
-class UsageError(Exception):
-    """Options that do not go together (exit status 2, like a bad case)."""
 
 
 def _dynamic_spans(args, case):
@@ -369,6 +365,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_run(sub)
     _add_sweep(sub)
     _add_other(sub)
+    from .pantograph_commands import add_to
+
+    add_to(sub)
     return p
 
 
@@ -472,6 +471,8 @@ def _one_line(text: str, limit: int = 600) -> str:
 def main(argv: list[str] | None = None) -> int:
     import warnings
 
+    from .pantographs.frf import ResponseFileError
+    from .pantographs.identify import FitError
     from .results import PartialWindowWarning
 
     args = build_parser().parse_args(argv)
@@ -480,9 +481,12 @@ def main(argv: list[str] | None = None) -> int:
             warnings.simplefilter("always", PartialWindowWarning)
             warnings.showwarning = _print_warning
             return args.func(args)
-    except (CaseError, UsageError, OutputError) as e:
+    except (CaseError, UsageError, OutputError, ResponseFileError) as e:
         print(f"error: {_one_line(e)}", file=sys.stderr)
         return 2
+    except FitError as e:
+        print(f"error: {_one_line(e)}", file=sys.stderr)
+        return 3
     except SimulationError as e:
         print(f"error: simulation failed: {_one_line(e)}", file=sys.stderr)
         return 3

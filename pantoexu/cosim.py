@@ -329,7 +329,7 @@ class CoSimulation:
         rec = Recorder(n + 1, len(self.arm_pos), n_wires, len(self.pantograph_models))
         rec.add(0.0, self._start_loads(r_w), [0.0] * len(self.pantograph_models), self.u[self.arm_pos] - self.arm_static)
         snaps = SnapshotRecorder(self.snapshot_every_s, h)
-        self._snapshot(snaps, 0, 0.0, self.pantograph.z_ref[2])
+        self._snapshot(snaps, 0, 0.0, self.pantograph.z_ref[-1])
         self.max_slack = int(self.slack.sum())
         wall0 = last = time.perf_counter()
         for bdf in self.pantographs:
@@ -342,7 +342,7 @@ class CoSimulation:
             contacts = self._catenary_step(t1, strips, r_w, Kp)
             arm = self.u[self.arm_pos] - self.arm_static
             for j, ((wire_force, _, n_hits), bdf) in enumerate(zip(contacts, self.pantographs)):
-                self._check(j, t1, float(wire_force.sum()), n_hits, arm, z3[j] - bdf.z_ref[2])
+                self._check(j, t1, float(wire_force.sum()), n_hits, arm, z3[j] - bdf.z_ref[-1])
             rec.add(t1, [c[0] for c in contacts], [c[1] for c in contacts], arm)
             self._snapshot(snaps, k + 1, t1, z3[0])
             self.max_slack = max(self.max_slack, int(self.slack.sum()))
@@ -359,7 +359,7 @@ class CoSimulation:
         t, force, lateral, arm, wire_force = rec.trimmed()
         case = st.case
         return train_run(passage, [p.F0 for p in self.pantograph_models], t, force, lateral, wire_force, case=case.name,
-                         solver="cosim", speed_kmh=case.run.speed_kmh, dt_s=h, dofs=len(self.u) + 3 * len(self.pantograph_models),
+                         solver="cosim", speed_kmh=case.run.speed_kmh, dt_s=h, dofs=len(self.u) + sum(len(p.m) for p in self.pantograph_models),
                          window_m=case.run.window_m, filter_hz=case.run.filter_hz,
                          arm_s_m=st.layout.pole_s_m[[a.pole for a in st.mesh.arms]], arm_dz=arm, wall_time_s=wall,
                          info={"integrator": "Newmark beta=1/4 gamma=1/2 (catenary) + scipy BDF (pantograph)",
@@ -372,7 +372,7 @@ class CoSimulation:
         b = np.zeros(len(self.u))
         forces = []
         for j, (bdf, wires) in enumerate(zip(self.pantographs, self.wires_of)):
-            ra, rb, zeta = self._strip(j, 0.0, bdf.z_ref[2])
+            ra, rb, zeta = self._strip(j, 0.0, bdf.z_ref[-1])
             hits = self._contact_geometry(self.u, ra, rb, zeta, r_w, wires)
             wire_force0 = np.zeros(len(wires))
             F = float(self.start.forces_N[j])
@@ -417,7 +417,7 @@ class CoSimulation:
 
 
 class PantographBDF:
-    """The reference's pantograph: the three masses' heights z (3,) above the base along
+    """The reference's pantograph: the chain's n masses' heights z (n,) above the base along
     zeta_0 [m] in their own equations (module docstring), integrated by scipy's BDF with
     steps no longer than the catenary's. The contact force it feels is extrapolated
     linearly from the last two catenary steps (f_hist: (t, force) newest first), clipped
@@ -432,14 +432,13 @@ class PantographBDF:
         else:
             self._track_base(state, model, passage)
         _, A0 = base_pose(st, model, passage.start_m)
-        z3 = z3_m
-        gap = 0.15
-        self.z_ref = np.array([z3 - 2 * gap, z3 - gap, z3])
+        n, gap = len(model.m), 0.15
+        self.z_ref = np.array([z3_m - (n - 1 - i) * gap for i in range(n)])
         F = force_N
         self.pre = model.stage_preloads(F, G * A0[2, 2])
         self.lengths = np.diff(np.concatenate([[0.0], self.z_ref]))
         self.f_hist = [(0.0, F), (-passage.dt_s, F)]  # (t, force), newest first
-        y0 = np.concatenate([self.z_ref, np.zeros(3)])
+        y0 = np.concatenate([self.z_ref, np.zeros(n)])
         self.ode = BDF(self._rhs, 0.0, y0, t_bound=passage.duration_s + 2 * passage.dt_s, max_step=passage.dt_s, rtol=1e-8,
                        atol=1e-10)
         self.dense = None
@@ -481,11 +480,13 @@ class PantographBDF:
 
     def _rhs(self, t, y):
         p = self.model
-        z, zd = y[:3], y[3:]
+        n = len(p.m)
+        z, zd = y[:n], y[n:]
         L = np.diff(np.concatenate([[0.0], z]))
         Ld = np.diff(np.concatenate([[0.0], zd]))
         P = self.pre + p.k * (self.lengths - L) - p.c * Ld  # stage compressions, pushing apart
-        F = np.array([P[0] - P[1] + p.uplift_N, P[1] - P[2], P[2] - self._force_at(t)])
+        F = P - np.append(P[1:], self._force_at(t))  # each mass: its stage below pushes up, the one above down
+        F[0] += p.uplift_N
         acc = F / p.m - self.base_acc(t) + z * self.omega2(t)
         return np.concatenate([zd, acc])
 
@@ -503,4 +504,5 @@ class PantographBDF:
         dense, ode = self.dense, self.ode
         if dense.t_max < t - 1e-14 or dense.t_min > t + 1e-14:
             dense = self.dense = ode.dense_output()
-        return float(dense(t)[2]) if dense.t_min <= t <= dense.t_max + 1e-14 else float(ode.y[2])
+        head = len(self.model.m) - 1
+        return float(dense(t)[head]) if dense.t_min <= t <= dense.t_max + 1e-14 else float(ode.y[head])

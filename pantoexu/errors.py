@@ -1,5 +1,6 @@
 """The errors a run can end in, apart from a fault in the case (case.CaseError).
 
+- :class:`UsageError`: an option the command line cannot take. Exit code 2.
 - :class:`SimulationError`: the run itself failed (went unstable, left the wire, the
   solver did not converge); the message says what, when and where. Exit code 3.
 - :class:`UserItemError`: an Exudyn item of the user's own failed, not the simulation.
@@ -9,6 +10,11 @@
 from __future__ import annotations
 
 import signal
+
+
+class UsageError(Exception):
+    """Options that do not go together, or a value an option cannot take (exit status 2,
+    like a bad case)."""
 
 
 class SimulationError(RuntimeError):

@@ -277,3 +277,27 @@ def plot_statistics_against(points: list[tuple[dict, object]], field: str, path)
     fig.tight_layout(rect=(0, 0.07, 1, 0.97))
     atomic_save_figure(fig, path, dpi=110)
     plt.close(fig)
+
+
+def plot_frequency_responses(curves, path, title: str) -> None:
+    """The head's receptance magnitude and phase and its apparent mass against frequency
+    (log axes). curves: (label, f_hz, receptance, style) each, style a dict for plot."""
+    import math
+
+    fig, ax = plt.subplots(3, 1, figsize=(9, 8.5), sharex=True)
+    for label, f, H, style in curves:
+        w2 = (2 * math.pi * np.asarray(f)) ** 2
+        ax[0].loglog(f, np.abs(H), label=label, **style)
+        ax[1].semilogx(f, np.degrees(np.angle(H)), **style)
+        ax[2].loglog(f, np.abs(-1.0 / (w2 * H)), **style)
+    ax[0].set_ylabel("receptance |X/F| [m/N]")
+    ax[1].set_ylabel("phase of X/F [deg]")
+    ax[2].set_ylabel("apparent mass |F/a| [kg]")
+    ax[2].set_xlabel("frequency [Hz]")
+    for a in ax:
+        a.grid(alpha=0.3, which="both")
+    ax[0].legend(fontsize=8)
+    ax[0].set_title(title, fontsize=10)
+    fig.tight_layout()
+    atomic_save_figure(fig, path, dpi=110)
+    plt.close(fig)

@@ -84,3 +84,115 @@ def test_the_exudyn_model_takes_a_chain_of_n_stages(n, monkeypatch):
     assert np.abs(ref.force - three.F0).max() > 0.1  # the wire's shape moves the force
     half = len(ref.force) // 2
     assert abs(got.force[half:].mean() - ref.force[half:].mean()) < 0.05 * np.abs(ref.force - three.F0).max()
+
+
+SHORT_FORM_BLOCK = (r"^m1_kg = 6.0\nm2_kg = 9.0\nm3_kg = 7.5\nk1_N_per_m = 160.0\nk2_N_per_m = 15500.0\n"
+                    r"k3_N_per_m = 7000.0\nc1_Ns_per_m = 100.0\nc2_Ns_per_m = 0.1\nc3_Ns_per_m = 45.0\n")
+
+
+def stages_block(stages) -> str:
+    """The [pantograph] fields as [[pantograph.stages]] (mass, stiffness, damping each), after
+    the table's own fields (a TOML array of tables closes the table)."""
+    return "".join(f"\n[[pantograph.stages]]\nmass_kg = {m}\nstiffness_N_per_m = {k}\ndamping_Ns_per_m = {c}\n"
+                   for m, k, c in stages)
+
+
+def long_form_case(tmp_path, stages, name="long.toml"):
+    from conftest import ROOT, edited_case
+
+    return edited_case(tmp_path, [(SHORT_FORM_BLOCK, ""), (r"^roof_height_m = 4.05\n",
+                                                           "roof_height_m = 4.05\n" + stages_block(stages))],
+                       base=ROOT / "tests" / "data" / "short_straight.toml", name=name)
+
+
+THREE = [(6.0, 160.0, 100.0), (9.0, 15500.0, 0.1), (7.5, 7000.0, 45.0)]
+
+
+def test_the_long_form_reads_as_the_short_form_and_runs_the_same(tmp_path):
+    """[[pantograph.stages]] with the three stages of the short form: the same case, the
+    same run bit for bit; written back, a three-stage pantograph keeps the short form."""
+    from pantoexu import initialise, load_case, simulate
+    from pantoexu.case import case_data
+
+    short = load_case("tests/data/short_straight.toml")
+    long = load_case(long_form_case(tmp_path, THREE))
+    assert long.pantograph == short.pantograph and len(long.pantograph.stages) == 3
+    assert "m1_kg" in case_data(long)["pantograph"] and "stages" not in case_data(long)["pantograph"]
+    a, b = (simulate(initialise(c), start_m=57.0, end_m=62.0) for c in (short, long))
+    assert np.array_equal(a.force, b.force)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("stages", [[(15.0, 160.0, 100.0), (7.5, 7000.0, 45.0)],
+                                    [(6.0, 160.0, 100.0), (9.0, 15500.0, 0.1), (3.5, 14000.0, 90.0),
+                                     (4.0, 14000.0, 90.0)]], ids=["two", "four"])
+def test_chains_of_two_and_four_stages_agree_in_both_solvers(tmp_path, stages):
+    """Each solver has its own n-stage pantograph (the Exudyn part's chain, the reference's
+    BDF equations): on the short straight case they agree within the tolerances of the
+    three-stage model; a four-stage case's summary reads back its stages."""
+    from pantoexu import initialise, load_case, simulate
+    from pantoexu.case import case_data, parse_case
+    from conftest import assert_solvers_agree
+
+    case = load_case(long_form_case(tmp_path, stages))
+    assert len(case.pantograph.stages) == len(stages)
+    assert parse_case(case_data(case), case.file) == case  # written as [[stages]] and read back
+    state = initialise(case)
+    assert_solvers_agree(simulate(state, "exudyn"), simulate(state, "cosim"))
+
+
+@pytest.mark.parametrize("edit, field, says", [
+    ("", "pantograph.stages", "1-5 stages"),
+    (stages_block(THREE * 2), "pantograph.stages", "6 stages"),
+    (stages_block([(0.0, 160.0, 100.0)]), "pantograph.stages.0.mass_kg", "must be >= 0.1"),
+    (stages_block([(6.0, -1.0, 100.0)]), "pantograph.stages.0.stiffness_N_per_m", "must be >= 0"),
+    (stages_block([(6.0, 160.0, 100.0), (7.5, 500.0, 45.0)]), "pantograph.static_force_N",
+     "compresses stages.1.stiffness_N_per_m = 500"),
+])
+def test_bad_stages_are_one_line_exit_2(tmp_path, capsys, edit, field, says):
+    from conftest import ROOT, edited_case
+    from pantoexu.cli import main
+
+    if edit:
+        path = edited_case(tmp_path, [(SHORT_FORM_BLOCK, ""), (r"^roof_height_m = 4.05\n", "roof_height_m = 4.05\n" + edit)],
+                           base=ROOT / "tests" / "data" / "short_straight.toml")
+    else:  # an empty list of stages
+        path = edited_case(tmp_path, [(SHORT_FORM_BLOCK, "stages = []\n")], base=ROOT / "tests" / "data" / "short_straight.toml")
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and f"'{field}'" in err and says in err, err
+
+
+def test_both_forms_at_once_are_refused(tmp_path, capsys):
+    from conftest import ROOT, edited_case
+    from pantoexu.cli import main
+
+    path = edited_case(tmp_path, [(r"^roof_height_m = 4.05\n", "roof_height_m = 4.05\n" + stages_block(THREE))],
+                       base=ROOT / "tests" / "data" / "short_straight.toml")
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "'pantograph.m1_kg'" in err and "not both" in err and "\n" not in err
+
+
+def test_a_trains_pantographs_may_be_different_models(tmp_path):
+    """[[pantographs]]: a two-stage leading pantograph and the three-stage one 40 m behind;
+    each runs as its own model."""
+    import re
+
+    from pantoexu import initialise, load_case
+    from pantoexu.monolithic import MonolithicModel
+    from conftest import ROOT
+
+    text = (ROOT / "tests" / "data" / "short_straight.toml").read_text()
+    block = text[text.index("[pantograph]\n"):text.index("[contact]")]
+    two = block.replace("[pantograph]\n", "[[pantographs]]\noffset_m = 0.0\n")
+    two = re.sub(SHORT_FORM_BLOCK, "", two, flags=re.M) + stages_block(
+        [(15.0, 160.0, 100.0), (7.5, 7000.0, 45.0)]).replace("[[pantograph.stages]]", "[[pantographs.stages]]")
+    three = block.replace("[pantograph]\n", "[[pantographs]]\noffset_m = 40.0\n")
+    (tmp_path / "train.toml").write_text(text.replace(block, two + "\n" + three))
+    case = load_case(tmp_path / "train.toml")
+    assert [len(p.stages) for p in case.pantographs] == [2, 3]
+    model = MonolithicModel(initialise(case), start_m=60.0, end_m=62.0)
+    assert [len(p.bodies) for p in model.pantographs] == [2, 3]
+    run = model.simulate()
+    assert all(100.0 < float(p.force.mean()) < 250.0 for p in run.pantographs)

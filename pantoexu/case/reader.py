@@ -15,13 +15,12 @@ from pathlib import Path
 from ..rules import rule_names
 from .checks import check_consistency
 from .fields import Reader
-from .schema import (DIRECTIONS, MAX_INSTALLATION_ERROR_MM, MAX_SPAN_M, MIN_SPAN_M, MIN_STAGGER_MM, SPAN_WHY,
-                     MIN_DT_S, MAX_REGISTRATION_MASS_KG, MAX_STAGE_STROKE_M,
-                     MAX_SUPPORT_DAMPING, MAX_SUPPORT_STIFFNESS, MIN_PANTOGRAPH_SPACING_M, MIN_SUPPORT_STIFFNESS,
-                     RIGID, SPECTRA, TUBE, BaseExcitation, CaseError, Case, CatenarySpec, ContactSpec, Droppers,
-                     Installation, MessengerSupport, MotionPSD, MotionTable, PantographSpec, RunSpec, Section,
-                     Segment, SineMotion, StaggerRange, SteadyArm, SupportOverride, TrackSpec, TrackTable,
-                     Wire, WindSpec)
+from .pantograph import read_pantographs
+from .schema import (DIRECTIONS, MAX_INSTALLATION_ERROR_MM, MAX_REGISTRATION_MASS_KG, MAX_SPAN_M, MAX_SUPPORT_DAMPING,
+                     MAX_SUPPORT_STIFFNESS, MIN_DT_S, MIN_SPAN_M, MIN_STAGGER_MM, MIN_SUPPORT_STIFFNESS, RIGID,
+                     SPAN_WHY, SPECTRA, TUBE, BaseExcitation, Case, CaseError, CatenarySpec, ContactSpec, Droppers,
+                     Installation, MessengerSupport, MotionPSD, MotionTable, RunSpec, Section, Segment, SineMotion,
+                     StaggerRange, SteadyArm, SupportOverride, TrackSpec, TrackTable, Wire, WindSpec)
 
 
 def _read_segment(r: Reader) -> Segment:
@@ -280,54 +279,6 @@ def _read_installation(r: Reader) -> Installation:
     return inst
 
 
-def _read_pantographs(r: Reader) -> tuple[PantographSpec, ...]:
-    """[pantograph] (one) or [[pantographs]] (a train's, each with offset_m), not both."""
-    if r.has("pantograph") and r.has("pantographs"):
-        raise r.fail("pantographs", "an array of tables", "give either [pantograph] (one pantograph) or "
-                                                           "[[pantographs]] (several, with offset_m), not both")
-    if not r.has("pantographs"):
-        return (_read_pantograph(r.sub("pantograph")),)
-    tables = r.tables("pantographs")
-    if not tables:
-        raise r.fail("pantographs", [], "at least one pantograph")
-    specs = []
-    for k, t in enumerate(tables):
-        offset = t.number("offset_m", min=0.0, max=5000.0, why="a train is at most a few hundred metres long")
-        if k == 0 and offset != 0.0:
-            raise t.fail("offset_m", offset, "the leading pantograph's offset is 0 (the others' are measured from it)")
-        if k > 0 and offset < specs[-1].offset_m + MIN_PANTOGRAPH_SPACING_M:
-            raise t.fail("offset_m", offset, f"offsets increase along the train by at least "
-                                             f"{MIN_PANTOGRAPH_SPACING_M:g} m (the last was {specs[-1].offset_m:g} m; "
-                                             f"closer heads would overlap)")
-        specs.append(replace(_read_pantograph(t), offset_m=offset))
-    return tuple(specs)
-
-
-def _read_pantograph(r: Reader) -> PantographSpec:
-    mass = dict(min=0.1, max=200.0, why="the masses of a lumped pantograph model are 1-30 kg")
-    stage = dict(min=10.0, max=1e7, why="the stage springs of a lumped pantograph model: 1e2-1e6 N/m")
-    damper = dict(min=0.0, max=1e4, why="the stage dampers of a lumped pantograph model: 0-500 N s/m")
-    p = PantographSpec(
-        m1_kg=r.number("m1_kg", **mass), m2_kg=r.number("m2_kg", **mass), m3_kg=r.number("m3_kg", **mass),
-        k1_N_per_m=r.number("k1_N_per_m", min=0.0, max=1e5, why="the frame's spring: 0-1e4 N/m"),
-        k2_N_per_m=r.number("k2_N_per_m", **stage), k3_N_per_m=r.number("k3_N_per_m", **stage),
-        c1_Ns_per_m=r.number("c1_Ns_per_m", **damper), c2_Ns_per_m=r.number("c2_Ns_per_m", **damper),
-        c3_Ns_per_m=r.number("c3_Ns_per_m", **damper),
-        static_force_N=r.number("static_force_N", min=10.0, max=500.0,
-                                why="pantographs press on the wire with 50-250 N"),
-        strip_length_m=r.number("strip_length_m", 1.2, min=0.2, max=3.0, why="strips are 0.8-1.6 m long"),
-        roof_height_m=r.number("roof_height_m", min=0.5, max=8.0, why="the pantograph's base above the rails"),
-    )
-    for k in ("k2_N_per_m", "k3_N_per_m"):
-        stroke = p.static_force_N / getattr(p, k)
-        if stroke > MAX_STAGE_STROKE_M:
-            raise r.fail("static_force_N", p.static_force_N,
-                         f"compresses {k} = {getattr(p, k):g} N/m by {stroke:.3g} m; a pantograph's stages "
-                         f"hold the static force within {MAX_STAGE_STROKE_M:g} m")
-    r.finish()
-    return p
-
-
 def _read_run(r: Reader, line_m: float) -> RunSpec:
     window = r.numbers("window_m", length=2)
     if not window[1] > window[0]:
@@ -490,7 +441,7 @@ def parse_case(data: dict, file: str = "<case>") -> Case:
     description = r.text("description", "")
     track = _read_track(r.sub("track"))
     catenary = _read_catenary(r.sub("catenary"), track.length_m)
-    case = Case(name, file, description, track, catenary, _read_pantographs(r),
+    case = Case(name, file, description, track, catenary, read_pantographs(r),
                 ContactSpec(0.0), _read_run(r.sub("run"), track.length_m))
     case = replace(case, base_excitation=_read_base_excitation(r.sub("base_excitation", {}), case.run),
                    wind=_read_wind(r.sub("wind", {}), min(p.strip_length_m for p in case.pantographs) / 2))

@@ -13,6 +13,8 @@ from typing import Any
 
 # the largest compression of a pantograph stage under its static force [m]
 MAX_STAGE_STROKE_M = 0.1
+# the most stages a lumped pantograph model may have (two to four are usual: method.md 13)
+MAX_STAGES = 5
 # the range of a steady arm's support stiffness per direction [N/m] (registration hardware)
 MIN_SUPPORT_STIFFNESS, MAX_SUPPORT_STIFFNESS = 1e2, 1e9
 # the largest damping of that support per direction [N s/m] and mass at its hinge [kg]
@@ -243,25 +245,46 @@ class CatenarySpec:
 
 
 @dataclass(frozen=True)
-class PantographSpec:
-    """Three-stage lumped-mass pantograph (method.md 7). static_force_N is the force the
-    pantograph presses against a rigid wire (the case's uplift)."""
+class PantographStage:
+    """One stage of a lumped pantograph: its mass [kg] and the spring [N/m] and damper
+    [N s/m] that join it to the stage below (the base for the first)."""
 
-    m1_kg: float
-    m2_kg: float
-    m3_kg: float
-    k1_N_per_m: float
-    k2_N_per_m: float
-    k3_N_per_m: float
-    c1_Ns_per_m: float
-    c2_Ns_per_m: float
-    c3_Ns_per_m: float
+    mass_kg: float
+    stiffness_N_per_m: float
+    damping_Ns_per_m: float
+
+
+@dataclass(frozen=True)
+class PantographSpec:
+    """A lumped-mass pantograph (method.md 7, 13): its stages from the base to the head
+    (1 to MAX_STAGES; a case's m1_kg ... c3_Ns_per_m are the three-stage short form, and
+    m1_kg ... c3_Ns_per_m read them back for a three-stage one). static_force_N is the
+    force the pantograph presses against a rigid wire (the case's uplift)."""
+
+    stages: tuple[PantographStage, ...]
     static_force_N: float
     strip_length_m: float
     roof_height_m: float
     # distance behind the leading pantograph along the track [m] (a train's [[pantographs]];
     # 0 for the leading one and for the one [pantograph] of a case)
     offset_m: float = 0.0
+
+
+def _short_form(kind: str, i: int) -> property:
+    field_name = {"m": "mass_kg", "k": "stiffness_N_per_m", "c": "damping_Ns_per_m"}[kind]
+
+    def get(self):
+        if len(self.stages) != 3:
+            raise AttributeError(f"a {len(self.stages)}-stage pantograph has no three-stage short form; "
+                                 f"read stages[{i - 1}].{field_name}")
+        return getattr(self.stages[i - 1], field_name)
+    return property(get, doc=f"stages[{i - 1}].{field_name} of a three-stage pantograph")
+
+
+SHORT_FORM = tuple(f"{kind}{i}_{unit}" for kind, unit in (("m", "kg"), ("k", "N_per_m"), ("c", "Ns_per_m"))
+                   for i in (1, 2, 3))
+for _name in SHORT_FORM:
+    setattr(PantographSpec, _name, _short_form(_name[0], int(_name[1])))
 
 
 @dataclass(frozen=True)

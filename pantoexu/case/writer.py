@@ -6,7 +6,17 @@ from dataclasses import asdict
 from typing import Any
 
 from .reader import load_case, parse_case  # noqa: F401  (load_case: the docstring examples)
-from .schema import RIGID, BaseExcitation, Case, Installation, SteadyArm, TrackSpec, WindSpec
+from .schema import RIGID, SHORT_FORM, BaseExcitation, PantographSpec, Case, Installation, SteadyArm, TrackSpec, WindSpec
+
+
+def _pantograph_data(p: PantographSpec) -> dict:
+    """A pantograph's table: a three-stage one in the short form m1_kg ... c3_Ns_per_m (as
+    case files give it), others as [[stages]]."""
+    d = asdict(p)
+    stages = d.pop("stages")
+    if len(p.stages) == 3:
+        return {key: getattr(p, key) for key in SHORT_FORM} | d
+    return {"stages": list(stages)} | d
 
 
 def _steady_arm_data(arm: SteadyArm) -> dict:
@@ -55,9 +65,9 @@ def case_data(case: Case) -> dict:
         r["dynamic_spans"] = list(run.dynamic_spans)
     d = {"name": case.name, "description": case.description, "track": _track_data(case.track), "catenary": c}
     if len(case.pantographs) == 1:
-        d["pantograph"] = {k: v for k, v in asdict(case.pantograph).items() if k != "offset_m"}
+        d["pantograph"] = {k: v for k, v in _pantograph_data(case.pantograph).items() if k != "offset_m"}
     else:
-        d["pantographs"] = [asdict(p) for p in case.pantographs]
+        d["pantographs"] = [_pantograph_data(p) for p in case.pantographs]
     d |= {"contact": asdict(case.contact), "run": r}
     if case.wind != WindSpec():
         w = asdict(case.wind)

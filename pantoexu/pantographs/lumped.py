@@ -51,10 +51,9 @@ class LumpedChain(Pantograph):
 
     @classmethod
     def from_spec(cls, p: PantographSpec) -> "LumpedChain":
-        """The case's three-stage pantograph."""
-        m = np.array([p.m1_kg, p.m2_kg, p.m3_kg])
-        return cls(m, np.array([p.k1_N_per_m, p.k2_N_per_m, p.k3_N_per_m]),
-                   np.array([p.c1_Ns_per_m, p.c2_Ns_per_m, p.c3_Ns_per_m]),
+        """The case's pantograph: its stages from the base to the head."""
+        m = np.array([s.mass_kg for s in p.stages])
+        return cls(m, np.array([s.stiffness_N_per_m for s in p.stages]), np.array([s.damping_Ns_per_m for s in p.stages]),
                    p.static_force_N, p.static_force_N + G * m.sum(), p.strip_length_m, p.roof_height_m, p.offset_m)
 
     @property
