@@ -138,15 +138,39 @@ def rigid_wire_head_height(state: StaticState, pantograph: Pantograph, passage: 
     return z3, wire, top, zeta
 
 
+def working_height_m(state: StaticState, pantograph: Pantograph, passage: Passage) -> float:
+    """The head's working height along zeta_0 above the roof [m]: pressing its static
+    force F0 on a rigid wire at the design contact-wire height (method.md 13). The frame
+    spring takes its reference here, so a pantograph presses F0 at that height whereever a
+    run starts; where the wire hangs lower (pre-sag), the frame spring gives
+    k_s x (working height - head height) more."""
+    return (state.case.catenary.contact_wire_height_m - pantograph.roof_height_m - passage.wire_radius_m
+            + penetration_m(pantograph.F0, passage.contact_stiffness))
+
+
+def rigid_wire_start(state: StaticState, pantograph: Pantograph, passage: Passage, s: float) -> tuple[float, float]:
+    """The static force [N] and head height z3 [m] of the pantograph pressed on the static
+    wire held rigid at s: F = F0 - k_s (z3 - z3_work) with the penetration F / K, so
+    F = (F0 - k_s (z3_F0 - F0 / K - z3_work)) / (1 + k_s / K), z3_F0 the head's height
+    pressing F0."""
+    z3_f0 = rigid_wire_head_height(state, pantograph, passage, s)[0]
+    k_s, K = pantograph.static_stiffness_N_per_m, passage.contact_stiffness
+    touch = z3_f0 - penetration_m(pantograph.F0, K)
+    F = (pantograph.F0 - k_s * (touch - working_height_m(state, pantograph, passage))) / (1.0 + k_s / K)
+    return F, touch + penetration_m(F, K)
+
+
 @dataclass(frozen=True)
 class QuasiStaticContact:
     """The pantographs pressing on the elastic static catenary at one position.
 
-    Per pantograph (P,), the leading one first: forces_N = F0 - k1 * rise, rise the head's
-    static rise against the elastic wire relative to a rigid one (wire deflection under
-    the contact forces plus the change of penetration), z3s_m the head's position above
-    its base; u: catenary displacement with those forces applied; taut: the droppers'
-    state. force_N, rise_m, z3_m: the leading pantograph's.
+    Per pantograph (P,), the leading one first: forces_N = F0 - k_s (z3 - z3_work), the
+    static force with the head at z3 (static_force_N: the frame spring's reference is the
+    working height z3_work, whereever the run starts); rise the head's static rise against
+    the elastic wire relative to a rigid one (wire deflection under the contact forces plus
+    the change of penetration), z3s_m the head's position above its base; u: catenary
+    displacement with those forces applied; taut: the droppers' state. force_N, rise_m,
+    z3_m: the leading pantograph's.
     """
 
     forces_N: np.ndarray
@@ -189,7 +213,9 @@ def quasi_static_contact(state: StaticState, pantographs, passage: Passage, s: f
     K_pen = passage.contact_stiffness
     F0 = np.array([p.F0 for p in pantographs])
     k1 = np.array([p.static_stiffness_N_per_m for p in pantographs])
-    F, taut = F0.copy(), state.taut
+    # each head's height on the rigid wire above its working height (the wire's static sag there)
+    above_work = np.array(z3_rigid) - np.array([working_height_m(state, p, passage) for p in pantographs])
+    F, taut = F0 - k1 * above_work, state.taut
     factors = {}  # the stiffness' LU per taut set: only the load changes between iterations
 
     def solved(F, taut):
@@ -202,7 +228,7 @@ def quasi_static_contact(state: StaticState, pantographs, passage: Passage, s: f
 
     for _ in range(iterations):
         sol, rise = solved(F, taut)
-        F_new = F0 - k1 * rise
+        F_new = F0 - k1 * (rise + above_work)
         done = bool(np.all(np.abs(F_new - F) < 1e-9 * F0))
         F, taut = F_new, sol.taut
         if done:

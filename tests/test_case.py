@@ -71,7 +71,7 @@ FAULTS = {
     "a span of 500 m": ([(r"^n_spans = 22\nspan_m = 55.0", "span_lengths_m = [55.0, 500.0]")], "catenary.span_lengths_m"),
     "pantograph mass of 10 t": ([(r"^m1_kg = 6.0", "m1_kg = 1.0e4")], "pantograph.m1_kg"),
     "stage spring of 1e9 N/m": ([(r"^k2_N_per_m = 15500.0", "k2_N_per_m = 1.0e9")], "pantograph.k2_N_per_m"),
-    "static force of 1e7 N": ([(r"^static_force_N = 162.84", "static_force_N = 1.0e7")], "pantograph.static_force_N"),
+    "static force of 1e7 N": ([(r"^static_force_N = 162.32", "static_force_N = 1.0e7")], "pantograph.static_force_N"),
     "static force beyond the head's stroke": ([(r"^k3_N_per_m = 7000.0", "k3_N_per_m = 1000.0")],
                                               "pantograph.static_force_N"),
     "contact stiffness of 1e15 N/m": ([(r"^stiffness_N_per_m = 2.0e5", "stiffness_N_per_m = 1.0e15")],

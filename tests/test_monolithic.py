@@ -179,21 +179,24 @@ def test_held_rows_are_released_where_the_track_stops_turning():
 def test_pantograph_on_rigid_wire_settles_to_the_static_force():
     """Start with the upper stages preloaded for 0.7 F0 (their springs' free lengths
     shifted): against the rigid wire the pantograph settles where
-    F = F0 - k1 * dz1, dz1 = (F - 0.7 F0)(1/k2 + 1/k3) is the rise of m1 as the stage
-    springs take their static loads; so F = F0 (1 + 0.7 k1 c) / (1 + k1 c)."""
+    F = Fs - k1 * dz1, dz1 = (F - 0.7 F0)(1/k2 + 1/k3) is the rise of m1 as the stage
+    springs take their static loads, Fs the static force at the start (F0 less the frame
+    spring's share of the wire's sag below the working height); so
+    F = (Fs + 0.7 F0 k1 c) / (1 + k1 c)."""
     st = _state(SHORT, speed_kmh=0.36)  # 0.1 m/s: the wire shape hardly changes
     m = MonolithicModel(st, dt_s=2e-3, start_m=100.0, end_m=100.6,
                         start=RunStart.rigid_wire(preload_force_N=0.7 * st.case.pantograph.static_force_N))
     run = m.simulate()
-    F0 = st.case.pantograph.static_force_N
-    assert abs(run.force[0] - F0) < 1e-6  # placed on the wire with the penetration F0 / K
+    F0, Fs = st.case.pantograph.static_force_N, m.start.contact.force_N
+    assert abs(run.force[0] - Fs) < 1e-6  # placed on the wire with the penetration Fs / K
+    assert 0.0 < Fs - F0 < 0.1 * F0  # the wire sags there: the frame spring adds k1 x the sag
     assert np.ptp(run.force[: len(run.force) // 3]) > 0.1 * F0  # really disturbed
     tail = run.force[-len(run.force) // 6:]
     p = st.case.pantograph
     c = 1 / p.k2_N_per_m + 1 / p.k3_N_per_m
-    expected = F0 * (1 + 0.7 * p.k1_N_per_m * c) / (1 + p.k1_N_per_m * c)
+    expected = (Fs + 0.7 * F0 * p.k1_N_per_m * c) / (1 + p.k1_N_per_m * c)
     assert abs(tail.mean() - expected) < 0.005 * F0
-    assert abs(expected - F0) > 0.005 * F0  # the test can tell the two apart
+    assert abs(expected - Fs) > 0.005 * F0  # the test can tell the two apart
 
 
 def test_pantograph_frequency_response_matches_transfer_function():

@@ -54,7 +54,7 @@ def test_the_exudyn_model_takes_a_chain_of_n_stages(n, monkeypatch):
     """The monolithic model reads only the Pantograph interface: a chain of n stages (the
     case's three-stage pantograph with its head stage split in two springs in series, or
     its frame and middle mass merged) against a rigid wire, on the short straight case at
-    0.1 m/s, starts with its static force F0 and follows the three-stage model's force
+    0.1 m/s, starts with the three-stage model's static force and follows its force
     as the wire's shape moves it: the same mean over the second half (the static
     stiffness is the same; only the masses between differ, which the start's transient
     feels)."""
@@ -80,7 +80,7 @@ def test_the_exudyn_model_takes_a_chain_of_n_stages(n, monkeypatch):
     monkeypatch.setattr(passage, "model_of", lambda spec: chain_n)
     model, got = run()
     assert len(model.pantograph.bodies) == n and len(model.pantograph.chain_xyz) == n + 1
-    assert abs(got.force[0] - three.F0) < 1e-6
+    assert abs(got.force[0] - ref.force[0]) < 1e-6  # the same static force: the same frame spring
     assert np.abs(ref.force - three.F0).max() > 0.1  # the wire's shape moves the force
     half = len(ref.force) // 2
     assert abs(got.force[half:].mean() - ref.force[half:].mean()) < 0.05 * np.abs(ref.force - three.F0).max()

@@ -18,7 +18,7 @@ from pantoexu import initialise, load_case, simulate, statistics
 from pantoexu.case import CaseError, parse_case, read_case_data, vary, wave_speed_mps, with_pantograph_offsets
 from pantoexu.catenary.assemble import assemble_wires
 from pantoexu.passage import base_pose, quasi_static_contact, solver_inputs
-from conftest import ROOT, assert_solvers_agree
+from conftest import CASES, ROOT, assert_solvers_agree
 
 SHORT = ROOT / "tests" / "data" / "short_straight.toml"
 
@@ -78,14 +78,17 @@ def test_command_line_offsets_fault_is_one_line_exit_2(tmp_path):
 # ------------------------------------------------------------------ the static start
 
 def test_static_start_balances_the_support_reactions(train_40):
-    """Every pantograph presses with F0 - k1 rise, and the supports (steady arms, messenger
-    springs, anchors) lose exactly the pantographs' vertical push."""
+    """Every pantograph presses with F0 - k1 (z3 - z3_work), its head's height above the
+    working height, and the supports (steady arms, messenger springs, anchors) lose exactly
+    the pantographs' vertical push."""
+    from pantoexu.passage import working_height_m
+
     st = train_40
     pants, pas = solver_inputs(st)
     start = quasi_static_contact(st, pants, pas, pas.start_m)
     assert start.taut.all()  # the balance below is that of the all-taut linear system
-    for p, F, rise in zip(pants, start.forces_N, start.rises_m):
-        assert F == pytest.approx(p.F0 - p.static_stiffness_N_per_m * rise, rel=1e-9)
+    for p, F, z3 in zip(pants, start.forces_N, start.z3s_m):
+        assert F == pytest.approx(p.F0 - p.static_stiffness_N_per_m * (z3 - working_height_m(st, p, pas)), rel=1e-9)
     du = start.u - st.u
     K_supports = st.K - assemble_wires(st.case, st.mesh).K - st.droppers.stiffness(st.l0_m, np.ones(len(st.l0_m), bool))
     z = np.arange(st.mesh.n_dofs) % 6 == 2
@@ -178,3 +181,24 @@ def test_tune_leading_alone_keeps_the_others(train_40):
     assert abs(stats.pantographs[0].contact_force_N.mean - 150.0) <= 1.0
     assert stats.pantographs[0].uplift_force_N == pytest.approx(F0) != train_40.case.pantograph.static_force_N
     assert stats.pantographs[1].uplift_force_N == train_40.case.pantographs[1].static_force_N
+
+
+@pytest.mark.slow
+def test_the_mean_force_does_not_depend_on_where_a_run_starts():
+    """The frame spring takes its reference at the working height (passage.working_height_m),
+    not at the start: the straight benchmark case from 2 m, from a mid-span (82.5 m, where
+    the wire hangs 55 mm lower) and from 202 m gives the window's mean within 0.2 % (the
+    start's own reference made it 157.6 / 149.8 / 151.0 N); and a train's two pantographs
+    200 m apart, the leading one starting at 202 m, the same mean within 1 % (151.1 against
+    157.8 N before)."""
+    from pantoexu import initialise, load_case, simulate, statistics
+    from pantoexu.case import vary
+
+    base = load_case(CASES / "curve_insertion" / "straight.toml")
+    means = [statistics(simulate(initialise(vary(base, {"run.start_m": s})), dt_s=0.0014,
+                                 dynamic_spans=(2, 3))).contact_force_N.mean for s in (2.0, 82.5, 202.0)]
+    assert max(means) / min(means) - 1 < 2e-3, means
+    train = statistics(simulate(initialise(load_case(CASES / "two_pantographs" / "straight_200m.toml")), dt_s=0.0014,
+                                dynamic_spans=(2, 3)))
+    lead, trail = (p.contact_force_N.mean for p in train.pantographs)
+    assert abs(lead / trail - 1) < 0.01, (lead, trail)

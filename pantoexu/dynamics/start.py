@@ -26,7 +26,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..passage import QuasiStaticContact, quasi_static_contact, rigid_wire_head_height
+from ..passage import QuasiStaticContact, quasi_static_contact, rigid_wire_start
 from .pantograph import PantographHandover
 
 
@@ -97,11 +97,10 @@ class RunStart:
                                       np.array([float(p.z0[-1]) for p in ho.pantographs]), ~ho.slack)
         if self.contact is not None:
             return self.contact
-        if self.rigid or self.head_load is not None:
-            z3 = [rigid_wire_head_height(state, p, passage, passage.start_m)[0]
-                  for p, passage in zip(pantographs, passages)]
-            return QuasiStaticContact(np.array([p.F0 for p in pantographs]), np.zeros(n), state.u, np.array(z3),
-                                      state.taut)
+        if self.rigid or self.head_load is not None:  # the static wire held rigid
+            F, z3 = np.array([rigid_wire_start(state, p, passage, passage.start_m)
+                              for p, passage in zip(pantographs, passages)]).T
+            return QuasiStaticContact(F, np.zeros(n), state.u, z3, state.taut)
         return quasi_static_contact(state, pantographs, passages[0], passages[0].start_m)
 
 
