@@ -69,11 +69,11 @@ def case_with_spans(case: Case, n_spans: int, curved: bool) -> Case:
     else:
         start = 0.0
         track = dataclasses.replace(case.track, segments=(Segment("straight", n_spans * span + 1.0),))
-    cat = dataclasses.replace(case.catenary, span_lengths_m=(span,) * n_spans, start_s_m=start,
+    design = dataclasses.replace(case.catenary, span_lengths_m=(span,) * n_spans, start_s_m=start,
                               staggers=case.catenary.staggers[:1])
     mid = start + span * (n_spans // 2)
     run = dataclasses.replace(case.run, window_m=(mid - span / 2, mid + span / 2), start_m=None)
-    return dataclasses.replace(case, name=f"{case.name}_{n_spans}spans", track=track, catenary=cat, run=run)
+    return dataclasses.replace(case, name=f"{case.name}_{n_spans}spans", track=track, catenary=design, run=run)
 
 
 def _passage_middle(state, steps: int):
@@ -106,9 +106,9 @@ def limit_steps_per_s(state, steps: int) -> float:
     step, in the monolithic model's coordinates (catenary.frames: the nodal frames make
     its products and back-substitution cheaper too)."""
     h = state.case.run.dt_s
-    cat = model_catenary(state, nodal_frames(state.mesh))
-    free = cat.free
-    M, C, K = cat.M, cat.C, cat.K
+    line = model_catenary(state, nodal_frames(state.mesh))
+    free = line.free
+    M, C, K = line.M, line.C, line.K
     lu = splu((K + GAMMA / (BETA * h) * C + 1 / (BETA * h * h) * M).tocsc())
     from .pantographs import model_of
 
@@ -119,10 +119,10 @@ def limit_steps_per_s(state, steps: int) -> float:
     pos = np.full(state.mesh.n_dofs, -1)
     pos[free] = np.arange(len(free))
     idx = pos[node_dofs(wire.nodes)]
-    to_nodal = cat.frames.blocks(wire.nodes)
-    dofs = WireDofs(idx, np.zeros(idx.shape), cat.frames.R[wire.nodes])
-    u, v, acc = cat.u[free].copy(), np.zeros(len(free)), np.zeros(len(free))
-    f0 = cat.f0
+    to_nodal = line.frames.blocks(wire.nodes)
+    dofs = WireDofs(idx, np.zeros(idx.shape), line.frames.R[wire.nodes])
+    u, v, acc = line.u[free].copy(), np.zeros(len(free)), np.zeros(len(free))
+    f0 = line.f0
     z3 = state.case.catenary.contact_wire_height_m - pantograph.roof_height_m + 0.01
     element = 0
     t0 = time.perf_counter()

@@ -92,22 +92,22 @@ class Layout:
 
 def pole_positions(case: Case, track: Track) -> np.ndarray:
     """Arc lengths of the poles: explicit spans, or marched with the span rule."""
-    cat = case.catenary
-    if cat.span_lengths_m is not None:
-        return cat.start_s_m + np.concatenate([[0.0], np.cumsum(cat.span_lengths_m)])
+    design = case.catenary
+    if design.span_lengths_m is not None:
+        return design.start_s_m + np.concatenate([[0.0], np.cumsum(design.span_lengths_m)])
     end = track.length_m
-    s, spans = cat.start_s_m, []
+    s, spans = design.start_s_m, []
     while s < end - 1e-6:
         try:
             radius = min(_radius(track, s), _radius(track, min(s + 1.0, end)))
-            l = rule_row(cat.span_rule, radius).span_max_m
-            l = min(l, rule_row(cat.span_rule, _radius(track, min(s + l, end))).span_max_m)
+            l = rule_row(design.span_rule, radius).span_max_m
+            l = min(l, rule_row(design.span_rule, _radius(track, min(s + l, end))).span_max_m)
         except RuleError as e:
-            raise CaseError(case.file, "catenary.span_rule", cat.span_rule, f"at s = {s:.1f} m: {e}") from None
+            raise CaseError(case.file, "catenary.span_rule", design.span_rule, f"at s = {s:.1f} m: {e}") from None
         spans.append(l)
         s += l
-    spans = np.array(spans) * (end - cat.start_s_m) / sum(spans)  # shrink to end on the track end
-    return cat.start_s_m + np.concatenate([[0.0], np.cumsum(spans)])
+    spans = np.array(spans) * (end - design.start_s_m) / sum(spans)  # shrink to end on the track end
+    return design.start_s_m + np.concatenate([[0.0], np.cumsum(spans)])
 
 
 def _radius(track: Track, s: float) -> float:
@@ -118,19 +118,19 @@ def _radius(track: Track, s: float) -> float:
 def design_staggers(case: Case, track: Track, pole_s: np.ndarray, parity_shift=None) -> np.ndarray:
     """Design staggers [m], outside of the curve positive; even poles b1, odd poles b2
     (pole i + parity_shift[i] decides, see _running_staggers)."""
-    cat = case.catenary
+    design = case.catenary
     shift = np.zeros(len(pole_s), int) if parity_shift is None else np.asarray(parity_shift, int)
     b = np.empty(len(pole_s))
     for i, s in enumerate(pole_s):
-        if cat.stagger_rule is not None:
+        if design.stagger_rule is not None:
             try:
-                row = rule_row(cat.stagger_rule, _radius(track, s))
+                row = rule_row(design.stagger_rule, _radius(track, s))
             except RuleError as e:
-                raise CaseError(case.file, "catenary.stagger_rule", cat.stagger_rule,
+                raise CaseError(case.file, "catenary.stagger_rule", design.stagger_rule,
                                 f"pole {i} at s = {s:.1f} m: {e}") from None
             pair = (row.b1_mm, row.b2_mm)
         else:
-            rng = [st for st in cat.staggers if st.from_pole <= i][-1]
+            rng = [st for st in design.staggers if st.from_pole <= i][-1]
             pair = (rng.b1_mm, rng.b2_mm)
         b[i] = pair[(i + shift[i]) % 2] / 1000.0
     return b
@@ -175,8 +175,8 @@ def _span_geometry(case: Case, r_i: np.ndarray, r_j: np.ndarray, t: np.ndarray):
     weight and the dropper loads; the dropper loads come from the CW held at its design
     heights (string with tension T_cw, own weight and clamps).
     """
-    cat = case.catenary
-    cw, mw, dr = cat.contact_wire, cat.messenger_wire, cat.droppers
+    design = case.catenary
+    cw, mw, dr = design.contact_wire, design.messenger_wire, design.droppers
     sag = _presag(case, t)
     d_cw = r_i[None, :] + t[:, None] * (r_j - r_i)[None, :] - sag[:, None] * np.array([0, 0, 1.0])
     l_h = float(np.hypot(*(r_j - r_i)[:2]))
@@ -186,14 +186,14 @@ def _span_geometry(case: Case, r_i: np.ndarray, r_j: np.ndarray, t: np.ndarray):
     slope = np.diff(z_cw) / dx
     # upward force each dropper must give the CW: its weight share minus what tension carries
     p = cw.mass_kg_per_m * G * 0.5 * (dx[:-1] + dx[1:]) + dr.cw_clamp_kg * G - cw.tension_N * (slope[1:] - slope[:-1])
-    length = np.full(t.shape, cat.encumbrance_m)
+    length = np.full(t.shape, design.encumbrance_m)
     for _ in range(3):  # dropper weight depends on its length
         q = p + dr.mass_kg_per_m * length * G + dr.mw_clamp_kg * G
         xi = t * l_h
         xx = xi[:, None]
         green = np.where(xx <= xi[None, :], xx * (l_h - xi[None, :]), xi[None, :] * (l_h - xx)) / l_h
         moment = mw.mass_kg_per_m * G * xi * (l_h - xi) / 2 + green @ q
-        z_mw = (r_i[2] + cat.encumbrance_m) + t * (r_j[2] - r_i[2]) - moment / mw.tension_N
+        z_mw = (r_i[2] + design.encumbrance_m) + t * (r_j[2] - r_i[2]) - moment / mw.tension_N
         length = z_mw - d_cw[:, 2]
     d_mw = d_cw.copy()
     d_mw[:, 2] += length
@@ -224,17 +224,17 @@ def _check_strip(case: Case, track: Track, sec: SectionLayout, pole_s: np.ndarra
 def _support_points(case: Case, track: Track, pole_s: np.ndarray, lateral: np.ndarray,
                     raise_m: np.ndarray):
     """CW and MW support points at poles `pole_s` from lateral offsets (eta) and raises."""
-    cat = case.catenary
+    design = case.catenary
     pos, A = track.position(pole_s), track.frame(pole_s)
-    local = np.stack([np.zeros_like(lateral), lateral, cat.contact_wire_height_m + raise_m], 1)
+    local = np.stack([np.zeros_like(lateral), lateral, design.contact_wire_height_m + raise_m], 1)
     r_cw = pos + np.einsum("pij,pj->pi", A, local)
-    return r_cw, r_cw + np.array([0.0, 0.0, cat.encumbrance_m])
+    return r_cw, r_cw + np.array([0.0, 0.0, design.encumbrance_m])
 
 
 def _section_layouts(case: Case, track: Track, pole_s: np.ndarray, stagger: np.ndarray):
-    cat = case.catenary
+    design = case.catenary
     n = len(pole_s)
-    specs = cat.sections or (Section(0, n - 1),)
+    specs = design.sections or (Section(0, n - 1),)
     if specs[-1].last_pole != n - 1 or min(s.first_pole for s in specs) != 0 \
             or max(s.last_pole for s in specs) > n - 1:
         raise CaseError(case.file, "catenary.sections", [(s.first_pole, s.last_pole) for s in specs],
@@ -268,7 +268,7 @@ def _check_overlaps(case: Case, sections) -> None:
 
 def build_layout(case: Case, track: Track) -> Layout:
     """Poles, staggers, support points and droppers for `case` on `track`."""
-    cat = case.catenary
+    design = case.catenary
     pole_s = pole_positions(case, track)
     if pole_s[-1] > track.length_m + 1e-6:
         raise CaseError(case.file, "catenary.span_lengths_m", float(pole_s[-1]),
@@ -277,7 +277,7 @@ def build_layout(case: Case, track: Track) -> Layout:
     r_cw, r_mw = _support_points(case, track, pole_s, stagger, np.zeros_like(stagger))
     sections = _section_layouts(case, track, pole_s, stagger)
 
-    t_table = np.asarray(cat.droppers.positions_m) / cat.droppers.reference_span_m
+    t_table = np.asarray(design.droppers.positions_m) / design.droppers.reference_span_m
     secs, spans, ts, ss, dcw, dmw, sags, lens = [], [], [], [], [], [], [], []
     for si, sec in enumerate(sections):
         _check_strip(case, track, sec, pole_s)
@@ -292,9 +292,9 @@ def build_layout(case: Case, track: Track) -> Layout:
     lengths = np.concatenate(lens)
     if np.any(lengths <= 0.05):
         k = int(np.argmin(lengths))
-        raise CaseError(case.file, "catenary.encumbrance_m", cat.encumbrance_m,
+        raise CaseError(case.file, "catenary.encumbrance_m", design.encumbrance_m,
                         f"dropper {k} would be {lengths[k]:.3g} m long: the messenger wire, tensioned to "
-                        f"{cat.messenger_wire.tension_N:g} N, sags below the contact wire; increase the "
+                        f"{design.messenger_wire.tension_N:g} N, sags below the contact wire; increase the "
                         f"encumbrance or the messenger's tension")
     return Layout(pole_s, stagger, r_cw, r_mw, _pole_directions(case, track, pole_s),
                   np.concatenate(secs), np.concatenate(spans), np.concatenate(ts), np.concatenate(ss),

@@ -141,7 +141,7 @@ def rigid_wire_head_height(state: StaticState, pantograph: Pantograph, passage: 
 def working_height_m(state: StaticState, pantograph: Pantograph, passage: Passage) -> float:
     """The head's working height along zeta_0 above the roof [m]: pressing its static
     force F0 on a rigid wire at the design contact-wire height (method.md 13). The frame
-    spring takes its reference here, so a pantograph presses F0 at that height whereever a
+    spring takes its reference here, so a pantograph presses F0 at that height wherever a
     run starts; where the wire hangs lower (pre-sag), the frame spring gives
     k_s x (working height - head height) more."""
     return (state.case.catenary.contact_wire_height_m - pantograph.roof_height_m - passage.wire_radius_m
@@ -166,7 +166,7 @@ class QuasiStaticContact:
 
     Per pantograph (P,), the leading one first: forces_N = F0 - k_s (z3 - z3_work), the
     static force with the head at z3 (static_force_N: the frame spring's reference is the
-    working height z3_work, whereever the run starts); rise the head's static rise against
+    working height z3_work, wherever the run starts); rise the head's static rise against
     the elastic wire relative to a rigid one (wire deflection under the contact forces plus
     the change of penetration), z3s_m the head's position above its base; u: catenary
     displacement with those forces applied; taut: the droppers' state. force_N, rise_m,

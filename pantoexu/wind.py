@@ -71,15 +71,15 @@ def _elements(case: Case, mesh: Mesh, track: Track):
     """The elements the wind loads: (nodes a, b (E,), lengths L (E,), axes (E, 3), the
     drag factor 1/2 rho C_d d (E,) [kg/m^2], the mean wind (E, 3) [m/s]): the wire beams
     and, with a dropper drag coefficient, the droppers."""
-    w, cat = case.wind, case.catenary
+    w, design = case.wind, case.catenary
     a, b = mesh.beam_nodes[:, 0], mesh.beam_nodes[:, 1]
     cw = mesh.beam_kind == CW
-    d = np.where(cw, 2 * cat.contact_wire.radius_m, 2 * cat.messenger_wire.radius_m)
+    d = np.where(cw, 2 * design.contact_wire.radius_m, 2 * design.messenger_wire.radius_m)
     cd = np.where(cw, w.cw_drag_coefficient, w.mw_drag_coefficient)
     if w.dropper_drag_coefficient > 0.0:
         dn = mesh.dropper_nodes
         a, b = np.concatenate([a, dn[:, 0]]), np.concatenate([b, dn[:, 1]])
-        d = np.concatenate([d, np.full(len(dn), cat.droppers.diameter_m)])
+        d = np.concatenate([d, np.full(len(dn), design.droppers.diameter_m)])
         cd = np.concatenate([cd, np.full(len(dn), w.dropper_drag_coefficient)])
     e = mesh.xyz[b] - mesh.xyz[a]
     L = np.linalg.norm(e, axis=1)

@@ -19,33 +19,33 @@ def check_installation(case: Case, n_droppers: int, n_arms: int) -> None:
 
 def check_consistency(case: Case) -> tuple[str, ...]:
     """Faults that involve more than one field; returns the warnings."""
-    f, cat, run = case.file, case.catenary, case.run
-    if cat.span_lengths_m is not None:
-        end = cat.start_s_m + sum(cat.span_lengths_m)
-        n_poles = len(cat.span_lengths_m) + 1
+    f, design, run = case.file, case.catenary, case.run
+    if design.span_lengths_m is not None:
+        end = design.start_s_m + sum(design.span_lengths_m)
+        n_poles = len(design.span_lengths_m) + 1
         for field_name, w in [("run.window_m", run.window_m)] + [(f"run.windows.{n}", w) for n, w in run.windows]:
-            if not (cat.start_s_m <= w[0] and w[1] <= end):
+            if not (design.start_s_m <= w[0] and w[1] <= end):
                 raise CaseError(f, field_name, list(w),
-                                f"the window must lie inside the catenary [{cat.start_s_m:g}, {end:g}] m")
-        for sec in cat.sections:
+                                f"the window must lie inside the catenary [{design.start_s_m:g}, {end:g}] m")
+        for sec in design.sections:
             if sec.last_pole > n_poles - 1:
                 raise CaseError(f, "catenary.sections", [sec.first_pole, sec.last_pole],
                                 f"poles are numbered 0..{n_poles - 1}")
-        for st in cat.staggers:
+        for st in design.staggers:
             if st.from_pole > n_poles - 1:
                 raise CaseError(f, "catenary.stagger_ranges.from_pole", st.from_pole,
                                 f"poles are numbered 0..{n_poles - 1}")
     half = min(p.strip_length_m for p in case.pantographs) / 2
-    for st in cat.staggers:
+    for st in design.staggers:
         for b in (st.b1_mm, st.b2_mm):
             if abs(b) / 1000 >= half:
                 raise CaseError(f, "catenary.stagger_mm", [st.b1_mm, st.b2_mm],
                                 f"|stagger| must stay below half the strip length ({half * 1000:g} mm)")
     if run.start_m is not None and run.start_m >= run.window_m[0]:
         raise CaseError(f, "run.start_m", run.start_m, "the pantograph must start before the window")
-    if cat.span_lengths_m is not None:
-        check_start(case, cat.start_s_m, cat.start_s_m + sum(cat.span_lengths_m))
-    secs = sorted(cat.sections, key=lambda sec: sec.first_pole)
+    if design.span_lengths_m is not None:
+        check_start(case, design.start_s_m, design.start_s_m + sum(design.span_lengths_m))
+    secs = sorted(design.sections, key=lambda sec: sec.first_pole)
     for a, b in zip(secs, secs[1:]):
         if b.first_pole > a.last_pole:
             raise CaseError(f, "catenary.sections", [b.first_pole, b.last_pole],

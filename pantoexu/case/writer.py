@@ -35,27 +35,27 @@ def case_data(case: Case) -> dict:
     >>> parse_case(case_data(case), case.file) == case
     True
     """
-    cat, run = case.catenary, case.run
-    c = {"contact_wire": asdict(cat.contact_wire), "messenger_wire": asdict(cat.messenger_wire),
-         "droppers": _lists(asdict(cat.droppers)),
-         "steady_arm": _steady_arm_data(cat.steady_arm),
-         "messenger_support": asdict(cat.messenger_support)}
-    c.update({k: getattr(cat, k) for k in ("contact_wire_height_m", "encumbrance_m", "rayleigh_alpha_1ps",
+    design, run = case.catenary, case.run
+    c = {"contact_wire": asdict(design.contact_wire), "messenger_wire": asdict(design.messenger_wire),
+         "droppers": _lists(asdict(design.droppers)),
+         "steady_arm": _steady_arm_data(design.steady_arm),
+         "messenger_support": asdict(design.messenger_support)}
+    c.update({k: getattr(design, k) for k in ("contact_wire_height_m", "encumbrance_m", "rayleigh_alpha_1ps",
                                            "rayleigh_beta_s", "start_s_m", "pole_side", "elements_between_droppers")})
-    if cat.span_lengths_m is not None:
-        c["span_lengths_m"] = list(cat.span_lengths_m)
+    if design.span_lengths_m is not None:
+        c["span_lengths_m"] = list(design.span_lengths_m)
     else:
-        c["span_rule"] = cat.span_rule
-    if cat.stagger_rule is not None:
-        c["stagger_rule"] = cat.stagger_rule
+        c["span_rule"] = design.span_rule
+    if design.stagger_rule is not None:
+        c["stagger_rule"] = design.stagger_rule
     else:
-        c["stagger_mm"] = [cat.staggers[0].b1_mm, cat.staggers[0].b2_mm]
+        c["stagger_mm"] = [design.staggers[0].b1_mm, design.staggers[0].b2_mm]
         c["stagger_ranges"] = [{"from_pole": st.from_pole, "stagger_mm": [st.b1_mm, st.b2_mm]}
-                               for st in cat.staggers[1:]]
+                               for st in design.staggers[1:]]
     c["sections"] = [{"first_pole": sec.first_pole, "last_pole": sec.last_pole,
-                      "supports": [asdict(o) for o in sec.supports]} for sec in cat.sections]
-    if cat.installation != Installation():
-        c["installation"] = _lists(asdict(cat.installation))
+                      "supports": [asdict(o) for o in sec.supports]} for sec in design.sections]
+    if design.installation != Installation():
+        c["installation"] = _lists(asdict(design.installation))
     r = {"speed_kmh": run.speed_kmh, "dt_s": run.dt_s, "window_m": list(run.window_m), "filter_hz": run.filter_hz,
          "uplift_allowance_m": run.uplift_allowance_m, "windows": {n: list(w) for n, w in run.windows},
          "allow_speed_above_wave_speed": run.allow_speed_above_wave_speed}

@@ -217,7 +217,7 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh,
                turbulence: TurbulenceOptions = TurbulenceOptions()) -> StaticState:
     """Find dropper lengths, release the supports, return the static state (with the
     turbulent wind's field sampled as `turbulence` says)."""
-    cat = case.catenary
+    design = case.catenary
     wm = assemble_wires(case, mesh)
     drop = droppers(case, mesh)
     n = mesh.n_dofs
@@ -225,11 +225,11 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh,
     mw_nodes = np.array([a.mw_node for a in mesh.arms], int)
     # steady-arm self weight: half on the wire node (the other half on the hinge)
     f = wm.f_gravity + wm.f_tension
-    np.add.at(f, 6 * arm_nodes + 2, -0.5 * cat.steady_arm.mass_kg * G)
+    np.add.at(f, 6 * arm_nodes + 2, -0.5 * design.steady_arm.mass_kg * G)
 
     pinned = fixed_dofs(mesh, pinned_supports=True)
     l0, sol = find_dropper_lengths(wm.K, f, pinned, drop, mesh)
-    inst = cat.installation
+    inst = design.installation
     if inst.dropper_length_errors_mm:  # cut as built: the design's lengths plus the errors
         l0 = l0 + 1e-3 * np.asarray(inst.dropper_length_errors_mm)
     reaction = (wm.K + drop.stiffness(l0, sol.taut)) @ sol.u - (f + drop.load(l0, sol.taut))  # on the structure
@@ -239,11 +239,11 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh,
     # release: steady arms along the reaction, messenger springs preloaded with it
     F_arm = np.linalg.norm(R_cw, axis=1)
     e_arm = R_cw / F_arm[:, None]
-    hinge = mesh.xyz[arm_nodes] + cat.steady_arm.length_m * e_arm
-    K_arm, M_arm, C_arm = ground_bars(arm_nodes, e_arm, np.full(len(arm_nodes), cat.steady_arm.length_m),
-                                      cat.steady_arm.EA_N, F_arm, cat.steady_arm.mass_kg, n,
-                                      hinge_supports(cat.steady_arm, track, layout, mesh))
-    K_ms = ground_springs(mw_nodes, cat.messenger_support.stiffness_N_per_m, n)
+    hinge = mesh.xyz[arm_nodes] + design.steady_arm.length_m * e_arm
+    K_arm, M_arm, C_arm = ground_bars(arm_nodes, e_arm, np.full(len(arm_nodes), design.steady_arm.length_m),
+                                      design.steady_arm.EA_N, F_arm, design.steady_arm.mass_kg, n,
+                                      hinge_supports(design.steady_arm, track, layout, mesh))
+    K_ms = ground_springs(mw_nodes, design.messenger_support.stiffness_N_per_m, n)
     f_rel = f.copy()
     f_rel[node_dofs(arm_nodes, range(3)).ravel()] += R_cw.ravel()
     f_rel[node_dofs(mw_nodes, range(3)).ravel()] += R_mw.ravel()
@@ -264,7 +264,7 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh,
     dev = still.u[node_dofs(design_nodes, range(3))]  # the line as installed, without wind
     all_taut = np.ones(len(l0), bool)
     K_full = (K_rel + drop.stiffness(l0, all_taut)).tocsr()
-    C = _damping(case, track, mesh, M, K_full, ground_springs(mw_nodes, cat.messenger_support.damping_Ns_per_m, n)
+    C = _damping(case, track, mesh, M, K_full, ground_springs(mw_nodes, design.messenger_support.damping_Ns_per_m, n)
                  + C_arm)
     M, K_full, C = prune(M), prune(K_full), prune(C)
     return StaticState(case, track, layout, mesh, M, K_full, C, f_rel + drop.load(l0, all_taut), fixed, drop,
@@ -278,8 +278,8 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh,
 def _damping(case, track, mesh, M, K, C_supports) -> sp.csr_matrix:
     """Rayleigh alpha M + beta K, the supports' dampers and the mean wind's aerodynamic
     damping [N s/m]."""
-    cat = case.catenary
-    return (cat.rayleigh_alpha_1ps * M + cat.rayleigh_beta_s * K + C_supports
+    design = case.catenary
+    return (design.rayleigh_alpha_1ps * M + design.rayleigh_beta_s * K + C_supports
             + aerodynamic_damping(case, mesh, track)).tocsr()
 
 

@@ -92,9 +92,9 @@ class RunStart:
     def _contact(self, state, pantographs, passages) -> QuasiStaticContact:
         n = len(pantographs)
         if self.handover is not None:
-            ho = self.handover
-            return QuasiStaticContact(np.asarray(ho.start_forces_N, float), np.zeros(n), ho.u,
-                                      np.array([float(p.z0[-1]) for p in ho.pantographs]), ~ho.slack)
+            handover = self.handover
+            return QuasiStaticContact(np.asarray(handover.start_forces_N, float), np.zeros(n), handover.u,
+                                      np.array([float(p.z0[-1]) for p in handover.pantographs]), ~handover.slack)
         if self.contact is not None:
             return self.contact
         if self.rigid or self.head_load is not None:  # the static wire held rigid
@@ -108,8 +108,8 @@ class RunStart:
 class Start:
     """A resolved start: the static contact the parts start from, the handover they go on
     from (None: a new run), whether the wire is held rigid, the head's load in place of
-    the contact, and the forces the stages' preloads hold per pantograph, (stage 1, the
-    upper stages) [N]."""
+    the contact, and the upper stages' preload force [N] of a deliberately disturbed start
+    (None: the equilibrium's; preloads_N gives each pantograph's pair)."""
 
     contact: QuasiStaticContact
     handover: Handover | None
@@ -134,5 +134,5 @@ class Start:
         return self.handover.pantographs[k] if self.handover is not None else None
 
     def of_contact(self, k: int) -> tuple[list, list] | None:
-        ho = self.handover
-        return (ho.elements[k], ho.applied_force[k]) if ho is not None else None
+        handover = self.handover
+        return (handover.elements[k], handover.applied_force[k]) if handover is not None else None
