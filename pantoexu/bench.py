@@ -112,7 +112,7 @@ def limit_steps_per_s(state, steps: int) -> float:
     lu = splu((K + GAMMA / (BETA * h) * C + 1 / (BETA * h * h) * M).tocsc())
     from .pantographs import model_of
 
-    pantograph = model_of(state.case.pantograph)
+    pantograph = model_of(state.case.pantograph, state.case.run.speed_kmh)
     a_m, b_m = _passage_middle(state, steps)
     passage = plan_passage(state, None, a_m, b_m)
     wire = passage.wires[0]

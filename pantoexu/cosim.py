@@ -487,6 +487,8 @@ class PantographBDF:
         P = self.pre + p.k * (self.lengths - L) - p.c * Ld  # stage compressions, pushing apart
         F = P - np.append(P[1:], self._force_at(t))  # each mass: its stage below pushes up, the one above down
         F[0] += p.uplift_N
+        if p.aero_N:
+            F[-1] += p.aero_N  # the aerodynamic uplift on the head
         acc = F / p.m - self.base_acc(t) + z * self.omega2(t)
         return np.concatenate([zd, acc])
 

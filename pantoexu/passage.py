@@ -77,7 +77,8 @@ def solver_inputs(state: StaticState, dt_s: float | None = None, uplift_N=None,
     """The pantographs (tuple, the leading one first; with the uplift override: one force
     for every pantograph, or a sequence of one each) and the passage both solvers run."""
     case = state.case if uplift_N is None else state.case.with_uplift(uplift_N)
-    return tuple(model_of(p) for p in case.pantographs), plan_passage(state, dt_s, start_m, end_m)
+    return (tuple(model_of(p, case.run.speed_kmh) for p in case.pantographs),
+            plan_passage(state, dt_s, start_m, end_m))
 
 
 def base_pose(state: StaticState, pantograph: Pantograph, s):

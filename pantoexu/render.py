@@ -63,7 +63,7 @@ class Frame:
 
 def static_frame(state: StaticState, s_m: float) -> Frame:
     """The static catenary with the pantograph pressing its static uplift at s (rigid wire)."""
-    pantograph = model_of(state.case.pantograph)
+    pantograph = model_of(state.case.pantograph, state.case.run.speed_kmh)
     passage = plan_passage(state)
     z3, _, cp, _ = rigid_wire_head_height(state, pantograph, passage, s_m)
     r0, A = base_pose(state, pantograph, s_m)
@@ -218,7 +218,7 @@ def _scene(state: StaticState, frame: Frame, scale: float, reach_m: float):
 
 def _pantograph(gr, state, frame: Frame, scale: float, g: list):
     """Adds the car, frame and head to g; returns the camera centre and the track frame."""
-    pantograph = model_of(state.case.pantograph)
+    pantograph = model_of(state.case.pantograph, state.case.run.speed_kmh)
     r0, A = base_pose(state, pantograph, frame.s_m)
     zeta = A[:, 2]
     z_static = rigid_wire_head_height(state, pantograph, plan_passage(state), frame.s_m)[0]

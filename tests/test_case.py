@@ -96,6 +96,11 @@ FAULTS = {
     "a negative span": ([(r"^span_m = 55.0", "span_m = -55.0")], "catenary.span_m"),
     "stagger in metres": ([(r"^stagger_mm = \[200.0, -200.0\]", "stagger_mm = [0.2, -0.2]")], "catenary.stagger_mm"),
     "time step of 0.1 us": ([(r"^dt_s = 0.001", "dt_s = 1e-7")], "run.dt_s"),
+    "aerodynamic uplift of 1 kN": ([(r"^roof_height_m = 4.05", "roof_height_m = 4.05\naerodynamic_a_N = 1000.0")],
+                                   "pantograph.aerodynamic_a_N"),
+    "aerodynamic slope of 1 N/(km/h)^2": ([(r"^roof_height_m = 4.05",
+                                            "roof_height_m = 4.05\naerodynamic_b_N_per_kmh2 = 1.0")],
+                                          "pantograph.aerodynamic_b_N_per_kmh2"),
 }
 # what else the one line must say
 SAYS = {

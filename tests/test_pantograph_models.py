@@ -77,7 +77,7 @@ def test_the_exudyn_model_takes_a_chain_of_n_stages(n, monkeypatch):
     else:
         m, k, c = [three.m[0] + three.m[1], three.m[2]], [three.k[0], three.k[2]], [three.c[0], three.c[2]]
     chain_n = chain(m, k, c, F0=three.F0)
-    monkeypatch.setattr(passage, "model_of", lambda spec: chain_n)
+    monkeypatch.setattr(passage, "model_of", lambda spec, speed_kmh=0.0: chain_n)
     model, got = run()
     assert len(model.pantograph.bodies) == n and len(model.pantograph.chain_xyz) == n + 1
     assert abs(got.force[0] - ref.force[0]) < 1e-6  # the same static force: the same frame spring
@@ -196,3 +196,32 @@ def test_a_trains_pantographs_may_be_different_models(tmp_path):
     assert [len(p.bodies) for p in model.pantographs] == [2, 3]
     run = model.simulate()
     assert all(100.0 < float(p.force.mean()) < 250.0 for p in run.pantographs)
+
+
+@pytest.mark.slow
+def test_the_aerodynamic_uplift_acts_on_the_head_and_follows_the_speed(tmp_path):
+    """a + b v^2 on the head: against a rigid wire at 0.1 m/s, 20 N of aerodynamic uplift
+    presses as 20 N more static force does (the same equilibrium, the frame spring's share
+    included); on the elastic wire at 300 km/h, b = 1e-4 N/(km/h)^2 (9 N) raises the
+    window's mean as 9 N more static force does (within 0.05 N), in both solvers: by a
+    little less than 9 N, as the head pressing harder rises and the frame spring gives back
+    k1 x that rise."""
+    import dataclasses
+
+    from pantoexu import initialise, load_case, simulate, statistics
+    from pantoexu.case import vary
+    from pantoexu.monolithic import MonolithicModel, RunStart
+
+    base = load_case("tests/data/short_straight.toml")
+    slow = dataclasses.replace(base, run=dataclasses.replace(base.run, speed_kmh=0.36))
+    aero = vary(slow, {"pantograph.aerodynamic_a_N": 20.0})
+    heavier = vary(slow, {"pantograph.static_force_N": slow.pantograph.static_force_N + 20.0})
+    a, b = (MonolithicModel(initialise(c), dt_s=2e-3, start_m=100.0, end_m=100.4, start=RunStart.rigid_wire())
+            .simulate().force for c in (aero, heavier))
+    assert np.allclose(a, b, rtol=1e-6)
+    windy = vary(base, {"pantograph.aerodynamic_b_N_per_kmh2": 1e-4})
+    pressed = vary(base, {"pantograph.static_force_N": base.pantograph.static_force_N + 9.0})
+    for solver in ("exudyn", "cosim"):
+        plain, aero9, static9 = (statistics(simulate(initialise(c), solver, dynamic_spans=None)).contact_force_N.mean
+                                 for c in (base, windy, pressed))
+        assert abs(aero9 - static9) < 0.05 and 8.0 < aero9 - plain < 9.0, (solver, plain, aero9, static9)

@@ -45,6 +45,10 @@ def _read_pantograph(r: Reader) -> PantographSpec:
                                 why="pantographs press on the wire with 50-250 N"),
         strip_length_m=r.number("strip_length_m", 1.2, min=0.2, max=3.0, why="strips are 0.8-1.6 m long"),
         roof_height_m=r.number("roof_height_m", min=0.5, max=8.0, why="the pantograph's base above the rails"),
+        aerodynamic_a_N=r.number("aerodynamic_a_N", 0.0, min=-100.0, max=200.0,
+                                 why="a pantograph's aerodynamic uplift is tens of newtons at speed"),
+        aerodynamic_b_N_per_kmh2=r.number("aerodynamic_b_N_per_kmh2", 0.0, min=-0.01, max=0.01,
+                                          why="the TSI's mean-force curve rises by 0.00097 N/(km/h)^2"),
     )
     for name, stage in list(zip(springs, stages))[1:]:  # the frame's spring (the first) carries none of it
         stroke = p.static_force_N / stage.stiffness_N_per_m

@@ -268,6 +268,14 @@ class PantographSpec:
     # distance behind the leading pantograph along the track [m] (a train's [[pantographs]];
     # 0 for the leading one and for the one [pantograph] of a case)
     offset_m: float = 0.0
+    # the aerodynamic uplift on the head a + b v^2 [N], v the run's speed in km/h (as the
+    # TSI's mean-force curve is written), for the direction of travel being run
+    aerodynamic_a_N: float = 0.0
+    aerodynamic_b_N_per_kmh2: float = 0.0
+
+    def aerodynamic_N(self, speed_kmh: float) -> float:
+        """The aerodynamic uplift on the head at speed_kmh [N]."""
+        return self.aerodynamic_a_N + self.aerodynamic_b_N_per_kmh2 * speed_kmh**2
 
 
 def _short_form(kind: str, i: int) -> property:

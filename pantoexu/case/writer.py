@@ -14,6 +14,9 @@ def _pantograph_data(p: PantographSpec) -> dict:
     case files give it), others as [[stages]]."""
     d = asdict(p)
     stages = d.pop("stages")
+    for key in ("aerodynamic_a_N", "aerodynamic_b_N_per_kmh2"):  # the default (none) is not written
+        if d[key] == 0.0:
+            del d[key]
     if len(p.stages) == 3:
         return {key: getattr(p, key) for key in SHORT_FORM} | d
     return {"stages": list(stages)} | d

@@ -161,6 +161,8 @@ class PantographPart(Part):
         # with the turn loads on the same load per mass
         self.axial_N = np.asarray(pre, float) - np.append(np.asarray(pre[1:], float), 0.0)
         self.axial_N[0] += pantograph.uplift_N
+        if pantograph.aero_N:
+            self.axial_N[-1] += pantograph.aero_N  # the aerodynamic uplift on the head
         for ld, f in zip(self.mass_loads, np.outer(self.axial_N, zeta).tolist()):
             mbs.SetLoadParameter(ld, "loadVector", f)
 

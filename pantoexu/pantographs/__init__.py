@@ -14,9 +14,10 @@ from .base import Pantograph
 from .lumped import LumpedChain, chain_matrix
 
 
-def model_of(spec) -> Pantograph:
-    """The model of a case's pantograph (case.PantographSpec)."""
-    return LumpedChain.from_spec(spec)
+def model_of(spec, speed_kmh: float = 0.0) -> Pantograph:
+    """The model of a case's pantograph (case.PantographSpec) at speed_kmh (its aerodynamic
+    uplift)."""
+    return LumpedChain.from_spec(spec, speed_kmh)
 
 
 __all__ = ["LumpedChain", "Pantograph", "chain_matrix", "model_of"]

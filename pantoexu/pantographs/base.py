@@ -24,8 +24,9 @@ import numpy as np
 class Pantograph(ABC):
     """The interface of a pantograph model. Positions along zeta_0 [m], forces [N]."""
 
-    F0: float  # static contact force against a rigid level wire [N]
+    F0: float  # contact force against a rigid level wire at the working height, at the run's speed [N]
     uplift_N: float  # constant force on the first stage along zeta_0 [N]
+    aero_N: float  # the aerodynamic uplift on the head at the run's speed [N] (in F0)
     strip_length_m: float
     roof_height_m: float
     offset_m: float  # behind the train's leading pantograph along the track [m]

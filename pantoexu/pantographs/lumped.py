@@ -3,9 +3,10 @@ on the base, the last stage the head carrying the strip.
 
 Stage coordinates z_i are positions along the base normal zeta_0. Spring-damper i joins
 mass i to mass i - 1 (the base for i = 1); the static uplift acts on the first mass. The
-case's `static_force_N` F0 is the force pressed against a rigid wire on level track; the
-uplift adds the masses' weight so that this holds: f_up = F0 + g sum(m), a constant
-actuator force.
+case's `static_force_N` is the force pressed against a rigid wire on level track at rest;
+the uplift adds the masses' weight so that this holds: f_up = static_force_N + g sum(m),
+a constant actuator force. The aerodynamic uplift at the run's speed, a + b v^2 (aero_N),
+acts on the head; F0 is their sum, the force at the working height at that speed.
 
 >>> from pantoexu.case import load_case
 >>> p = LumpedChain.from_spec(load_case("tests/data/short_straight.toml").pantograph)
@@ -48,13 +49,17 @@ class LumpedChain(Pantograph):
     strip_length_m: float
     roof_height_m: float
     offset_m: float = 0.0
+    aero_N: float = 0.0
 
     @classmethod
-    def from_spec(cls, p: PantographSpec) -> "LumpedChain":
-        """The case's pantograph: its stages from the base to the head."""
+    def from_spec(cls, p: PantographSpec, speed_kmh: float = 0.0) -> "LumpedChain":
+        """The case's pantograph at speed_kmh: its stages from the base to the head; F0 its
+        static force plus the aerodynamic uplift at that speed."""
         m = np.array([s.mass_kg for s in p.stages])
+        aero = p.aerodynamic_N(speed_kmh)
         return cls(m, np.array([s.stiffness_N_per_m for s in p.stages]), np.array([s.damping_Ns_per_m for s in p.stages]),
-                   p.static_force_N, p.static_force_N + G * m.sum(), p.strip_length_m, p.roof_height_m, p.offset_m)
+                   p.static_force_N + aero if aero else p.static_force_N, p.static_force_N + G * m.sum(),
+                   p.strip_length_m, p.roof_height_m, p.offset_m, aero)
 
     @property
     def masses_kg(self) -> np.ndarray:
@@ -76,7 +81,7 @@ class LumpedChain(Pantograph):
 
     def stage_preloads(self, contact_force_N: float, g_zeta: float = G) -> np.ndarray:
         s = np.empty(len(self.m))
-        above = contact_force_N
+        above = contact_force_N - self.aero_N if self.aero_N else contact_force_N  # the air lifts the head
         for i in range(len(self.m) - 1, -1, -1):
             above = above + self.m[i] * g_zeta
             s[i] = above
