@@ -54,10 +54,11 @@ def run_case(case: Case, out: str | Path, *, case_toml: str | None = None, solve
 def _case_text(case: Case) -> str:
     """The case file's own text (its comments kept), or the TOML document of a case that
     was changed in code (case.vary, dataclasses.replace)."""
-    from .case import document, read_case_data
+    from .case import document
+    from .case.files import read_toml
     from .output import toml_text
 
     path, data = Path(case.file), document(case)
-    if not path.is_file() or read_case_data(path) != data:
+    if not path.is_file() or read_toml(path) != data:  # changed in code, or with its pantograph `from` a file
         return toml_text(data)
     return path.read_text(encoding="utf-8")

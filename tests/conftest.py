@@ -24,10 +24,12 @@ CASES = ROOT / "cases"
 
 
 def case_files() -> list[Path]:
-    """The bundled case files (cases/**.toml but the sweep plans among them, [[variant]] lists)."""
+    """The bundled case files (cases/**.toml but the sweep plans among them, [[variant]] lists,
+    and the pantographs' own files of cases/pantographs, one [pantograph] table each)."""
     import tomllib
 
-    return [p for p in sorted(CASES.glob("**/*.toml")) if "variant" not in tomllib.loads(p.read_text())]
+    return [p for p in sorted(CASES.glob("**/*.toml"))
+            if "variant" not in (d := tomllib.loads(p.read_text())) and set(d) != {"pantograph"}]
 STRAIGHT = CASES / "curve_insertion" / "straight.toml"
 
 

@@ -225,3 +225,28 @@ def test_the_aerodynamic_uplift_acts_on_the_head_and_follows_the_speed(tmp_path)
         plain, aero9, static9 = (statistics(simulate(initialise(c), solver, dynamic_spans=None)).contact_force_N.mean
                                  for c in (base, windy, pressed))
         assert abs(aero9 - static9) < 0.05 and 8.0 < aero9 - plain < 9.0, (solver, plain, aero9, static9)
+
+
+def test_a_case_names_a_pantograph_from_the_catalogue(tmp_path, capsys):
+    """[pantograph] from = a pantograph's own file (cases/pantographs/), the case's fields
+    over the file's: the benchmark's file gives the benchmark case's pantograph; a run's
+    case.toml is self-contained; a missing file is a one-line exit 2."""
+    from pantoexu.case import load_case
+    from pantoexu.cli import main
+    from pantoexu.runner import run_case
+    from conftest import ROOT
+
+    text = (ROOT / "tests" / "data" / "short_straight.toml").read_text()
+    block = text[text.index("[pantograph]\n"):text.index("[contact]")]
+    catalogue = (ROOT / "cases" / "pantographs" / "benchmark.toml").as_posix()
+    named = text.replace(block, f'[pantograph]\nfrom = "{catalogue}"\nstatic_force_N = 169.0\nroof_height_m = 4.05\n\n')
+    (tmp_path / "named.toml").write_text(named)
+    case = load_case(tmp_path / "named.toml")
+    assert case.pantograph == load_case(ROOT / "tests" / "data" / "short_straight.toml").pantograph
+    run_case(case, tmp_path / "run", dynamic_spans=(1, 1))
+    kept = (tmp_path / "run" / "case.toml").read_text()
+    assert "from" not in kept and load_case(tmp_path / "run" / "case.toml").pantograph == case.pantograph
+    (tmp_path / "bad.toml").write_text(named.replace(catalogue, "no/such/pantograph.toml"))
+    assert main(["check", str(tmp_path / "bad.toml")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "'pantograph.from'" in err and "no such file" in err

@@ -1,11 +1,15 @@
 """Reading a case's pantographs: [pantograph] (one) or [[pantographs]] (a train's), each
-with its stages in the three-stage short form or as [[stages]]."""
+with its stages in the three-stage short form or as [[stages]], or `from` a pantograph's
+own file (the catalogue in cases/pantographs/), the case's fields replacing the file's."""
 from __future__ import annotations
 
+import copy
 from dataclasses import replace
+from pathlib import Path
 
 from .fields import Reader
-from .schema import MAX_STAGE_STROKE_M, MAX_STAGES, MIN_PANTOGRAPH_SPACING_M, SHORT_FORM, PantographSpec, PantographStage
+from .files import read_toml
+from .schema import CaseError, MAX_STAGE_STROKE_M, MAX_STAGES, MIN_PANTOGRAPH_SPACING_M, SHORT_FORM, PantographSpec, PantographStage
 
 
 def read_pantographs(r: Reader) -> tuple[PantographSpec, ...]:
@@ -84,3 +88,31 @@ def _read_stages(r: Reader) -> tuple[tuple[PantographStage, ...], list[str]]:
                                       t.number("damping_Ns_per_m", **_DAMPER)))
         t.finish()
     return tuple(stages), [f"stages.{i}.stiffness_N_per_m" for i in range(len(stages))]
+
+
+def include_pantographs(data: dict, folder: Path, file: str) -> dict:
+    """The document with each pantograph's `from = "FILE.toml"` (relative to the case's
+    folder) replaced by that file's [pantograph] fields, the case's own fields kept over
+    them: a self-contained document (what case.toml of a run holds)."""
+    tables = [data.get("pantograph")] + list(data.get("pantographs") or [])
+    if not any(isinstance(t, dict) and "from" in t for t in tables):
+        return data
+    data = copy.deepcopy(data)
+    where = [("pantograph", data["pantograph"])] if isinstance(data.get("pantograph"), dict) else []
+    where += [(f"pantographs.{k}", t) for k, t in enumerate(data.get("pantographs") or []) if isinstance(t, dict)]
+    for name, table in where:
+        if "from" not in table:
+            continue
+        source = table.pop("from")
+        if not isinstance(source, str):
+            raise CaseError(file, f"{name}.from", source, "a pantograph file's path, relative to the case file")
+        path = folder / source
+        if not path.is_file():
+            raise CaseError(file, f"{name}.from", source, f"no such file ({path}; paths are relative to the case file)")
+        included = read_toml(path).get("pantograph")
+        if not isinstance(included, dict):
+            raise CaseError(str(path), "pantograph", "<missing>", "a pantograph file holds one [pantograph] table")
+        own = dict(table)
+        table.clear()
+        table.update({**included, **own})
+    return data

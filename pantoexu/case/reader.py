@@ -7,15 +7,14 @@ from __future__ import annotations
 
 import copy
 import math
-import re
-import tomllib
 from dataclasses import replace
 from pathlib import Path
 
 from ..rules import rule_names
 from .checks import check_consistency
 from .fields import Reader
-from .pantograph import read_pantographs
+from .files import read_toml
+from .pantograph import include_pantographs, read_pantographs
 from .schema import (DIRECTIONS, MAX_INSTALLATION_ERROR_MM, MAX_REGISTRATION_MASS_KG, MAX_SPAN_M, MAX_SUPPORT_DAMPING,
                      MAX_SUPPORT_STIFFNESS, MIN_DT_S, MIN_SPAN_M, MIN_STAGGER_MM, MIN_SUPPORT_STIFFNESS, RIGID,
                      SPAN_WHY, SPECTRA, TUBE, BaseExcitation, Case, CaseError, CatenarySpec, ContactSpec, Droppers,
@@ -433,7 +432,9 @@ def _read_windows(r: Reader) -> tuple[tuple[str, tuple[float, float]], ...]:
 
 
 def parse_case(data: dict, file: str = "<case>") -> Case:
-    """Turn a parsed TOML document into a validated :class:`Case`."""
+    """Turn a parsed TOML document into a validated :class:`Case` (a pantograph's `from`
+    taken relative to the file's folder)."""
+    data = include_pantographs(data, Path(file).parent, file)
     r = Reader(file, data)
     name = r.text("name", Path(file).stem)
     if not 0 < len(name) <= 200:
@@ -456,25 +457,9 @@ def parse_case(data: dict, file: str = "<case>") -> Case:
 
 
 def read_case_data(path: str | Path) -> dict:
-    """The parsed TOML document of a case file, not yet validated (see parse_case)."""
-    file = str(path)
-    try:
-        text = Path(path).read_bytes().decode("utf-8")
-        return tomllib.loads(text)
-    except FileNotFoundError:
-        raise CaseError(file, "<file>", file, "file not found") from None
-    except IsADirectoryError:
-        raise CaseError(file, "<file>", file, "is a folder; give a case file (.toml)") from None
-    except UnicodeDecodeError as e:
-        raise CaseError(file, "<file>", f"byte 0x{e.object[e.start]:02x} at offset {e.start}",
-                        "a case file is TOML text in UTF-8 (save it as UTF-8)") from None
-    except OSError as e:
-        raise CaseError(file, "<file>", file, f"cannot be read: {e.strerror or e}") from None
-    except tomllib.TOMLDecodeError as e:
-        where = re.search(r"\(at line (\d+), column (\d+)\)", str(e))
-        what = str(e)[:where.start()].strip() if where else str(e)
-        raise CaseError(file, "<syntax>", f"line {where[1]}, column {where[2]}" if where else "the file",
-                        f"not valid TOML: {what}") from None
+    """The parsed TOML document of a case file, not yet validated (see parse_case), its
+    pantographs' `from` files merged in (pantograph.include_pantographs)."""
+    return include_pantographs(read_toml(path), Path(path).parent, str(path))
 
 
 def load_case(path: str | Path) -> Case:
