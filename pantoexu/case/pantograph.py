@@ -9,7 +9,8 @@ from pathlib import Path
 
 from .fields import Reader
 from .files import read_toml
-from .schema import CaseError, MAX_STAGE_STROKE_M, MAX_STAGES, MIN_PANTOGRAPH_SPACING_M, SHORT_FORM, PantographSpec, PantographStage
+from .schema import (MAX_STAGE_STROKE_M, MAX_STAGES, MIN_PANTOGRAPH_SPACING_M, SHORT_FORM, CaseError, PantographSpec,
+                     PantographStage)
 
 
 def read_pantographs(r: Reader) -> tuple[PantographSpec, ...]:
