@@ -166,8 +166,8 @@ class QuasiStaticContact:
     """The pantographs pressing on the elastic static catenary at one position.
 
     Per pantograph (P,), the leading one first: forces_N = F0 - k_s (z3 - z3_work), the
-    static force with the head at z3 (static_force_N: the frame spring's reference is the
-    working height z3_work, wherever the run starts); rise the head's static rise against
+    static force with the head at z3 (the frame spring's reference is the working height
+    z3_work, working_height_m, wherever the run starts); rise the head's static rise against
     the elastic wire relative to a rigid one (wire deflection under the contact forces plus
     the change of penetration), z3s_m the head's position above its base; u: catenary
     displacement with those forces applied; taut: the droppers' state. force_N, rise_m,

@@ -15,9 +15,8 @@ TRUE = ([6.0, 9.0, 7.5], [160.0, 15500.0, 7000.0], [100.0, 0.1, 45.0])  # the be
 
 
 def test_the_frf_command_writes_the_models_response(tmp_path, capsys):
-    """frf.csv holds the model's receptance (against the identification's own, independent
-    chain_response) and apparent mass; above its modes the apparent mass tends to the
-    head's 7.5 kg."""
+    """frf.csv holds the model's receptance (read back within the file's nine digits) and
+    apparent mass; above its modes the apparent mass tends to the head's 7.5 kg."""
     assert main(["pantograph", "frf", STRAIGHT, "--out", str(tmp_path)]) == 0
     r = read_response(tmp_path / "frf.csv")
     assert len(r.f_hz) == 400 and r.f_hz[0] == pytest.approx(0.1) and r.f_hz[-1] == pytest.approx(20.0)

@@ -97,19 +97,19 @@ class Pantograph(ABC):
         """Compressive forces [N] in the stage springs (n,) in static equilibrium with the
         contact force and gravity component g_zeta along -zeta_0."""
 
-    def dynamic_stiffness(self, w: float) -> np.ndarray:
-        """K + i w C - w^2 M (n, n) at angular frequency w [rad/s], base fixed."""
+    def dynamic_stiffness(self, w) -> np.ndarray:
+        """K + i w C - w^2 M (..., n, n) at angular frequencies w [rad/s] (a number or an
+        array), base fixed."""
+        w = np.asarray(w, float)[..., None, None]
         return self.stiffness_matrix() + 1j * w * self.damping_matrix() - w**2 * np.diag(self.masses_kg)
 
-    def frequency_response(self, f_hz: np.ndarray) -> np.ndarray:
-        """Apparent compliance of the head X_head / F_head [m/N] at f_hz, base fixed."""
+    def frequency_response(self, f_hz) -> np.ndarray:
+        """Apparent compliance of the head X_head / F_head [m/N] at f_hz (all at once), base
+        fixed."""
         w = 2 * np.pi * np.asarray(f_hz, float)
-        e = np.zeros(self.n_dofs)
-        e[self.head] = 1.0
-        out = np.empty(w.shape, complex)
-        for i, wi in enumerate(np.atleast_1d(w)):
-            out.flat[i] = np.linalg.solve(self.dynamic_stiffness(wi), e)[self.head]
-        return out
+        e = np.zeros((*w.shape, self.n_dofs, 1))
+        e[..., self.head, 0] = 1.0
+        return np.linalg.solve(self.dynamic_stiffness(w), e)[..., self.head, 0]
 
     def base_transmissibility(self, f_hz: np.ndarray, contact_stiffness: float) -> np.ndarray:
         """Contact force per vertical base displacement F_c / z_b [N/m] against a rigid wire

@@ -26,6 +26,7 @@ from scipy.optimize import least_squares
 
 from ..errors import SimulationError
 from .frf import Response
+from .lumped import LumpedChain
 
 MAX_FIT_ERROR = 0.10  # a fit whose rms error (magnitude and phase, relative) exceeds this did not converge
 # the parameters' search range: masses [kg], springs [N/m], dampers [N s/m]
@@ -54,19 +55,9 @@ class ChainFit:
 
 
 def chain_response(f_hz, masses, stiffness, damping) -> np.ndarray:
-    """The head's receptance [m/N] of a chain (base fixed) at f_hz, all frequencies at once."""
-    m, k, c = (np.asarray(x, float) for x in (masses, stiffness, damping))
-    n = len(m)
-    w = 2 * np.pi * np.asarray(f_hz, float)
-    kc = k[None, :] + 1j * w[:, None] * c[None, :]  # (F, n)
-    Z = np.zeros((len(w), n, n), complex)
-    for i in range(n):
-        Z[:, i, i] = kc[:, i] + (kc[:, i + 1] if i + 1 < n else 0.0) - w**2 * m[i]
-        if i + 1 < n:
-            Z[:, i, i + 1] = Z[:, i + 1, i] = -kc[:, i + 1]
-    e = np.zeros((len(w), n, 1), complex)
-    e[:, -1, 0] = 1.0
-    return np.linalg.solve(Z, e)[:, -1, 0]
+    """The head's receptance [m/N] of a chain (base fixed) at f_hz: the chain's own
+    (LumpedChain.frequency_response)."""
+    return LumpedChain.bare(masses, stiffness, damping).frequency_response(f_hz)
 
 
 def fit_chain(response: Response, stages: int, seed: int = 0) -> ChainFit:

@@ -88,8 +88,8 @@ class LumpedChain(Pantograph):
         s[0] = s[0] - self.uplift_N
         return s
 
-    def dynamic_stiffness(self, w: float) -> np.ndarray:
-        return chain_matrix(self.k + 1j * w * self.c) - w**2 * np.diag(self.m)
-
-    def step_matrix(self, h: float, beta: float, gamma: float) -> np.ndarray:
-        return chain_matrix(self.k) + gamma / (beta * h) * chain_matrix(self.c) + np.diag(self.m) / (beta * h * h)
+    @classmethod
+    def bare(cls, masses_kg, stiffness_N_per_m, damping_Ns_per_m) -> "LumpedChain":
+        """A chain of these stages alone (no static force or strip: for its responses)."""
+        return cls(np.asarray(masses_kg, float), np.asarray(stiffness_N_per_m, float),
+                   np.asarray(damping_Ns_per_m, float), 0.0, 0.0, 1.0, 0.0)
