@@ -12,11 +12,14 @@ iterated until the slack set is stable and the elongations change by < 1e-7 m; f
 given slack set the penalty contact is solved exactly from the dynamic compliance of
 the wire point (one extra back-substitution per step).
 
-Pantograph: its own formulation — three point masses sliding on the moving line
+Pantograph: its own formulation — point masses (a chain of stages, and a two-strip
+head's strips each on its spring on the head) sliding on the moving line
 r = r_0(t) + z zeta_0(t) of the prescribed base; projecting Newton's law on zeta_0 gives
 m z'' = F . zeta_0 - m r_0'' . zeta_0 + m z |zeta_0'|^2 (the constraint forces of the
 prismatic joints are normal to zeta_0 and drop out). Integrated by scipy's variable-step,
-variable-order BDF with max_step = the catenary step.
+variable-order BDF with max_step = the catenary step. Each strip is a contact of its own
+(its centre offset along the track by the model's strip_offsets_m), with its own contact
+search and force history.
 
 Coupling (explicit, staggered): strip ends interpolated from the pantograph's dense
 output at t_{n+1}; catenary step with contact; the force returned; the pantograph
@@ -162,8 +165,10 @@ class CoSimulation:
         self.k = st.droppers.k(st.l0_m)
         self.N0 = st.droppers.N0(st.l0_m)
         self.beta_r = st.case.catenary.rayleigh_beta_s
-        # each pantograph's own copy of the wires (their contact searches start where its last ended)
-        self.wires_of = [[_Wire(c.nodes, st.mesh.xyz) for c in st.mesh.cw_chains()] for _ in self.pantograph_models]
+        # each strip's own copy of the wires (their contact searches start where its last ended),
+        # the strips of all pantographs in order: slots (pantograph, strip)
+        self.slots = [(j, strip) for j, p in enumerate(self.pantograph_models) for strip in range(p.strips)]
+        self.wires_of = [[_Wire(c.nodes, st.mesh.xyz) for c in st.mesh.cw_chains()] for _ in self.slots]
         self.wires = self.wires_of[0]
         arm_nodes = np.array([a.cw_node for a in st.mesh.arms], int)
         self.arm_pos = self.pos[6 * arm_nodes + 2]
@@ -207,10 +212,9 @@ class CoSimulation:
         return self.f0 + self.turbulence.load(float(train_time_s(self.state, self.passage, t)))[self.free]
 
     def _catenary_step(self, t1, strips, r_w, Kp):
-        """Advance u, v, a to t_{n+1} with contact against each pantograph's strip
-        (ra, rb, zeta) of `strips`. Returns per pantograph the contact force of each wire,
-        the lateral position of the contact point on the strip and the number of wires
-        crossing the strip."""
+        """Advance u, v, a to t_{n+1} with contact against each strip (ra, rb, zeta) of
+        `strips` (by slot). Returns per strip the contact force of each wire, the lateral
+        position of the contact point on the strip and the number of wires crossing it."""
         h = self.passage.dt_s
         M, C = self.M, self.C
         u, v, a = self.u, self.v, self.a
@@ -270,8 +274,8 @@ class CoSimulation:
         return u_new, f
 
     def _per_pantograph(self, of, f, u_new, strips):
-        """Each pantograph's (force per wire, lateral contact position, wires crossing)
-        from the hits `of` per pantograph and their forces f in that order."""
+        """Each strip's (force per wire, lateral contact position, wires crossing) from the
+        hits `of` per strip and their forces f in that order."""
         out, i = [], 0
         for pant_hits, wires, (ra, rb, _) in zip(of, self.wires_of, strips):
             fk = f[i:i + len(pant_hits)]
@@ -325,11 +329,13 @@ class CoSimulation:
         st, passage = self.state, self.passage
         h, n = passage.dt_s, passage.n_steps
         Kp, r_w = passage.contact_stiffness, passage.wire_radius_m
-        n_wires = len(self.wires)
-        rec = Recorder(n + 1, len(self.arm_pos), n_wires, len(self.pantograph_models))
-        rec.add(0.0, self._start_loads(r_w), [0.0] * len(self.pantograph_models), self.u[self.arm_pos] - self.arm_static)
+        n_wires, models = len(self.wires), self.pantograph_models
+        rec = Recorder(n + 1, len(self.arm_pos), n_wires, len(models), max(p.strips for p in models))
+        start = per_head(self.slots, len(self.pantographs), self._start_loads(r_w))
+        rec.add(0.0, [c[0] for c in start], [0.0] * len(models), self.u[self.arm_pos] - self.arm_static,
+                [c[2] for c in start])
         snaps = SnapshotRecorder(self.snapshot_every_s, h)
-        self._snapshot(snaps, 0, 0.0, self.pantograph.z_ref[-1])
+        self._snapshot(snaps, 0, 0.0, self.pantograph.z_ref[self.pantograph.strips[0]])
         self.max_slack = int(self.slack.sum())
         wall0 = last = time.perf_counter()
         for bdf in self.pantographs:
@@ -337,17 +343,19 @@ class CoSimulation:
         for k in range(n):
             t1 = (k + 1) * h
             interrupt.check(k * h, float(passage.s_at(k * h)))
-            z3 = [bdf.head_at(t1) for bdf in self.pantographs]
-            strips = [self._strip(j, t1, z) for j, z in enumerate(z3)]
+            z3 = [bdf.head_at(t1) for bdf in self.pantographs]  # per pantograph, its strips' heights
+            strips = [self._strip(j, t1, z3[j][strip], strip) for j, strip in self.slots]
             contacts = self._catenary_step(t1, strips, r_w, Kp)
             arm = self.u[self.arm_pos] - self.arm_static
-            for j, ((wire_force, _, n_hits), bdf) in enumerate(zip(contacts, self.pantographs)):
-                self._check(j, t1, float(wire_force.sum()), n_hits, arm, z3[j] - bdf.z_ref[-1])
-            rec.add(t1, [c[0] for c in contacts], [c[1] for c in contacts], arm)
-            self._snapshot(snaps, k + 1, t1, z3[0])
+            for (j, strip), (wire_force, _, n_hits) in zip(self.slots, contacts):
+                bdf = self.pantographs[j]
+                self._check(j, t1, float(wire_force.sum()), n_hits, arm, z3[j][strip] - bdf.z_ref[bdf.strips[strip]])
+            heads = per_head(self.slots, len(self.pantographs), contacts)
+            rec.add(t1, [c[0] for c in heads], [c[1] for c in heads], arm, [c[2] for c in heads])
+            self._snapshot(snaps, k + 1, t1, z3[0][0])
             self.max_slack = max(self.max_slack, int(self.slack.sum()))
-            for bdf, (wire_force, _, _) in zip(self.pantographs, contacts):
-                bdf.f_hist = [(t1, float(wire_force.sum())), bdf.f_hist[0]]
+            for bdf, (_, _, strip_force) in zip(self.pantographs, heads):
+                bdf.f_hist = [(t1, np.array(strip_force)), bdf.f_hist[0]]
                 if k + 1 < n:
                     bdf.advance(t1 + h)
             now = time.perf_counter()
@@ -356,9 +364,10 @@ class CoSimulation:
                 print(f"  t = {t1:6.3f} / {passage.duration_s:.3f} s, s = {float(passage.s_at(t1)):7.1f} m, "
                       f"{(k + 1) / (now - wall0):6.0f} steps/s", file=sys.stderr)
         wall = time.perf_counter() - wall0
-        t, force, lateral, arm, wire_force = rec.trimmed()
+        t, force, lateral, arm, wire_force, strip_force = rec.trimmed()
         case = st.case
-        return train_run(passage, [p.F0 for p in self.pantograph_models], t, force, lateral, wire_force, case=case.name,
+        return train_run(passage, [p.F0 for p in models], t, force, lateral, wire_force, strip_force,
+                         [p.strips for p in models], case=case.name,
                          solver="cosim", speed_kmh=case.run.speed_kmh, dt_s=h, dofs=len(self.u) + sum(len(p.m) for p in self.pantograph_models),
                          window_m=case.run.window_m, filter_hz=case.run.filter_hz,
                          arm_s_m=st.layout.pole_s_m[[a.pole for a in st.mesh.arms]], arm_dz=arm, wall_time_s=wall,
@@ -366,25 +375,27 @@ class CoSimulation:
                                "max_slack_droppers": self.max_slack, "start_force_N": self.start.force_N},
                          snapshots=snaps.result())
 
-    def _start_loads(self, r_w) -> list[np.ndarray]:
+    def _start_loads(self, r_w) -> list[tuple]:
         """The catenary's initial accelerations from its equations with the static start's
-        contact forces (a static start: ~0); returns each pantograph's force per wire."""
+        contact forces (a static start: ~0), each pantograph's shared equally by its
+        strips; returns per strip (force per wire, 0, wires crossing)."""
         b = np.zeros(len(self.u))
-        forces = []
-        for j, (bdf, wires) in enumerate(zip(self.pantographs, self.wires_of)):
-            ra, rb, zeta = self._strip(j, 0.0, bdf.z_ref[-1])
+        out = []
+        for (j, strip), wires in zip(self.slots, self.wires_of):
+            bdf = self.pantographs[j]
+            ra, rb, zeta = self._strip(j, 0.0, bdf.z_ref[bdf.strips[strip]], strip)
             hits = self._contact_geometry(self.u, ra, rb, zeta, r_w, wires)
             wire_force0 = np.zeros(len(wires))
-            F = float(self.start.forces_N[j])
+            F = float(self.start.forces_N[j]) / len(bdf.strips)
             for w, e, xi, N in hits:
                 bb = np.zeros(len(self.pos))
                 bb[w.dofs(e)] = N.T @ zeta
                 b += bb[self.free] * F / len(hits)
                 wire_force0[wires.index(w)] += F / len(hits)
-            forces.append(wire_force0)
+            out.append((wire_force0, 0.0, len(hits)))
         r = self._load(0.0) + b + self._slack_load_static() - self.K @ self.u - self.C @ self.v
         self.a = splu(self.M.tocsc()).solve(r)
-        return forces
+        return out
 
     def _check(self, j: int, t1: float, force: float, n_hits: int, arm: np.ndarray, head_dz: float) -> None:
         """Stop the run if pantograph j lost every wire or the solution ran away."""
@@ -408,20 +419,38 @@ class CoSimulation:
         Bs = self.B[s]
         return Bs.T @ (self.N0[s] + self.k[s] * (Bs @ self.u))
 
-    def _strip(self, j, t, z3):
-        """Pantograph j's strip ends and normal at t with its head z3 [m] above its base."""
+    def _strip(self, j, t, z3, strip: int = 0):
+        """Pantograph j's strip `strip`'s ends and normal at t with it z3 [m] above its base."""
         model = self.pantograph_models[j]
         r0, A = base_pose(self.state, model, float(self.passages[j].s_at(t)))
-        ra, rb = strip_ends(r0 + z3 * A[:, 2], A, model.strip_length_m)
+        centre = r0 + z3 * A[:, 2]
+        offset = model.strip_offsets_m[strip]
+        ra, rb = strip_ends(centre + offset * A[:, 0] if offset else centre, A, model.strip_length_m)
         return ra, rb, A[:, 2]
 
 
+def per_head(slots: list[tuple[int, int]], n_pantographs: int, per_strip: list[tuple]) -> list[tuple]:
+    """Per pantograph (force per wire, lateral contact position, force per strip) from
+    per strip slot (pantograph, strip) (force per wire, lateral, wires crossing): the
+    strips' sums, the lateral weighted by the strips' forces."""
+    out = []
+    for j in range(n_pantographs):
+        mine = [c for (k, _), c in zip(slots, per_strip) if k == j]
+        forces = [float(c[0].sum()) for c in mine]
+        total = sum(forces)
+        lateral = mine[0][1] if len(mine) == 1 else \
+            (sum(f * c[1] for f, c in zip(forces, mine)) / total if total > 0 else float(np.mean([c[1] for c in mine])))
+        out.append((mine[0][0] if len(mine) == 1 else sum(c[0] for c in mine), lateral, forces))
+    return out
+
+
 class PantographBDF:
-    """The reference's pantograph: the chain's n masses' heights z (n,) above the base along
-    zeta_0 [m] in their own equations (module docstring), integrated by scipy's BDF with
-    steps no longer than the catenary's. The contact force it feels is extrapolated
-    linearly from the last two catenary steps (f_hist: (t, force) newest first), clipped
-    at zero."""
+    """The reference's pantograph: its n masses' heights z (n,) above the base along zeta_0
+    [m] in their own equations (module docstring), integrated by scipy's BDF with steps no
+    longer than the catenary's. Each stage joins a mass to its parent (the model's parents:
+    a chain, a two-strip head's strips on the head); `strips` the masses the wire touches.
+    The contact force each strip feels is extrapolated linearly from the last two catenary
+    steps (f_hist: (t, forces per strip) newest first), clipped at zero."""
 
     def __init__(self, state: StaticState, model, passage, z3_m: float, force_N: float):
         """passage: the pantograph's own passage; z3_m [m], force_N [N]: its static start."""
@@ -433,11 +462,16 @@ class PantographBDF:
             self._track_base(state, model, passage)
         _, A0 = base_pose(st, model, passage.start_m)
         n, gap = len(model.m), 0.15
-        self.z_ref = np.array([z3_m - (n - 1 - i) * gap for i in range(n)])
+        self.parents, self.strips = np.asarray(model.parents), np.asarray(model.contact_dofs)
+        depth = np.zeros(n, int)  # the stages below each mass
+        for i, parent in enumerate(self.parents):
+            depth[i] = depth[parent] + 1 if parent >= 0 else 0
+        self.z_ref = z3_m - gap * (depth.max() - depth)
         F = force_N
         self.pre = model.stage_preloads(F, G * A0[2, 2])
-        self.lengths = np.diff(np.concatenate([[0.0], self.z_ref]))
-        self.f_hist = [(0.0, F), (-passage.dt_s, F)]  # (t, force), newest first
+        self.lengths = self.z_ref - self._below(self.z_ref)
+        share = np.full(len(self.strips), F / len(self.strips))
+        self.f_hist = [(0.0, share), (-passage.dt_s, share)]  # (t, force per strip), newest first
         y0 = np.concatenate([self.z_ref, np.zeros(n)])
         self.ode = BDF(self._rhs, 0.0, y0, t_bound=passage.duration_s + 2 * passage.dt_s, max_step=passage.dt_s, rtol=1e-8,
                        atol=1e-10)
@@ -474,21 +508,29 @@ class PantographBDF:
         self.base_acc = CubicSpline(t, acc)
         self.omega2 = CubicSpline(t, np.einsum("ij,ij->i", dzeta, dzeta))
 
+    def _below(self, z):
+        """Each stage's lower end (n,): its parent's value of z (0 for the base)."""
+        return np.concatenate([[0.0], z])[self.parents + 1]
+
     def _force_at(self, t):
         (t1, f1), (t0, f0) = self.f_hist
-        return max(0.0, f1 + (f1 - f0) * (t - t1) / (t1 - t0))
+        return np.maximum(0.0, f1 + (f1 - f0) * (t - t1) / (t1 - t0))
 
     def _rhs(self, t, y):
         p = self.model
         n = len(p.m)
         z, zd = y[:n], y[n:]
-        L = np.diff(np.concatenate([[0.0], z]))
-        Ld = np.diff(np.concatenate([[0.0], zd]))
+        L = z - self._below(z)
+        Ld = zd - self._below(zd)
         P = self.pre + p.k * (self.lengths - L) - p.c * Ld  # stage compressions, pushing apart
-        F = P - np.append(P[1:], self._force_at(t))  # each mass: its stage below pushes up, the one above down
+        F = P.copy()  # each mass: its stage below pushes up, those above push down
+        for i, parent in enumerate(self.parents):
+            if parent >= 0:
+                F[parent] -= P[i]
+        F[self.strips] -= self._force_at(t)
         F[0] += p.uplift_N
         if p.aero_N:
-            F[-1] += p.aero_N  # the aerodynamic uplift on the head
+            F[self.strips] += p.aero_N / len(self.strips)  # the aerodynamic uplift on the strips
         acc = F / p.m - self.base_acc(t) + z * self.omega2(t)
         return np.concatenate([zd, acc])
 
@@ -501,10 +543,10 @@ class PantographBDF:
                 raise SimulationError(f"pantograph BDF failed at t = {ode.t:.4f} s: {msg}")
         self.dense = ode.dense_output()
 
-    def head_at(self, t: float) -> float:
-        """The head's height above the base along zeta_0 at t [m] (dense output)."""
+    def head_at(self, t: float) -> np.ndarray:
+        """The strips' heights above the base along zeta_0 at t (S,) [m] (dense output)."""
         dense, ode = self.dense, self.ode
         if dense.t_max < t - 1e-14 or dense.t_min > t + 1e-14:
             dense = self.dense = ode.dense_output()
-        head = len(self.model.m) - 1
-        return float(dense(t)[head]) if dense.t_min <= t <= dense.t_max + 1e-14 else float(ode.y[head])
+        y = dense(t) if dense.t_min <= t <= dense.t_max + 1e-14 else ode.y
+        return np.array([float(y[d]) for d in self.strips])

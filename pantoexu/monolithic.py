@@ -168,7 +168,8 @@ class MonolithicModel:
                                                    start.of_pantograph(k), o.jacobian, o.stage_gap_m,
                                                    self.time_offset_s))
             self.contacts.append(ContactPart(st, passage, self.catenary, o.marker_margin_m, o.marker_reach_m,
-                                             start.rigid_wire, not self._solving_loads, start.of_contact(k)))
+                                             start.rigid_wire, not self._solving_loads, start.of_contact(k),
+                                             model.strips))
         self.pantograph, self.contact = self.pantographs[0], self.contacts[0]
         self.droppers = DropperPart(st, self.catenary, o.droppers, self.passage.dt_s, ~start.contact.taut,
                                     handover.drop_applied if handover is not None else None)
@@ -286,9 +287,10 @@ class MonolithicModel:
             exu.config.printToConsole = console
 
     def _run(self, wall_s: float) -> Run:
-        t, force, lateral, arm, wire_force = self.record.recorder.trimmed()
+        t, force, lateral, arm, wire_force, strip_force = self.record.recorder.trimmed()
         case, passage = self.state.case, self.passage
-        return train_run(passage, [p.F0 for p in self.pantograph_models], t, force, lateral, wire_force, case=case.name,
+        return train_run(passage, [p.F0 for p in self.pantograph_models], t, force, lateral, wire_force, strip_force,
+                         [p.strips for p in self.pantograph_models], case=case.name,
                          solver="exudyn", speed_kmh=case.run.speed_kmh, dt_s=passage.dt_s,
                          dofs=len(self.mbs.systemData.GetODE2Coordinates()), window_m=case.run.window_m,
                          filter_hz=case.run.filter_hz, arm_s_m=self.catenary.arm_s_m, arm_dz=arm, wall_time_s=wall_s,

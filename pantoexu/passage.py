@@ -119,24 +119,43 @@ def lead_start_m(state: StaticState) -> float:
     return case_start_m(state) + state.case.max_offset_m
 
 
-def rigid_wire_head_height(state: StaticState, pantograph: Pantograph, passage: Passage, s: float,
-                           u: np.ndarray | None = None):
-    """Head position z3 along zeta_0 above the base at s pressing F0 on the wire u
-    (default: the static state) held rigid, and the lowest wire's contact point."""
+def strip_penetration_m(pantograph: Pantograph, force_N, contact_stiffness: float):
+    """Each strip's penetration [m] with the head pressing force_N, shared equally by its
+    strips (static, on a level wire)."""
+    return penetration_m(force_N / pantograph.strips, contact_stiffness)
+
+
+def strip_contacts(state: StaticState, pantograph: Pantograph, passage: Passage, s: float,
+                   u: np.ndarray | None = None) -> tuple[float, list, np.ndarray]:
+    """Strips' position z3 along zeta_0 above the base at s (all strips at one height)
+    pressing F0 (shared equally) on the wire u (default: the static state) held rigid;
+    per strip (wire, contact point) of the lowest wire under it; zeta_0."""
     r0, A = base_pose(state, pantograph, s)
     zeta = A[:, 2]
     u = state.u if u is None else u
     z3 = state.case.catenary.contact_wire_height_m - pantograph.roof_height_m
     for _ in range(3):
-        ra, rb = pantograph.strip_ends(r0 + z3 * zeta, A)
-        hits = [(w, contact(w, global_dofs(w), u, ra, rb, zeta, passage.contact_stiffness,
-                            passage.wire_radius_m, 0)) for w in passage.wires]
-        hits = [h for h in hits if h[1] is not None and h[1].on_strip]
-        if not hits:
-            raise SimulationError(f"no contact wire above the pantograph at s = {s:.1f} m")
-        wire, top = min(hits, key=lambda h: h[1].gap_m)  # the lowest wire touches first
-        z3 += top.gap_m + penetration_m(pantograph.F0, passage.contact_stiffness)
-    return z3, wire, top, zeta
+        under = []
+        for strip in range(pantograph.strips):
+            ra, rb = pantograph.strip_ends(r0 + z3 * zeta, A, strip)
+            hits = [(w, contact(w, global_dofs(w), u, ra, rb, zeta, passage.contact_stiffness,
+                                passage.wire_radius_m, 0)) for w in passage.wires]
+            hits = [h for h in hits if h[1] is not None and h[1].on_strip]
+            if not hits:
+                raise SimulationError(f"no contact wire above the pantograph at s = {s:.1f} m")
+            under.append(min(hits, key=lambda h: h[1].gap_m))  # the lowest wire touches first
+        gap = under[0][1].gap_m if len(under) == 1 else float(np.mean([cp.gap_m for _, cp in under]))
+        z3 += gap + strip_penetration_m(pantograph, pantograph.F0, passage.contact_stiffness)
+    return z3, under, zeta
+
+
+def rigid_wire_head_height(state: StaticState, pantograph: Pantograph, passage: Passage, s: float,
+                           u: np.ndarray | None = None):
+    """Strips' position z3 along zeta_0 above the base at s pressing F0 on the wire u
+    (default: the static state) held rigid, and the first strip's lowest wire's contact
+    point (strip_contacts: every strip's)."""
+    z3, under, zeta = strip_contacts(state, pantograph, passage, s, u)
+    return z3, under[0][0], under[0][1], zeta
 
 
 def working_height_m(state: StaticState, pantograph: Pantograph, passage: Passage) -> float:
@@ -146,19 +165,19 @@ def working_height_m(state: StaticState, pantograph: Pantograph, passage: Passag
     run starts; where the wire hangs lower (pre-sag), the frame spring gives
     k_s x (working height - head height) more."""
     return (state.case.catenary.contact_wire_height_m - pantograph.roof_height_m - passage.wire_radius_m
-            + penetration_m(pantograph.F0, passage.contact_stiffness))
+            + strip_penetration_m(pantograph, pantograph.F0, passage.contact_stiffness))
 
 
 def rigid_wire_start(state: StaticState, pantograph: Pantograph, passage: Passage, s: float) -> tuple[float, float]:
     """The static force [N] and head height z3 [m] of the pantograph pressed on the static
-    wire held rigid at s: F = F0 - k_s (z3 - z3_work) with the penetration F / K, so
-    F = (F0 - k_s (z3_F0 - F0 / K - z3_work)) / (1 + k_s / K), z3_F0 the head's height
-    pressing F0."""
+    wire held rigid at s: F = F0 - k_s (z3 - z3_work) with the penetration F / (S K) (S
+    strips), so F = (F0 - k_s (z3_F0 - F0 / (S K) - z3_work)) / (1 + k_s / (S K)), z3_F0 the
+    head's height pressing F0."""
     z3_f0 = rigid_wire_head_height(state, pantograph, passage, s)[0]
     k_s, K = pantograph.static_stiffness_N_per_m, passage.contact_stiffness
-    touch = z3_f0 - penetration_m(pantograph.F0, K)
-    F = (pantograph.F0 - k_s * (touch - working_height_m(state, pantograph, passage))) / (1.0 + k_s / K)
-    return F, touch + penetration_m(F, K)
+    touch = z3_f0 - strip_penetration_m(pantograph, pantograph.F0, K)
+    F = (pantograph.F0 - k_s * (touch - working_height_m(state, pantograph, passage))) / (1.0 + k_s / (pantograph.strips * K))
+    return F, touch + strip_penetration_m(pantograph, F, K)
 
 
 @dataclass(frozen=True)
@@ -200,11 +219,13 @@ def quasi_static_contact(state: StaticState, pantographs, passage: Passage, s: f
     slacken)."""
     pantographs = (pantographs,) if isinstance(pantographs, Pantograph) else tuple(pantographs)
     b, z3_rigid = [], []
-    for pantograph in pantographs:
-        z3, wire, cp, zeta = rigid_wire_head_height(state, pantograph, passage, s - pantograph.offset_m)
-        dofs = node_dofs(wire.nodes[cp.element:cp.element + 2])
+    for pantograph in pantographs:  # b: the unit head force, shared equally by the strips
+        z3, under, zeta = strip_contacts(state, pantograph, passage, s - pantograph.offset_m)
         bk = np.zeros(len(state.u))
-        bk[dofs.ravel()] = nodal_load(wire, cp.element, cp.xi, zeta)
+        for wire, cp in under:
+            dofs = node_dofs(wire.nodes[cp.element:cp.element + 2])
+            load = nodal_load(wire, cp.element, cp.xi, zeta)
+            bk[dofs.ravel()] += load if len(under) == 1 else load / len(under)
         b.append(bk)
         z3_rigid.append(z3)
     drop = state.droppers
@@ -224,7 +245,8 @@ def quasi_static_contact(state: StaticState, pantographs, passage: Passage, s: f
         for Fk, bk in zip(F[1:], b[1:]):
             load = load + Fk * bk
         sol = solve_static(K_wires, f_wires + load, state.fixed, drop, state.l0_m, taut, factors=factors)
-        rise = np.array([float(bk @ (sol.u - state.u)) for bk in b]) + penetration_m(F0 - F, K_pen)
+        rise = np.array([float(bk @ (sol.u - state.u)) for bk in b]) \
+            + np.array([strip_penetration_m(p, f0 - f, K_pen) for p, f0, f in zip(pantographs, F0, F)])
         return sol, rise
 
     for _ in range(iterations):
@@ -261,7 +283,9 @@ class Run:
     contact force), lateral [m] (contact point on the strip, left +), arm_dz [m]
     (T, A): vertical displacement of the CW at each steady arm relative to static;
     wire_force [N] (T, W): the contact force of each contact wire (one per section, in
-    section order; more than one is non-zero only in an overlap).
+    section order; more than one is non-zero only in an overlap), all strips' together;
+    strip_force [N] (T, S): each strip's force (the leading strip first) of a head with
+    more than one (None for one strip). force is the head's total (what EN 50317 measures).
 
     A train's run describes its leading pantograph so (offset_m 0); `followers` holds the
     others' runs, in order, each with its own s, force, lateral and wire_force, its
@@ -290,6 +314,7 @@ class Run:
     # passage's time (one series over the whole passage, a moving window's pieces joined)
     sensors: dict = field(default_factory=dict)
     offset_m: float = 0.0
+    strip_force: np.ndarray | None = None
     followers: tuple["Run", ...] = ()
 
     @property
@@ -297,15 +322,18 @@ class Run:
         return (self,) + tuple(self.followers)
 
 
-def train_run(passage: Passage, uplift_N, t, force, lateral, wire_force, **fields) -> Run:
+def train_run(passage: Passage, uplift_N, t, force, lateral, wire_force, strip_force=None, strips=None,
+              **fields) -> Run:
     """A Run of every pantograph of `passage` from a Recorder's arrays (force, lateral
-    (T, P), wire_force (T, P, W)): the leading one's with the others as its followers.
-    uplift_N (P,): each one's static uplift; fields: Run's other fields."""
+    (T, P), wire_force (T, P, W), strip_force (T, P, S) or None): the leading one's with the
+    others as its followers. uplift_N (P,): each one's static uplift; strips (P,): how many
+    strips each head has (None: one each); fields: Run's other fields."""
     def one(k, **extra):
         off = passage.offsets_m[k]
+        n_strips = strips[k] if strips is not None else 1
         return Run(t=t, s=passage.s_at(t) - off if off else passage.s_at(t), force=force[:, k],
                    lateral=lateral[:, k], wire_force=wire_force[:, k], uplift_force_N=float(uplift_N[k]),
-                   offset_m=off, **fields, **extra)
+                   offset_m=off, strip_force=strip_force[:, k, :n_strips] if n_strips > 1 else None, **fields, **extra)
     lead = one(0)
     if len(passage.offsets_m) > 1:
         lead.followers = tuple(replace(one(k), info={}, snapshots=None, sensors={})
@@ -315,29 +343,36 @@ def train_run(passage: Passage, uplift_N, t, force, lateral, wire_force, **field
 
 class Recorder:
     """Preallocated arrays filled step by step: force, lateral (n, P), wire_force (n, P, W)
-    of P pantographs, arm_dz (n, A)."""
+    of P pantographs, arm_dz (n, A); with heads of up to `strips` strips, strip_force
+    (n, P, strips)."""
 
-    def __init__(self, n: int, n_arms: int, n_wires: int, n_pantographs: int = 1):
+    def __init__(self, n: int, n_arms: int, n_wires: int, n_pantographs: int = 1, strips: int = 1):
         self.t = np.full(n, np.nan)
         self.force = np.full((n, n_pantographs), np.nan)
         self.lateral = np.full((n, n_pantographs), np.nan)
         self.arm_dz = np.full((n, n_arms), np.nan)
         self.wire_force = np.full((n, n_pantographs, n_wires), np.nan)
+        self.strip_force = np.zeros((n, n_pantographs, strips)) if strips > 1 else None
         self.k = 0
 
-    def add(self, t, wire_force, lateral, arm_dz):
-        """wire_force (P, W) [N], lateral (P,) [m] of each pantograph, arm_dz (A,) [m]."""
+    def add(self, t, wire_force, lateral, arm_dz, strip_force=None):
+        """wire_force (P, W) [N], lateral (P,) [m] of each pantograph, arm_dz (A,) [m];
+        strip_force: each pantograph's force per strip (P lists) [N], with several strips."""
         k = self.k
         self.t[k], self.lateral[k] = t, lateral
         self.wire_force[k] = wire_force
         self.force[k] = [sum(w) for w in wire_force]
         self.arm_dz[k] = arm_dz
+        if self.strip_force is not None:
+            for p, forces in enumerate(strip_force):
+                self.strip_force[k, p, :len(forces)] = forces
         self.k += 1
 
     def trimmed(self):
-        """t, force, lateral, arm_dz, wire_force up to the last recorded step."""
+        """t, force, lateral, arm_dz, wire_force, strip_force up to the last recorded step."""
         k = self.k
-        return self.t[:k], self.force[:k], self.lateral[:k], self.arm_dz[:k], self.wire_force[:k]
+        strips = self.strip_force[:k] if self.strip_force is not None else None
+        return self.t[:k], self.force[:k], self.lateral[:k], self.arm_dz[:k], self.wire_force[:k], strips
 
 
 class SnapshotRecorder:

@@ -130,20 +130,26 @@ def time_series(run: Run) -> dict[str, np.ndarray]:
     t_s [s], s_m [m] the pantograph's position, force_raw_N and force_filtered_N [N],
     strip_lateral_m [m] the contact point on the strip (left +), arm_<s>m_dz_m [m] the
     contact wire's vertical displacement at each steady arm, and with several contact
-    wires (an overlap) wire<i>_force_raw_N [N]. These are the leading pantograph's; a
-    train's others follow as pantograph<k>_s_m, _force_raw_N, _force_filtered_N,
-    _strip_lateral_m (and _wire<i>_force_raw_N), k = 1, 2, ... in order."""
+    wires (an overlap) wire<i>_force_raw_N [N], and with a head of several strips
+    strip<j>_force_raw_N [N] (j = 0 the leading strip; force_raw_N is their sum). These are
+    the leading pantograph's; a train's others follow as pantograph<k>_s_m, _force_raw_N,
+    _force_filtered_N, _strip_lateral_m (and _wire<i>_force_raw_N, _strip<j>_force_raw_N),
+    k = 1, 2, ... in order."""
     cols = {"t_s": run.t, "s_m": run.s, "force_raw_N": run.force, "force_filtered_N": filtered_force(run),
             "strip_lateral_m": run.lateral}
     cols.update({f"arm_{s:.0f}m_dz_m": run.arm_dz[:, i] for i, s in enumerate(run.arm_s_m)})
     if run.wire_force.shape[1] > 1:
         cols.update({f"wire{i}_force_raw_N": run.wire_force[:, i] for i in range(run.wire_force.shape[1])})
+    if run.strip_force is not None:
+        cols.update({f"strip{j}_force_raw_N": run.strip_force[:, j] for j in range(run.strip_force.shape[1])})
     for k, p in enumerate(run.followers, start=1):
         pre = f"pantograph{k}_"
         cols.update({pre + "s_m": p.s, pre + "force_raw_N": p.force, pre + "force_filtered_N": filtered_force(p),
                      pre + "strip_lateral_m": p.lateral})
         if p.wire_force.shape[1] > 1:
             cols.update({f"{pre}wire{i}_force_raw_N": p.wire_force[:, i] for i in range(p.wire_force.shape[1])})
+        if p.strip_force is not None:
+            cols.update({f"{pre}strip{j}_force_raw_N": p.strip_force[:, j] for j in range(p.strip_force.shape[1])})
     return cols
 
 

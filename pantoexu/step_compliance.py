@@ -177,6 +177,7 @@ class ContactLoad:
     element: ElementLoad
     xi: float
     pantograph: int = 0  # whose head it pushes (contacts of one head are coupled through it)
+    strip: int = 0  # which of that head's strips
 
 
 @dataclass
@@ -217,8 +218,8 @@ class StepCompliance:
         self.pos[free] = np.arange(len(free))
         self.dof_xyz = model_catenary.xyz[free // 6]
         pantographs = (pantographs,) if isinstance(pantographs, Pantograph) else tuple(pantographs)
-        # each head's compliance within a step [m/N]
-        self.heads = [p.head_step_compliance(h, beta, gamma) for p in pantographs]
+        # each head's strips' compliances within a step (S, S) [m/N]
+        self.heads = [p.strip_step_compliance(h, beta, gamma) for p in pantographs]
         self._elements = Recent(o.elements_kept)
         self._droppers = Recent(o.droppers_kept)
         # per kind of load ("element", "dropper"): a dropper's response reaches about twice
@@ -305,7 +306,7 @@ class StepCompliance:
         for k, ck in enumerate(contacts):
             infl = ck.element.influence
             for j, cj in enumerate(contacts):
-                head = self.heads[ck.pantograph] if cj.pantograph == ck.pantograph else 0.0
+                head = self.heads[ck.pantograph][cj.strip, ck.strip] if cj.pantograph == ck.pantograph else 0.0
                 if j == k:  # phi^T (W^T S^-1 W) phi
                     C[k, k] = phi[k] @ infl.own @ phi[k] + head
                 else:

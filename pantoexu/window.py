@@ -185,10 +185,15 @@ def _joined(runs: list[Run], cuts: list[int], dt: float, dofs: int, wall: float,
         arrays = [getattr(r if k is None else r.followers[k], name) for r in parts]
         return np.concatenate([arrays[0]] + [x[1:] for x in arrays[1:]])
 
+    def strips(k=None):
+        return joined("strip_force", k) if (runs[0] if k is None else runs[0].followers[k]).strip_force is not None \
+            else None
+
     t, arm_dz = joined("t"), joined("arm_dz")
     followers = tuple(dataclasses.replace(f, dofs=dofs, t=t, s=joined("s", k), force=joined("force", k),
                                           lateral=joined("lateral", k), arm_dz=arm_dz, wire_force=joined("wire_force", k),
-                                          wall_time_s=wall) for k, f in enumerate(runs[0].followers))
+                                          strip_force=strips(k), wall_time_s=wall)
+                      for k, f in enumerate(runs[0].followers))
 
     info = dict(runs[0].info)
     sensors = _joined_sensors([r.sensors for r in runs])
@@ -196,7 +201,8 @@ def _joined(runs: list[Run], cuts: list[int], dt: float, dofs: int, wall: float,
     info["dynamic_spans"] = {"behind": spans[0], "ahead": spans[1], "sponge": options.sponge_spans,
                              "sponge_1ps": options.sponge_1ps, "windows": len(runs), "setup_s": setup_s}
     return dataclasses.replace(runs[0], dofs=dofs, t=t, s=joined("s"), force=joined("force"), lateral=joined("lateral"),
-                               arm_dz=arm_dz, wire_force=joined("wire_force"), wall_time_s=wall, info=info,
+                               arm_dz=arm_dz, wire_force=joined("wire_force"), strip_force=strips(), wall_time_s=wall,
+                               info=info,
                                snapshots=None, followers=followers, sensors=sensors)
 
 

@@ -303,7 +303,7 @@ def test_contact_loads_exist_only_along_the_passage(short_state):
     far = int(np.flatnonzero(x < 60.0)[-1])
     cp = ContactPoint(far, 0.5, 0.0, -1e-3, 50.0, np.zeros(3), np.ones(12), True)
     with pytest.raises(SimulationError, match="outside the stretch"):
-        m.contact.apply([cp], np.array([0.0, 0.0, 1.0]), m.pantograph.head_force)
+        m.contact.apply([cp], np.array([0.0, 0.0, 1.0]), m.pantograph.strip_forces)
 
 
 def test_users_sensors_through_the_hook_read_the_models_coordinates(short_state):

@@ -19,7 +19,7 @@ def test_one_mass_frequency_response_and_step_compliance():
     w = 2 * np.pi * f
     assert np.allclose(p.frequency_response(f), 1 / (5e3 - w**2 * 10.0 + 1j * w * 30.0), rtol=1e-12)
     h, b, g = 1e-3, NEWMARK_BETA, NEWMARK_GAMMA
-    assert p.head_step_compliance(h, b, g) == pytest.approx(1 / (5e3 + g / (b * h) * 30.0 + 10.0 / (b * h * h)),
+    assert p.strip_step_compliance(h, b, g)[0, 0] == pytest.approx(1 / (5e3 + g / (b * h) * 30.0 + 10.0 / (b * h * h)),
                                                             rel=1e-12)
 
 

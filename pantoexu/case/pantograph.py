@@ -9,8 +9,8 @@ from pathlib import Path
 
 from .fields import Reader
 from .files import read_toml
-from .schema import (MAX_STAGE_STROKE_M, MAX_STAGES, MIN_PANTOGRAPH_SPACING_M, SHORT_FORM, CaseError, PantographSpec,
-                     PantographStage)
+from .schema import (MAX_STAGE_STROKE_M, MAX_STAGES, MAX_STRIP_SPACING_M, MIN_PANTOGRAPH_SPACING_M, SHORT_FORM, CaseError,
+                     HeadSpec, PantographSpec, PantographStage)
 
 
 def read_pantographs(r: Reader) -> tuple[PantographSpec, ...]:
@@ -54,6 +54,7 @@ def _read_pantograph(r: Reader) -> PantographSpec:
                                  why="a pantograph's aerodynamic uplift is tens of newtons at speed"),
         aerodynamic_b_N_per_kmh2=r.number("aerodynamic_b_N_per_kmh2", 0.0, min=-0.01, max=0.01,
                                           why="the TSI's mean-force curve rises by 0.00097 N/(km/h)^2"),
+        head=_read_head(r.sub("head")) if r.has("head") else None,
     )
     for name, stage in list(zip(springs, stages))[1:]:  # the frame's spring (the first) carries none of it
         stroke = p.static_force_N / stage.stiffness_N_per_m
@@ -63,6 +64,20 @@ def _read_pantograph(r: Reader) -> PantographSpec:
                          f"stages hold the static force within {MAX_STAGE_STROKE_M:g} m")
     r.finish()
     return p
+
+
+def _read_head(r: Reader) -> HeadSpec:
+    """[pantograph.head]: strips (1 or 2) on their own suspensions, strip_spacing_m apart
+    along the track, each strip's mass_kg, stiffness_N_per_m and damping_Ns_per_m."""
+    strips = r.number("strips", integer=True, min=1, max=2, why="a head carries one or two collector strips")
+    spacing = r.number("strip_spacing_m", 0.0 if strips == 1 else ..., min=0.0, max=MAX_STRIP_SPACING_M,
+                       why="a head's two strips are a few decimetres apart")
+    if strips == 1 and spacing != 0.0:
+        raise r.fail("strip_spacing_m", spacing, "0 for a head with one strip (strips = 1)")
+    strip = PantographStage(r.number("mass_kg", **_MASS), r.number("stiffness_N_per_m", **_STAGE),
+                            r.number("damping_Ns_per_m", **_DAMPER))
+    r.finish()
+    return HeadSpec(strips, spacing, strip)
 
 
 def _read_stages(r: Reader) -> tuple[tuple[PantographStage, ...], list[str]]:

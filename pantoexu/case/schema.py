@@ -15,6 +15,7 @@ from typing import Any
 MAX_STAGE_STROKE_M = 0.1
 # the most stages a lumped pantograph model may have (two to four are usual: method.md 13)
 MAX_STAGES = 5
+MAX_STRIP_SPACING_M = 1.0  # between a head's two collector strips along the track [m]
 # the range of a steady arm's support stiffness per direction [N/m] (registration hardware)
 MIN_SUPPORT_STIFFNESS, MAX_SUPPORT_STIFFNESS = 1e2, 1e9
 # the largest damping of that support per direction [N s/m] and mass at its hinge [kg]
@@ -255,6 +256,18 @@ class PantographStage:
 
 
 @dataclass(frozen=True)
+class HeadSpec:
+    """A head whose collector strips sit on their own suspensions (method.md 13): `strips`
+    (1 or 2) identical strips, each `strip` (its mass [kg], and the spring [N/m] and damper
+    [N s/m] joining it to the head, the last stage), strip_spacing_m [m] apart along the
+    track (0 for one). No pitch: each strip moves along the base normal only."""
+
+    strips: int
+    strip_spacing_m: float
+    strip: PantographStage
+
+
+@dataclass(frozen=True)
 class PantographSpec:
     """A lumped-mass pantograph (method.md 7, 13): its stages from the base to the head
     (1 to MAX_STAGES; a case's m1_kg ... c3_Ns_per_m are the three-stage short form, and
@@ -272,6 +285,8 @@ class PantographSpec:
     # TSI's mean-force curve is written), for the direction of travel being run
     aerodynamic_a_N: float = 0.0
     aerodynamic_b_N_per_kmh2: float = 0.0
+    # [pantograph.head]: strips on their own suspensions; None: one strip fixed on the last stage
+    head: HeadSpec | None = None
 
     def aerodynamic_N(self, speed_kmh: float) -> float:
         """The aerodynamic uplift on the head at speed_kmh [N]."""

@@ -17,6 +17,9 @@ def _pantograph_data(p: PantographSpec) -> dict:
     for key in ("aerodynamic_a_N", "aerodynamic_b_N_per_kmh2"):  # the default (none) is not written
         if d[key] == 0.0:
             del d[key]
+    head = d.pop("head")
+    if head is not None:
+        d["head"] = {"strips": head["strips"], "strip_spacing_m": head["strip_spacing_m"], **head["strip"]}
     if len(p.stages) == 3:
         return {key: getattr(p, key) for key in SHORT_FORM} | d
     return {"stages": list(stages)} | d

@@ -13,14 +13,16 @@ from ..constants import G
 
 
 @njit(cache=True)
-def head_step(q, v, a, g, ref, k, c, length0, axial, m, zj, turn, r_b, rows, offsets, zeta, inverse, base_k):
-    """PantographPart.head_step's arithmetic for a chain of n masses: g (n + 1, 3) the
-    ODE2 indices and ref (n + 1, 3) the reference positions of the base and the masses
-    (the last the head); k, c, length0 (n,) the stages, axial (n,) the forces along zeta
-    on the masses (preloads, uplift); zj the joints' free direction, turn (n, 3) the turn
-    loads, r_b the base's step end,
-    rows (2, 3) and offsets (2,) the head's held joint, inverse (n,) the head's row of
-    the pantograph's step matrix inverse, base_k the base stage's step stiffness."""
+def head_step(q, v, a, g, ref, parents, k, c, length0, axial, m, zj, turn, r_b, rows, offsets, strips, zeta, inverse,
+              base_k):
+    """PantographPart.head_step's arithmetic for a tree of n masses: g (n + 1, 3) the
+    ODE2 indices and ref (n + 1, 3) the reference positions of the base and the masses;
+    parents (n,) each mass's stage's lower end (-1 the base); k, c, length0 (n,) the
+    stages, axial (n,) the forces along zeta on the masses (preloads, uplift); zj the
+    joints' free direction, turn (n, 3) the turn loads, r_b the base's step end, rows (2, 3)
+    the held joints' rows, offsets (S, 2) the strips' held joints' offsets, strips (S,)
+    the strips' masses, inverse (S, n) the strips' rows of the pantograph's step matrix
+    inverse, base_k the base stage's step stiffness. Returns each strip's step (S,)."""
     n = len(k)
     P = np.empty((n + 1, 3))
     V = np.empty((n + 1, 3))
@@ -29,27 +31,37 @@ def head_step(q, v, a, g, ref, k, c, length0, axial, m, zj, turn, r_b, rows, off
             P[i, j] = ref[i, j] + q[g[i, j]]
             V[i, j] = v[g[i, j]]
     along = zeta[0] * zj[0] + zeta[1] * zj[1] + zeta[2] * zj[2]
-    tension = np.zeros(n + 1)  # the stages' forces along zj (tension positive; none above the head)
+    tension = np.zeros(n)  # the stages' forces along zj (tension positive)
+    above = np.zeros(n)  # the stages above each mass: their tensions pull it up
     for s in range(n):
+        lower = parents[s] + 1
         stretch, rate = -length0[s] * along, 0.0
         for j in range(3):
-            stretch += (P[s + 1, j] - P[s, j]) * zj[j]
-            rate += (V[s + 1, j] - V[s, j]) * zj[j]
+            stretch += (P[s + 1, j] - P[lower, j]) * zj[j]
+            rate += (V[s + 1, j] - V[lower, j]) * zj[j]
         tension[s] = k[s] * stretch + c[s] * rate
-    step = 0.0
+        if parents[s] >= 0:
+            above[parents[s]] += tension[s]
+    R = np.empty(n)
     for i in range(n):
         acc = a[g[i + 1, 0]] * zj[0] + a[g[i + 1, 1]] * zj[1] + a[g[i + 1, 2]] * zj[2]
-        R = tension[i + 1] - tension[i] + axial[i] * along - m[i] * (G * zj[2] + acc) \
+        R[i] = above[i] - tension[i] + axial[i] * along - m[i] * (G * zj[2] + acc) \
             + turn[i, 0] * zj[0] + turn[i, 1] * zj[1] + turn[i, 2] * zj[2]
         if i == 0:
-            R += base_k * ((r_b[0] - P[0, 0]) * zeta[0] + (r_b[1] - P[0, 1]) * zeta[1]
-                           + (r_b[2] - P[0, 2]) * zeta[2])
-        step += inverse[i] * R
-    for r in range(rows.shape[0]):  # the head's move onto its joint's line, across the held rows
-        off = rows[r, 0] * (r_b[0] - P[n, 0]) + rows[r, 1] * (r_b[1] - P[n, 1]) + rows[r, 2] * (r_b[2] - P[n, 2]) \
-            - offsets[r]
-        step += off * (rows[r, 0] * zeta[0] + rows[r, 1] * zeta[1] + rows[r, 2] * zeta[2])
-    return step
+            R[i] += base_k * ((r_b[0] - P[0, 0]) * zeta[0] + (r_b[1] - P[0, 1]) * zeta[1]
+                              + (r_b[2] - P[0, 2]) * zeta[2])
+    out = np.zeros(len(strips))
+    for d in range(len(strips)):
+        step = 0.0
+        for i in range(n):
+            step += inverse[d, i] * R[i]
+        p = strips[d] + 1
+        for r in range(rows.shape[0]):  # the strip's move onto its joint's line, across the held rows
+            off = rows[r, 0] * (r_b[0] - P[p, 0]) + rows[r, 1] * (r_b[1] - P[p, 1]) + rows[r, 2] * (r_b[2] - P[p, 2]) \
+                - offsets[d, r]
+            step += off * (rows[r, 0] * zeta[0] + rows[r, 1] * zeta[1] + rows[r, 2] * zeta[2])
+        out[d] = step
+    return out
 
 
 @njit(cache=True)

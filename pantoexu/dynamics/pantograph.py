@@ -1,7 +1,8 @@
 """The pantograph in the Exudyn system: base, its chain of masses on prismatic joints, stages.
 
-The model is any pantographs.Pantograph: its masses, its chain's springs and dampers,
-its preloads and its head (the last mass) are read through that interface.
+The model is any pantographs.Pantograph: its masses, its stages' springs and dampers
+(each joining a DOF to its parent: a chain, and a two-strip head's strips on the head),
+its preloads, its head and its strips are read through that interface.
 
 - Base: a point whose motion is prescribed along the track (dynamics.base_motion).
 - Masses m1 ... mn (mn the head) as points: each is held on the line base + z zeta(t)
@@ -10,11 +11,12 @@ its preloads and its head (the last mass) are read through that interface.
   loads set every step (`before_step`). No rotational coordinates: the masses only
   translate along zeta, so the joints' reaction moments do not enter the contact
   dynamics and the mass matrix stays constant.
-- Stages: linear Cartesian spring-dampers k_i, c_i between consecutive points, their
+- Stages: linear Cartesian spring-dampers k_i, c_i between each point and its parent, their
   rest offset turned with zeta (their Jacobian never goes stale), preloaded for static
   equilibrium at the start's contact force; the uplift on m1 along zeta; gravity.
-- The head carries a force load (`head_force`): the contact's (dynamics.contact_loads) or a
-  prescribed one.
+- Each strip carries a force load (`strip_forces`): the contact's (dynamics.contact_loads)
+  or a prescribed one. The strips are points on the base's normal line; their offsets
+  along the track (Pantograph.strip_offsets_m) place them for the contact only (no pitch).
 
 Frames: all coordinates are global (x along the initial track tangent, z up).
 """
@@ -56,9 +58,10 @@ class PantographPart(Part):
     """The pantograph's Exudyn items and its work before every step.
 
     After add_to: `base` and `bodies` (Exudyn mass-point object numbers: the base, then
-    m1 ... mn), `head_marker` (a body marker at the head, the strip centre), `head_force` (its
-    force load); after index: `chain_xyz` (n + 1, 3) ODE2 indices and `chain_ref` (n + 1, 3)
-    reference positions of the base and the masses, `head_xyz`, `head_ref` (the head's)."""
+    m1 ... mn), `head_marker` (a body marker at the head), `strip_forces` (each strip's
+    force load, S); after index: `chain_xyz` (n + 1, 3) ODE2 indices and `chain_ref` (n + 1, 3)
+    reference positions of the base and the masses, `head_xyz`, `head_ref` (the head's),
+    `strip_xyz`, `strip_ref` (S, 3) (the strips')."""
 
     def __init__(self, pantograph: Pantograph, motion: BaseMotion, start_z3_m: float, preload_N: tuple[float, float],
                  handover: PantographHandover | None, jacobian: JacobianPolicy, stage_gap_m: float,
@@ -70,9 +73,7 @@ class PantographPart(Part):
         self.pantograph, self.motion, self.passage = pantograph, motion, motion.passage
         self.preload_N, self.handed_over, self.policy = preload_N, handover, jacobian
         self.time_offset_s = time_offset_s
-        n = pantograph.n_dofs
-        self.z0 = handover.z0 if handover is not None else \
-            np.array([start_z3_m - (n - 1 - i) * stage_gap_m for i in range(n)])
+        self.z0 = handover.z0 if handover is not None else start_z3_m - stage_gap_m * _below_strips(pantograph)
         self.jacobian_refreshes = 0
         self.refresh_requested = False
 
@@ -99,8 +100,16 @@ class PantographPart(Part):
         self.bodies = [self._point(k + 1, r0, zeta, float(m), True) for k, m in enumerate(self.pantograph.masses_kg)]
         self._add_joints(mbs)
         self._add_stages(mbs, zeta)
-        self.head_marker = mbs.AddMarker(MarkerBodyPosition(bodyNumber=self.bodies[-1], localPosition=[0, 0, 0]))
-        self.head_force = mbs.AddLoad(LoadForceVector(markerNumber=self.head_marker, loadVector=[0, 0, 0]))
+        self.head_marker = mbs.AddMarker(MarkerBodyPosition(bodyNumber=self.bodies[self.pantograph.head],
+                                                            localPosition=[0, 0, 0]))
+        self.strip_forces = [mbs.AddLoad(LoadForceVector(markerNumber=self._strip_marker(mbs, int(d)),
+                                                         loadVector=[0, 0, 0]))
+                             for d in self.pantograph.contact_dofs]
+
+    def _strip_marker(self, mbs, dof: int) -> int:
+        if dof == self.pantograph.head:
+            return self.head_marker
+        return mbs.AddMarker(MarkerBodyPosition(bodyNumber=self.bodies[dof], localPosition=[0, 0, 0]))
 
     def _point(self, k, r0, zeta, mass, gravity):
         """Mass point k (0 the base) at the start, or where the handed-over state left it."""
@@ -143,26 +152,24 @@ class PantographPart(Part):
         # a disturbed start changes only the upper stages: their preloads do not move the
         # static equilibrium (stage 1's would: it is the frame spring k1)
         pre[1:] = pantograph.stage_preloads(self.preload_N[1], g_zeta)[1:]
-        lengths = np.diff(np.concatenate([[0.0], self.z0]))
+        below = np.concatenate([[0.0], self.z0])[pantograph.parents + 1]  # each stage's lower end
+        lengths = self.z0 - below
         if self.handed_over is not None:
             pre, lengths = self.handed_over.stage_pre, self.handed_over.stage_len
         self.stage_pre, self.stage_len = pre, lengths
         chain = [self.base] + self.bodies
         self.springs = []
         k_stage, c_stage = pantograph.stage_stiffness_N_per_m, pantograph.stage_damping_Ns_per_m
-        for k in range(pantograph.n_dofs):
+        for k, parent in enumerate(pantograph.parents):
             ends = [mbs.AddMarker(MarkerBodyPosition(bodyNumber=b, localPosition=[0, 0, 0]))
-                    for b in (chain[k], chain[k + 1])]
+                    for b in (chain[parent + 1], chain[k + 1])]
             self.springs.append(mbs.AddObject(ObjectConnectorCartesianSpringDamper(
                 markerNumbers=ends, stiffness=[float(k_stage[k])] * 3, damping=[float(c_stage[k])] * 3,
                 offset=(float(lengths[k]) * zeta).tolist())))
-        # the stages' preloads (compressive: each pushes its upper mass up, its lower one
-        # down) and the uplift on m1: constant forces along zeta(t) on m1, m2, m3 [N], set
-        # with the turn loads on the same load per mass
-        self.axial_N = np.asarray(pre, float) - np.append(np.asarray(pre[1:], float), 0.0)
-        self.axial_N[0] += pantograph.uplift_N
-        if pantograph.aero_N:
-            self.axial_N[-1] += pantograph.aero_N  # the aerodynamic uplift on the head
+        # the stages' preloads, the uplift on m1 and the aerodynamic uplift on the strips:
+        # constant forces along zeta(t) on the masses [N], set with the turn loads on the
+        # same load per mass
+        self.axial_N = pantograph.axial_forces(np.asarray(pre, float))
         for ld, f in zip(self.mass_loads, np.outer(self.axial_N, zeta).tolist()):
             mbs.SetLoadParameter(ld, "loadVector", f)
 
@@ -173,17 +180,20 @@ class PantographPart(Part):
         self.chain_ref = np.array([mbs.GetNodeOutput(nd, exu.OutputVariableType.Position,
                                                      configuration=exu.ConfigurationType.Reference)
                                    for nd in chain_nodes])  # (n + 1, 3)
-        self.head_xyz, self.head_ref = self.chain_xyz[-1], self.chain_ref[-1]
+        head, strips = self.pantograph.head, self.pantograph.contact_dofs
+        self.head_xyz, self.head_ref = self.chain_xyz[head + 1], self.chain_ref[head + 1]
+        self.strip_xyz, self.strip_ref = self.chain_xyz[strips + 1], self.chain_ref[strips + 1]
         self.line_ae_xy = np.array([mbs.systemData.GetObjectLTGAE(c)[0] for c in self.line_constraints])[:, None] \
             + np.arange(2)
-        self.head_step_inverse = np.linalg.inv(self.pantograph.step_matrix(self.passage.dt_s, NEWMARK_BETA, NEWMARK_GAMMA))
+        self.head_step_inverse = np.linalg.inv(self.pantograph.step_matrix(self.passage.dt_s, NEWMARK_BETA,
+                                                                           NEWMARK_GAMMA))[strips]
         self.user_loads = self._user_loads(mbs)
 
     def _user_loads(self, mbs) -> list[tuple[int, np.ndarray, object]]:
         """The force loads of a user's own (on_build) on the chain's masses: (mass index,
         load vector, its Python user function or None). head_step takes them into the
         head's predicted step, as it takes the model's own loads."""
-        own = {int(ld) for ld in self.mass_loads} | {int(self.head_force)}
+        own = {int(ld) for ld in self.mass_loads} | {int(ld) for ld in self.strip_forces}
         index = {int(b): i for i, b in enumerate(self.bodies)}
         found = []
         for ld in range(mbs.systemData.NumberOfLoads()):
@@ -288,27 +298,33 @@ class PantographPart(Part):
         """The head's position [m] (global) in coordinates q."""
         return self.head_ref + q[self.head_xyz]
 
+    def strip_points(self, q) -> np.ndarray:
+        """The strips' DOFs' positions (S, 3) [m] (global, on the base's normal line) in q."""
+        return self.strip_ref + q[self.strip_xyz]
+
     def head_rise(self, r3: np.ndarray, t: float) -> float:
         """The head's height above the base along zeta at t, less its start height [m]."""
         b, A = self.motion.at(t)
         zeta = A[:, 2]
-        return (r3[0] - b[0]) * zeta[0] + (r3[1] - b[1]) * zeta[1] + (r3[2] - b[2]) * zeta[2] - self.z0[-1]
+        return (r3[0] - b[0]) * zeta[0] + (r3[1] - b[1]) * zeta[1] + (r3[2] - b[2]) * zeta[2] \
+            - self.z0[self.pantograph.head]
 
-    def head_step(self, views, zeta, t: float) -> float:
-        """The head's displacement along zeta [m] that Exudyn's Newton step from the iterate
-        makes without a contact force: the three masses' residuals along their joints'
+    def head_step(self, views, zeta, t: float) -> np.ndarray:
+        """Each strip's displacement along zeta (S,) [m] that Exudyn's Newton step from the
+        iterate makes without a contact force: the masses' residuals along their joints'
         free direction (stages, preloads and uplift along zeta, gravity, inertia, turn
         loads) and the base's offset from where the step takes it, through the
-        pantograph's step matrix, plus the head's move across the held rows onto its
+        pantograph's step matrix, plus the strip's move across the held rows onto its
         joint's line; and the user's own loads on the masses at the model's time t
         (_user_loads: without them a load on the head spoilt every step's prediction)."""
         pantograph, h = self.pantograph, self.passage.dt_s
         turn = self.turn_force if not self.user_loads else self.turn_force + self._user_forces(t)
         base_k = pantograph.base_stiffness_N_per_m + NEWMARK_GAMMA / (NEWMARK_BETA * h) * pantograph.base_damping_Ns_per_m
-        return head_step(views.q, views.v, views.a, self.chain_xyz, self.chain_ref, pantograph.stage_stiffness_N_per_m,
-                         pantograph.stage_damping_Ns_per_m, self.stage_len,
+        return head_step(views.q, views.v, views.a, self.chain_xyz, self.chain_ref, pantograph.parents,
+                         pantograph.stage_stiffness_N_per_m, pantograph.stage_damping_Ns_per_m, self.stage_len,
                          self.axial_N, pantograph.masses_kg, self.held_zeta, turn, self.base_end, self.rows,
-                         self.offsets[-1], zeta, self.head_step_inverse[-1], base_k)
+                         self.offsets[pantograph.contact_dofs], pantograph.contact_dofs, zeta, self.head_step_inverse,
+                         base_k)
 
     def head_displacement(self) -> np.ndarray:
         """The head's current displacement from its reference position [m] (global)."""
@@ -324,3 +340,13 @@ class PantographPart(Part):
         return PantographHandover(self.chain_ref + q[self.chain_xyz], v[self.chain_xyz], self.z0.copy(),
                                   np.array(self.stage_len, float), np.array(self.stage_pre, float), self.rows.copy(),
                                   a[self.chain_xyz])
+
+
+def _below_strips(pantograph: Pantograph) -> np.ndarray:
+    """How many stages each DOF sits below the strips (n,): its start height is the strips'
+    less that many stage gaps (geometry only; the preloads carry the forces)."""
+    parents = pantograph.parents
+    depth = np.zeros(len(parents), int)
+    for i, parent in enumerate(parents):
+        depth[i] = depth[parent] + 1 if parent >= 0 else 0
+    return depth.max() - depth

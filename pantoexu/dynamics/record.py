@@ -29,7 +29,8 @@ class PassageRecord:
                  droppers: DropperPart, loads: StepLoads, snapshot_every_s: float, runaway_m: float):
         self.passage, self.catenary, self.pantographs = passage, catenary, pantographs
         self.droppers, self.loads, self.runaway_m = droppers, loads, runaway_m
-        self.recorder = Recorder(passage.n_steps + 1, len(catenary.arm_gidx), len(passage.wires), len(pantographs))
+        self.recorder = Recorder(passage.n_steps + 1, len(catenary.arm_gidx), len(passage.wires), len(pantographs),
+                                 max(part.pantograph.strips for part in pantographs))
         self.snapshots = SnapshotRecorder(snapshot_every_s, passage.dt_s)
         self.max_slack = int(droppers.slack.sum())
 
@@ -37,11 +38,12 @@ class PassageRecord:
         """Record the converged state q at t; stop the run if it left the wire or diverged."""
         passage = self.passage
         contacts = self.loads.converged_contact(q, t)
-        wire_forces, laterals = [], []
+        wire_forces, laterals, strip_forces = [], [], []
         for k, (part, (pts, r3, zeta)) in enumerate(zip(self.pantographs, contacts)):
-            wire_force, lateral = self._contact(k, part, pts, t)
+            wire_force, lateral, strip_force = self._contact(k, part, pts, t)
             wire_forces.append(wire_force)
             laterals.append(lateral)
+            strip_forces.append(strip_force)
         arm, largest = self.catenary.arm_uplift(q)
         if not (all(math.isfinite(sum(w)) for w in wire_forces) and math.isfinite(largest)):
             raise SimulationError(f"the solution is no longer finite at t = {t:.4f} s (s = {float(passage.s_at(t)):.2f} m)")
@@ -50,21 +52,30 @@ class PassageRecord:
         if self.snapshots.due(self.recorder.k):
             u = self.catenary.in_mesh(q, self.catenary.model_catenary.u).reshape(-1, 6)[:, :3]
             self.snapshots.add(t, float(passage.s_at(t)), u, contacts[0][1])
-        self.recorder.add(t, wire_forces, laterals, arm)
+        self.recorder.add(t, wire_forces, laterals, arm, strip_forces)
         self.max_slack = max(self.max_slack, np.count_nonzero(self.droppers.slack))
 
-    def _contact(self, k: int, part: PantographPart, pts, t: float) -> tuple[list, float]:
-        """Pantograph k's contact force per wire [N] and contact point on the strip [m]."""
-        try:
-            on = check_strip(pts, part.pantograph.strip_length_m / 2)
-        except SimulationError as e:
-            who = f" (pantograph {k}, {part.pantograph.offset_m:g} m behind the leading one)" if k else ""
-            raise type(e)(f"dewirement at t = {t:.4f} s, s = {float(part.passage.s_at(t)):.2f} m{who}: {e}") from None
-        wire_force = [p.force_N if p is not None else 0.0 for p in pts]
+    def _contact(self, k: int, part: PantographPart, pts, t: float) -> tuple[list, float, list]:
+        """Pantograph k's contact force per wire [N] (its strips' together), contact point
+        on the strip [m] (force-weighted over its strips) and force per strip [N], from
+        its contact points by slot (ContactPart.slot)."""
+        n_wires = len(self.passage.wires)
+        strips = [pts[j:j + n_wires] for j in range(0, len(pts), n_wires)]
+        on = []
+        for j, strip in enumerate(strips):
+            try:
+                on += check_strip(strip, part.pantograph.strip_length_m / 2)
+            except SimulationError as e:
+                who = f" (pantograph {k}, {part.pantograph.offset_m:g} m behind the leading one)" if k else ""
+                which = f" (strip {j})" if len(strips) > 1 else ""
+                raise type(e)(f"dewirement at t = {t:.4f} s, s = {float(part.passage.s_at(t)):.2f} m{who}{which}: "
+                              f"{e}") from None
+        point_force = [[p.force_N if p is not None else 0.0 for p in strip] for strip in strips]
+        wire_force = point_force[0] if len(strips) == 1 else [sum(f) for f in zip(*point_force)]
         force = sum(wire_force)
         active = [p for p in on if p.force_N > 0] or on
         lateral = sum(p.lateral_m * p.force_N for p in active) / force if force > 0 else active[0].lateral_m
-        return wire_force, lateral
+        return wire_force, lateral, [sum(f) for f in point_force]
 
     def _check_runaway(self, head_dz: float, arm: np.ndarray, largest: float, t: float) -> None:
         limit, passage = self.runaway_m, self.passage

@@ -49,17 +49,18 @@ class StepLoads:
         self._kept_prediction = False  # the iterate Exudyn checks has the predicted loads
 
     def evaluate_contact(self, q, t, converged: bool = False) -> list[tuple]:
-        """Per pantograph: the contact points of every wire its strip crosses, the head's
-        position and the strip normal, from coordinates q at time t."""
+        """Per pantograph: the contact points of every wire its strips cross (by slot:
+        ContactPart.slot), the head's position and the strip normal, from coordinates q at
+        time t."""
         out = []
         for part, contact in zip(self.pantographs, self.contacts):
             A = part.motion.frame_at(t)
-            r3 = part.head(q)
-            out.append((contact.evaluate(q, t, A, r3, part.pantograph, converged), r3, A[:, 2]))
+            pts = contact.evaluate(q, t, A, part.strip_points(q), part.pantograph, converged)
+            out.append((pts, part.head(q), A[:, 2]))
         return out
 
     def _key(self, q, evaluated) -> bytes:
-        return b"".join(c.key(q, e[0], p.head_xyz) for c, e, p in zip(self.contacts, evaluated, self.pantographs))
+        return b"".join(c.key(q, e[0], p.strip_xyz) for c, e, p in zip(self.contacts, evaluated, self.pantographs))
 
     def _evaluated(self, q, t):
         evaluated = self.evaluate_contact(q, t)
@@ -78,9 +79,10 @@ class StepLoads:
         idx, comp = self.droppers.loads(q, v)
         if self.head_load is not None:
             self.droppers.apply(idx, comp)
-            for part in self.pantographs:
-                f = float(self.head_load(t)) * part.motion.frame_at(t)[:, 2]
-                part.mbs.SetLoadParameter(part.head_force, 'loadVector', f.tolist())
+            for part in self.pantographs:  # shared equally by the strips
+                f = float(self.head_load(t)) / len(part.strip_forces) * part.motion.frame_at(t)[:, 2]
+                for load in part.strip_forces:
+                    part.mbs.SetLoadParameter(load, 'loadVector', f.tolist())
             return
         # an iterate off the strip carries no contact force there; a converged state off
         # the strip stops the run (the model's record)
@@ -91,7 +93,7 @@ class StepLoads:
             evaluated, idx, comp = self._solve(views, evaluated, idx, comp, t, predictor=newton_it == 0)
         self.droppers.apply(idx, comp)
         for contact, part, (pts, _, zeta) in zip(self.contacts, self.pantographs, evaluated):
-            contact.apply(pts, zeta, part.head_force)
+            contact.apply(pts, zeta, part.strip_forces)
 
     def _solve(self, views, evaluated: list, idx, comp, t, predictor: bool):
         """Contact forces, the slack set and the slack droppers' loads of the step's linear
@@ -107,26 +109,28 @@ class StepLoads:
         wires = self.passage.wires
         on, contacts = [], []
         for p, ((pts, _, zeta), contact) in enumerate(zip(evaluated, self.contacts)):
-            for w, cp in enumerate(pts):
+            for slot, cp in enumerate(pts):
                 if cp is not None and cp.on_strip:
-                    on.append((p, w))
-                    contacts.append(ContactLoad(cp.gap_m, contact.applied_force[w],
-                                                self.compliance.element(w, wires[w], cp.element, zeta), cp.xi, p))
+                    w = slot % len(wires)
+                    on.append((p, slot))
+                    contacts.append(ContactLoad(cp.gap_m, contact.applied_force[slot],
+                                                self.compliance.element(w, wires[w], cp.element, zeta), cp.xi, p,
+                                                slot // len(wires)))
         state = None
         if predictor:
             n = self.droppers.catenary.n
             state = (q[:n], v[:n], a[:n])
             heads = [part.head_step(views, ev[2], t) for part, ev in zip(self.pantographs, evaluated)]
             for c in contacts:  # the predictor's own step, without the contact loads
-                c.gap_m -= heads[c.pantograph]
+                c.gap_m -= heads[c.pantograph][c.strip]
                 c.applied_N = 0.0
         forces, loads, slack = self.compliance.solve(contacts, drops, self.passage.contact_stiffness,
                                                      self.options.droppers.slack_tol_N, state)
         self.droppers.slack[both] = slack
         points = [list(pts) for pts, _, _ in evaluated]  # the evaluated points stay as they were
-        for (p, w), f in zip(on, forces.tolist()):
-            cp = points[p][w]
-            points[p][w] = cp.loaded(f, nodal_load(wires[w], cp.element, cp.xi, f * evaluated[p][2]))
+        for (p, slot), f in zip(on, forces.tolist()):
+            cp = points[p][slot]
+            points[p][slot] = cp.loaded(f, nodal_load(wires[slot % len(wires)], cp.element, cp.xi, f * evaluated[p][2]))
         for pts in points:  # off the strip: no load
             for w, cp in enumerate(pts):
                 if cp is not None and cp.node_forces is None:
