@@ -24,6 +24,11 @@ pantographs, measured alternately with the one-pantograph window: their rows' co
 ratio_to_one_pantograph is per simulated second (the same steps; the leading pantograph
 where the one-pantograph row's is, the others behind it).
 
+With --strips 2 each whole-line row gets a second one, case "<case> 2 strips": the
+same pantograph with its head stage split into two collector strips 0.4 m apart
+(case.with_strip_pair), measured alternately with the one-strip row; its
+ratio_to_one_strip is the median of the pairs' cost ratios per step.
+
 With --repeat N each row's figures are the medians of N measurements of the monolithic
 path and the limit taken alternately, and its ratio the median of the N pairs' ratios
 (each pair measured back to back: these machines' speed wanders by 10–50 % within
@@ -31,7 +36,7 @@ minutes, notes/performance.md, which a ratio of medians taken minutes
 apart would carry).
 
     pantoexu bench [--spans 5 11 22 44] [--steps 300] [--json FILE] [--dynamic-spans B A] [--dt S] [--repeat N]
-                   [--pantographs 2 3] [--spacing M]
+                   [--pantographs 2 3] [--spacing M] [--strips 2]
 """
 from __future__ import annotations
 
@@ -43,7 +48,7 @@ import numpy as np
 from scipy.sparse.linalg import splu
 
 from .benchmarks import BENCH_CASES
-from .case import Case, CaseError, Segment, load_case, with_pantograph_offsets
+from .case import Case, CaseError, Segment, load_case, with_pantograph_offsets, with_strip_pair
 from .constants import NEWMARK_BETA, NEWMARK_GAMMA
 from .catenary.assemble import node_dofs
 from .catenary.frames import element_to_nodal, model_catenary, nodal_frames
@@ -146,12 +151,13 @@ def limit_steps_per_s(state, steps: int) -> float:
 
 
 def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None, dynamic_spans: tuple[int, int] | None = None,
-          dt_s: float | None = None, repeat: int = 1, trains: tuple[int, ...] = (), spacing_m: float = 200.0
-          ) -> list[dict]:
+          dt_s: float | None = None, repeat: int = 1, trains: tuple[int, ...] = (), spacing_m: float = 200.0,
+          strips: int = 1) -> list[dict]:
     """The rows of the benchmark (module docstring); dt_s [s] overrides the cases' time
     step; with repeat > 1 each row's steps/s are the medians of that many alternated
     measurements of the monolithic path and the limit. trains: with dynamic_spans, also
-    the window with that many pantographs spacing_m [m] apart (counts > 1)."""
+    the window with that many pantographs spacing_m [m] apart (counts > 1); strips 2:
+    also the whole line with a two-strip head."""
     out = out or sys.stdout
     rows = []
     print(f"{'case':10s} {'spans':>5s} {'dofs':>7s} {'dt_s':>8s} {'steps/s':>9s} {'RTF':>7s} "
@@ -162,10 +168,13 @@ def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None, dynamic_spans: tupl
             base = dataclasses.replace(base, run=dataclasses.replace(base.run, dt_s=float(dt_s)))
         for n in spans:
             state = initialise(case_with_spans(base, n, curved))
-            monos, limits = [], []
+            paired = initialise(with_strip_pair(state.case, STRIP_SPACING_M)) if strips == 2 else None
+            monos, limits, twos = [], [], []
             for _ in range(repeat):  # alternated, so that the machine's noise falls on both alike
                 monos.append(monolithic_steps_per_s(state, steps))
                 limits.append(limit_steps_per_s(state, steps))
+                if paired is not None:
+                    twos.append(monolithic_steps_per_s(paired, steps)[0])
             mono, limit, dofs = float(np.median([m for m, _ in monos])), float(np.median(limits)), monos[-1][1]
             ratio = _paired_ratio(limits, [m for m, _ in monos])
             dt = state.case.run.dt_s
@@ -174,9 +183,25 @@ def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None, dynamic_spans: tupl
             rows.append(row)
             print(f"{name:10s} {n:5d} {dofs:7d} {dt:8.1e} {mono:9.1f} {mono * dt:7.3f} {limit:9.1f} "
                   f"{ratio:6.2f}", file=out, flush=True)
+            if paired is not None:
+                rows.append(_strip_row(name, n, dofs + 3, dt, twos, [m for m, _ in monos], out))
             if dynamic_spans is not None:
                 rows += _window_rows(name, state, n, dynamic_spans, steps, repeat, limit, trains, spacing_m, out)
     return rows
+
+
+STRIP_SPACING_M = 0.4  # the bench's two-strip head: its strips' spacing along the track [m]
+
+
+def _strip_row(name, n, dofs, dt, twos, ones, out) -> dict:
+    """The two-strip head's row: its steps/s (median) and its cost per step against the
+    one-strip head's, the median of the alternated pairs' ratios."""
+    rate = float(np.median(twos))
+    row = {"case": f"{name} 2 strips", "spans": n, "dofs": dofs, "dt_s": dt, "steps_per_s": rate,
+           "realtime_factor": rate * dt, "strips": 2, "ratio_to_one_strip": _paired_ratio(ones, twos)}
+    print(f"{row['case']:10s} {n:5d} {dofs:7d} {dt:8.1e} {rate:9.1f} {rate * dt:7.3f} {'':9s} {'':6s}  "
+          f"(cost per step / one strip's: {row['ratio_to_one_strip']:.2f})", file=out, flush=True)
+    return row
 
 
 def _window_rows(name, state, n, dynamic_spans, steps, repeat, limit, trains, spacing_m, out) -> list[dict]:

@@ -127,3 +127,13 @@ def test_bench_train_rows(tmp_path):
     trains = [r for r in rows if r.get("pantographs") == 2]
     assert len(trains) == 2 and all(r["ratio_to_one_pantograph"] > 0 and "x2 at 20 m" in r["case"] for r in trains)
     assert main(["bench", "--spans", "3", "--pantographs", "2"]) == 2
+
+
+def test_bench_strip_rows(tmp_path):
+    """With --strips 2 each whole-line row gets the two-strip head's, with its cost per
+    step against the one-strip head's."""
+    out = tmp_path / "bench.json"
+    assert main(["bench", "--spans", "3", "--steps", "15", "--strips", "2", "--json", str(out)]) == 0
+    rows = json.loads(out.read_text())["rows"]
+    assert [r["case"] for r in rows] == ["straight", "straight 2 strips", "r4000", "r4000 2 strips"]
+    assert all(r["ratio_to_one_strip"] > 0 and r["dofs"] == rows[0]["dofs"] + 3 for r in rows[1:2])

@@ -183,6 +183,22 @@ def test_tune_leading_alone_keeps_the_others(train_40):
     assert stats.pantographs[1].uplift_force_N == train_40.case.pantographs[1].static_force_N
 
 
+def test_a_start_whose_transient_reaches_the_window_is_warned():
+    """The straight case's window starts at 660 m and (c + v) / (c - v) = 4.76: a start
+    after 139 m sends back waves that, reflected at the anchor, overtake the pantograph
+    inside the window (sigma 4.6 % lower from 202 m, notes/dynamics.md); the two-pantograph
+    case's leading one starts at 202 m."""
+    from pantoexu import load_case
+    from pantoexu.case import vary
+
+    base = load_case(CASES / "curve_insertion" / "straight.toml")
+    assert not [w for w in vary(base, {"run.start_m": 138.0}).warnings if "transient" in w]
+    late = [w for w in vary(base, {"run.start_m": 202.0}).warnings if "transient" in w]
+    assert len(late) == 1 and "near 962 m" in late[0] and "before 139 m" in late[0] and "\n" not in late[0]
+    train = [w for w in load_case(CASES / "two_pantographs" / "straight_200m.toml").warnings if "transient" in w]
+    assert len(train) == 1 and "the leading pantograph starts at 202 m" in train[0]
+
+
 @pytest.mark.slow
 def test_the_mean_force_does_not_depend_on_where_a_run_starts():
     """The frame spring takes its reference at the working height (passage.working_height_m),

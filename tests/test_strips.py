@@ -71,7 +71,7 @@ def test_frequency_response_against_the_closed_form(tmp_path):
     # the strips' step compliances: coupled through the head, smaller than their own
     S = half.strip_step_compliance(1e-3, 0.25, 0.5)
     assert S[0, 1] == pytest.approx(S[1, 0], rel=1e-12) and S[0, 0] == pytest.approx(S[1, 1], rel=1e-12)
-    assert 0 < S[0, 1] < 1e-3 * S[0, 0]  # within one step the head's inertia holds it: weakly coupled
+    assert 0 < S[0, 1] < 1e-4 * S[0, 0]  # 4.3e-6: within one step the head's inertia holds it
 
 
 def test_zero_spacing_gives_the_one_strip_results_in_both_solvers(tmp_path):
@@ -163,3 +163,22 @@ def test_bad_heads_are_one_line_exit_2(tmp_path, capsys, head, field, says):
     assert main(["check", str(two_strip_case(tmp_path, 0.4, head=head))]) == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and f"'{field}'" in err and says in err, err
+
+
+def test_a_train_may_mix_two_strip_and_one_strip_heads():
+    """A two-strip leading pantograph and a one-strip one 40 m behind: each its own
+    strips in the record, in both solvers."""
+    from dataclasses import replace
+
+    from pantoexu import initialise, load_case, simulate
+    from pantoexu.case import check_case, with_pantograph_offsets, with_strip_pair
+
+    train = with_pantograph_offsets(load_case(SHORT), [0.0, 40.0])
+    mixed = check_case(replace(train, pantographs=(with_strip_pair(train, 0.4).pantographs[0], train.pantographs[1])))
+    state = initialise(mixed)
+    for solver in ("exudyn", "cosim"):
+        run = simulate(state, solver, start_m=60.0, end_m=61.0)
+        lead, trail = run.pantographs
+        assert lead.strip_force.shape == (len(run.t), 2) and trail.strip_force is None
+        assert np.allclose(lead.strip_force.sum(axis=1), lead.force, rtol=1e-12, atol=1e-9)
+        assert 100.0 < float(trail.force.mean()) < 250.0

@@ -50,7 +50,33 @@ def check_consistency(case: Case) -> tuple[str, ...]:
         if b.first_pole > a.last_pole:
             raise CaseError(f, "catenary.sections", [b.first_pole, b.last_pole],
                             f"sections leave a gap after pole {a.last_pole}")
-    return _check_wave_speed(case) + _check_motion_table(case)
+    return _check_wave_speed(case) + _check_start_transient(case) + _check_motion_table(case)
+
+
+def _check_start_transient(case: Case) -> tuple[str, ...]:
+    """A pantograph that starts far from the line's first anchor: the waves its start sends
+    back, reflected there, overtake it at (c + v) / (c - v) times its distance from the
+    anchor; past the window's start its statistics carry that transient (notes/dynamics.md,
+    start independence): a warning, naming the latest start that keeps it out."""
+    c, v = wave_speed_mps(case), case.run.speed_kmh / 3.6
+    if v >= c:
+        return ()
+    anchor, first = case.catenary.start_s_m, case.run.window_m[0]
+    start = case.run.start_m if case.run.start_m is not None else None
+    ratio = (c + v) / (c - v)
+    latest = anchor + (first - anchor) / ratio
+    out = []
+    for k, p in enumerate(case.pantographs):
+        s = (start if start is not None else anchor + 2.0) + case.max_offset_m - p.offset_m
+        if s > latest:
+            who = ("the pantograph" if len(case.pantographs) == 1 else "the leading pantograph" if k == 0 else
+                   f"pantograph {k} ({p.offset_m:g} m behind the leading one)")
+            out.append(f"{case.file}: run.start_m: {who} starts at {s:g} m; the waves its start sends back, reflected "
+                       f"at the anchor at {anchor:g} m, overtake it near {anchor + (s - anchor) * ratio:.0f} m "
+                       f"((c + v) / (c - v) = {ratio:.2f} times its distance), past the window's start at {first:g} m: "
+                       f"its statistics there carry the start's transient (a start before {latest:.0f} m, or a window "
+                       f"from {anchor + (s - anchor) * ratio:.0f} m, keeps it out)")
+    return tuple(out)
 
 
 def _check_motion_table(case: Case) -> tuple[str, ...]:

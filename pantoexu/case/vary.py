@@ -5,7 +5,9 @@ import copy
 from typing import Any
 
 from .reader import load_case, parse_case  # noqa: F401  (load_case: the docstring examples)
-from .schema import Case, CaseError
+from dataclasses import replace
+
+from .schema import Case, CaseError, HeadSpec, PantographStage
 from .writer import document
 
 
@@ -82,3 +84,20 @@ def train_data(data: dict, offsets_m, file: str) -> dict:
     one = data.pop("pantograph")
     data["pantographs"] = [dict(one, offset_m=o) for o in offsets_m]
     return data
+
+
+def with_strip_pair(case: Case, spacing_m: float) -> Case:
+    """The case with each pantograph's last stage split into a head of two strips spacing_m
+    [m] apart, each half that stage's mass, spring and damper (the bench's two-strip rows),
+    validated.
+
+    >>> case = with_strip_pair(load_case("tests/data/short_straight.toml"), 0.4)
+    >>> head = case.pantograph.head
+    >>> len(case.pantograph.stages), head.strips, head.strip_spacing_m, head.strip.mass_kg
+    (2, 2, 0.4, 3.75)
+    """
+    def split(p):
+        top = p.stages[-1]
+        half = PantographStage(top.mass_kg / 2, top.stiffness_N_per_m / 2, top.damping_Ns_per_m / 2)
+        return replace(p, stages=p.stages[:-1], head=HeadSpec(2, float(spacing_m), half))
+    return check_case(replace(case, pantographs=tuple(split(p) for p in case.pantographs)))

@@ -1,0 +1,52 @@
+"""Where a run starts, and what its window's statistics keep of that: the table of
+notes/dynamics.md (start independence).
+
+    python notes/scripts/start_independence.py [--dt S] [--starts 2 82.5 202] [--window-only]
+
+Runs the straight benchmark case from each start, with the whole line dynamic and with
+the moving window (2, 3), and prints per analysis window (the case's 660-770 m, and
+990-1100 m, which waves sent back from the first 202 m and reflected at the anchor
+have passed: they overtake the pantograph at (c + v) / (c - v) times their distance
+from the anchor) F_m and sigma per start.
+"""
+import argparse
+import time
+from pathlib import Path
+
+from pantoexu import initialise, load_case, simulate, statistics
+from pantoexu.case import vary
+
+ROOT = Path(__file__).resolve().parents[2]
+WINDOWS = ((660.0, 770.0), (990.0, 1100.0))
+
+
+def main(argv=None) -> dict:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--dt", type=float, default=0.0014)
+    p.add_argument("--starts", type=float, nargs="+", default=[2.0, 82.5, 202.0])
+    p.add_argument("--window-only", action="store_true", help="only the moving window")
+    a = p.parse_args(argv)
+    base = load_case(ROOT / "cases" / "curve_insertion" / "straight.toml")
+    models = (("window 2,3", (2, 3)),) if a.window_only else (("whole line", None), ("window 2,3", (2, 3)))
+    found = {}
+    for label, spans in models:
+        for s in a.starts:
+            t0 = time.perf_counter()
+            run = simulate(initialise(vary(base, {"run.start_m": s})), dt_s=a.dt, dynamic_spans=spans)
+            for w in WINDOWS:
+                st = statistics(run, window_m=w).contact_force_N
+                found[(label, s, w)] = (st.mean, st.std)
+            print(f"{label} from {s:g} m: {time.perf_counter() - t0:.0f} s", flush=True)
+    print("| model | window [m] | " + " | ".join(f"from {s:g} m: F_m, σ [N]" for s in a.starts) + " | σ spread |")
+    print("|---|---|" + "---|" * (len(a.starts) + 1))
+    for label, _ in models:
+        for w in WINDOWS:
+            cells = [found[(label, s, w)] for s in a.starts]
+            sig = [c[1] for c in cells]
+            print(f"| {label} | {w[0]:g}-{w[1]:g} | " + " | ".join(f"{m:.2f}, {sd:.2f}" for m, sd in cells)
+                  + f" | {100 * (max(sig) / min(sig) - 1):.2f} % |")
+    return found
+
+
+if __name__ == "__main__":
+    main()
