@@ -79,23 +79,30 @@ def _cmd_check(args) -> int:
 
 
 def _cmd_statics(args) -> int:
+    from .catenary.elasticity import elasticity
     from .model import initialise, statics_summary
     from .output import atomic_write_json
-    from .plots import plot_statics
+    from .plots import plot_elasticity, plot_statics
 
     case = _load(args.case)
     out = output_folder(args.out)
     print(f"initialising {case.name} ...", file=sys.stderr)
     state = initialise(case)
-    summary = statics_summary(state)
+    spans = elasticity(state)
+    summary = statics_summary(state) | {"elasticity": [sp.to_json() for sp in spans]}
     plot_statics(state, out / "statics.png")
+    plot_elasticity(case.name, spans, out / "elasticity.png")
     atomic_write_json(out / "statics.json", summary)
     worst = max(state.arms, key=lambda p: p.angle_deg) if state.arms else None
     print(f"max CW deviation {summary['max_cw_deviation_m'] * 1000:.3f} mm, all droppers taut: "
           f"{summary['all_droppers_taut']}" + (f", steepest arm {worst.angle_deg:.1f} deg at "
                                                f"{worst.s_m:.0f} m" if worst else ""))
+    inner = spans[1:-1] or spans
+    e_mid = [float(sp.e_m_per_N[len(sp.s_m) // 2]) * 1e3 for sp in inner]
+    print(f"elasticity at mid-span {min(e_mid):.3f}-{max(e_mid):.3f} mm/N, non-uniformity of the inner spans "
+          f"{min(sp.non_uniformity for sp in inner):.3f}-{max(sp.non_uniformity for sp in inner):.3f}")
     _print_design_checks(state)
-    print(f"wrote {out / 'statics.json'} and {out / 'statics.png'}")
+    print(f"wrote {out / 'statics.json'}, {out / 'statics.png'} and {out / 'elasticity.png'}")
     return 0
 
 

@@ -22,6 +22,23 @@ def _track_coords(state: StaticState, nodes: np.ndarray, u: np.ndarray):
     return s, np.einsum("ij,ij->i", d, A[:, :, 1]), np.einsum("ij,ij->i", d, A[:, :, 2])
 
 
+def plot_elasticity(name: str, spans, path) -> None:
+    """Each span's static elasticity e(s) [mm/N] (catenary.elasticity.SpanElasticity), its
+    non-uniformity in the title."""
+    fig, ax = plt.subplots(figsize=(11, 3.5))
+    for sp in spans:
+        ax.plot(sp.s_m, sp.e_m_per_N * 1e3, "C0", lw=1)
+    inner = spans[1:-1] or spans
+    u = max(sp.non_uniformity for sp in inner)
+    ax.set_xlabel("s [m]")
+    ax.set_ylabel("elasticity [mm/N]")
+    ax.set_title(f"{name}: static elasticity of the contact wire (largest non-uniformity of the inner spans {u:.3f})")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def plot_statics(state: StaticState, path) -> None:
     """Plan view (CW lateral position against the strip), elevation, and per-pole support data."""
     fig, ax = plt.subplots(3, 1, figsize=(11, 9), sharex=True)

@@ -80,7 +80,8 @@ def test_droppers_slacken_under_an_upward_load(states):
 def test_statics_command_writes_json_and_png(tmp_path, capsys):
     assert main(["statics", str(STRAIGHT), "--out", str(tmp_path)]) == 0
     data = json.loads((tmp_path / "statics.json").read_text())
-    assert set(data) == {"case", "poles", "droppers", "max_cw_deviation_m", "all_droppers_taut", "arm_checks"}
+    assert set(data) == {"case", "poles", "droppers", "max_cw_deviation_m", "all_droppers_taut", "arm_checks",
+                         "elasticity"}
     assert set(data["poles"][0]) == {"pole", "s_m", "stagger_m", "f_lat_N", "f_z_N", "angle_deg", "config",
                                      "f_lat_ok", "angle_ok"}
     assert [p["pole"] for p in data["poles"]] == list(range(1, 22))  # the end poles anchor the wires
