@@ -250,3 +250,22 @@ def test_a_case_names_a_pantograph_from_the_catalogue(tmp_path, capsys):
     assert main(["check", str(tmp_path / "bad.toml")]) == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and "'pantograph.from'" in err and "no such file" in err
+
+
+def test_the_aerodynamic_uplift_per_direction_of_travel():
+    """With the knuckle trailing, the trailing pair where given (else the same); the case
+    writes back what it was given; a bad direction is named."""
+    from pantoexu.case import CaseError, case_data, load_case, parse_case, vary
+    from pantoexu.pantographs import model_of
+    from conftest import ROOT
+
+    base = vary(load_case(ROOT / "tests" / "data" / "short_straight.toml"),
+                {"pantograph.aerodynamic_a_N": 5.0, "pantograph.aerodynamic_b_N_per_kmh2": 1e-4,
+                 "pantograph.aerodynamic_trailing_b_N_per_kmh2": 3e-4})
+    assert base.pantograph.aerodynamic_N(300.0) == pytest.approx(5.0 + 9.0)
+    trailing = vary(base, {"pantograph.knuckle": "trailing"})
+    assert trailing.pantograph.aerodynamic_N(300.0) == pytest.approx(5.0 + 27.0)  # a from the leading pair
+    assert model_of(trailing.pantograph, 300.0).aero_N == pytest.approx(32.0)
+    assert parse_case(case_data(trailing), trailing.file) == trailing
+    with pytest.raises(CaseError, match="'pantograph.knuckle' = 'backwards': allowed: leading, trailing"):
+        vary(base, {"pantograph.knuckle": "backwards"})

@@ -39,6 +39,8 @@ def read_pantographs(r: Reader) -> tuple[PantographSpec, ...]:
 _MASS = dict(min=0.1, max=200.0, why="the masses of a lumped pantograph model are 1-30 kg")
 _FRAME = dict(min=0.0, max=1e5, why="the frame's spring: 0-1e4 N/m")
 _STAGE = dict(min=10.0, max=1e7, why="the stage springs of a lumped pantograph model: 1e2-1e6 N/m")
+_AERO_A = dict(min=-100.0, max=200.0, why="a pantograph's aerodynamic uplift is tens of newtons at speed")
+_AERO_B = dict(min=-0.01, max=0.01, why="the TSI's mean-force curve rises by 0.00097 N/(km/h)^2")
 _DAMPER = dict(min=0.0, max=1e4, why="the stage dampers of a lumped pantograph model: 0-500 N s/m")
 
 
@@ -50,10 +52,11 @@ def _read_pantograph(r: Reader) -> PantographSpec:
                                 why="pantographs press on the wire with 50-250 N"),
         strip_length_m=r.number("strip_length_m", 1.2, min=0.2, max=3.0, why="strips are 0.8-1.6 m long"),
         roof_height_m=r.number("roof_height_m", min=0.5, max=8.0, why="the pantograph's base above the rails"),
-        aerodynamic_a_N=r.number("aerodynamic_a_N", 0.0, min=-100.0, max=200.0,
-                                 why="a pantograph's aerodynamic uplift is tens of newtons at speed"),
-        aerodynamic_b_N_per_kmh2=r.number("aerodynamic_b_N_per_kmh2", 0.0, min=-0.01, max=0.01,
-                                          why="the TSI's mean-force curve rises by 0.00097 N/(km/h)^2"),
+        aerodynamic_a_N=r.number("aerodynamic_a_N", 0.0, **_AERO_A),
+        aerodynamic_b_N_per_kmh2=r.number("aerodynamic_b_N_per_kmh2", 0.0, **_AERO_B),
+        aerodynamic_trailing_a_N=r.number("aerodynamic_trailing_a_N", None, **_AERO_A),
+        aerodynamic_trailing_b_N_per_kmh2=r.number("aerodynamic_trailing_b_N_per_kmh2", None, **_AERO_B),
+        knuckle=r.text("knuckle", "leading", choices=("leading", "trailing")),
         head=_read_head(r.sub("head")) if r.has("head") else None,
     )
     for name, stage in list(zip(springs, stages))[1:]:  # the frame's spring (the first) carries none of it

@@ -282,15 +282,24 @@ class PantographSpec:
     # 0 for the leading one and for the one [pantograph] of a case)
     offset_m: float = 0.0
     # the aerodynamic uplift on the head a + b v^2 [N], v the run's speed in km/h (as the
-    # TSI's mean-force curve is written), for the direction of travel being run
+    # TSI's mean-force curve is written), with the knuckle leading; with the knuckle
+    # trailing its own pair where given (None: the same)
     aerodynamic_a_N: float = 0.0
     aerodynamic_b_N_per_kmh2: float = 0.0
+    aerodynamic_trailing_a_N: float | None = None
+    aerodynamic_trailing_b_N_per_kmh2: float | None = None
+    # which way the pantograph runs: "leading" (knuckle first) or "trailing"
+    knuckle: str = "leading"
     # [pantograph.head]: strips on their own suspensions; None: one strip fixed on the last stage
     head: HeadSpec | None = None
 
     def aerodynamic_N(self, speed_kmh: float) -> float:
-        """The aerodynamic uplift on the head at speed_kmh [N]."""
-        return self.aerodynamic_a_N + self.aerodynamic_b_N_per_kmh2 * speed_kmh**2
+        """The aerodynamic uplift on the head at speed_kmh [N], for the way it runs."""
+        a, b = self.aerodynamic_a_N, self.aerodynamic_b_N_per_kmh2
+        if self.knuckle == "trailing":
+            a = self.aerodynamic_trailing_a_N if self.aerodynamic_trailing_a_N is not None else a
+            b = self.aerodynamic_trailing_b_N_per_kmh2 if self.aerodynamic_trailing_b_N_per_kmh2 is not None else b
+        return a + b * speed_kmh**2
 
 
 def _short_form(kind: str, i: int) -> property:

@@ -14,8 +14,9 @@ def _pantograph_data(p: PantographSpec) -> dict:
     case files give it), others as [[stages]]."""
     d = asdict(p)
     stages = d.pop("stages")
-    for key in ("aerodynamic_a_N", "aerodynamic_b_N_per_kmh2"):  # the default (none) is not written
-        if d[key] == 0.0:
+    for key, default in (("aerodynamic_a_N", 0.0), ("aerodynamic_b_N_per_kmh2", 0.0), ("aerodynamic_trailing_a_N", None),
+                         ("aerodynamic_trailing_b_N_per_kmh2", None), ("knuckle", "leading")):
+        if d[key] == default:  # the default is not written
             del d[key]
     head = d.pop("head")
     if head is not None:
