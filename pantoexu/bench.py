@@ -1,18 +1,20 @@
-"""Speed benchmark: the monolithic Exudyn path against the linear-solver limit.
+"""Speed benchmark: the monolithic Exudyn path against the linear-solver limit and floor.
 
 For each case and number of spans it measures, in the same process and one after the
 other, on the same mesh and time step:
 
 - the monolithic model: steps per second of `MonolithicModel.simulate()` over a short
   passage in the middle of the line (model building excluded);
-- the limit: a minimal scipy loop that factorises the Newmark effective matrix once and
-  per step forms the right-hand side (M and C products), does one back-substitution and
-  evaluates the contact force of a strip at a prescribed height — what any implicit
-  solver of this linear catenary must at least do per step. It works in the same
-  coordinates as the monolithic model (catenary.frames), which make its sparse products
-  and back-substitution cheaper as well.
+- the limit and the floor (pantoexu.reference_loops): the catenary's Newmark step with
+  one factorisation and the contact of a strip at a prescribed height, per step — the
+  limit with scipy's sparse LU and products, the floor on a band Cholesky of the DOFs
+  ordered along the line with the whole step compiled (numba): what this linear algebra
+  costs at least on the machine.
 
-ratio = limit steps/s / monolithic steps/s; realtime_factor = simulated / wall time.
+ratio = limit steps/s / monolithic steps/s; ratio_to_floor = floor steps/s / monolithic
+steps/s; realtime_factor = simulated / wall time. With --repeat N a row whose N model
+measurements spread by more than 10 % (max / min) prints a warning: its figures are not
+stable (another load on the machine).
 
 With --dynamic-spans B A each row gets a second one for the moving catenary window
 (pantoexu.window), case "<case> window B,A": steps/s over two spans mid-line, the
@@ -42,24 +44,17 @@ from __future__ import annotations
 
 import dataclasses
 import sys
-import time
 
 import numpy as np
-from scipy.sparse.linalg import splu
 
 from .benchmarks import BENCH_CASES
 from .case import Case, CaseError, Segment, load_case, with_pantograph_offsets, with_strip_pair
-from .constants import NEWMARK_BETA, NEWMARK_GAMMA
-from .catenary.assemble import node_dofs
-from .catenary.frames import element_to_nodal, model_catenary, nodal_frames
-from .contact import WireDofs, contact
 from .model import initialise
 from .monolithic import MonolithicModel
-from .passage import base_pose, plan_passage
+from .reference_loops import floor_steps_per_s, limit_steps_per_s
 from .window import simulate_windowed, span_window
 
 CASES = BENCH_CASES  # package data: the bench runs from any install
-BETA, GAMMA = NEWMARK_BETA, NEWMARK_GAMMA
 
 
 def case_with_spans(case: Case, n_spans: int, curved: bool) -> Case:
@@ -106,50 +101,6 @@ def windowed_steps_per_s(state, spans: tuple[int, int], steps: int) -> tuple[flo
     return (len(run.t) - 1) / wall, run.dofs, span_window(state, k, *spans)
 
 
-def limit_steps_per_s(state, steps: int) -> float:
-    """Minimal Newmark loop on the same mesh: one factorisation, one solve and a contact per
-    step, in the monolithic model's coordinates (catenary.frames: the nodal frames make
-    its products and back-substitution cheaper too)."""
-    h = state.case.run.dt_s
-    line = model_catenary(state, nodal_frames(state.mesh))
-    free = line.free
-    M, C, K = line.M, line.C, line.K
-    lu = splu((K + GAMMA / (BETA * h) * C + 1 / (BETA * h * h) * M).tocsc())
-    from .pantographs import model_of
-
-    pantograph = model_of(state.case.pantograph, state.case.run.speed_kmh)
-    a_m, b_m = _passage_middle(state, steps)
-    passage = plan_passage(state, None, a_m, b_m)
-    wire = passage.wires[0]
-    pos = np.full(state.mesh.n_dofs, -1)
-    pos[free] = np.arange(len(free))
-    idx = pos[node_dofs(wire.nodes)]
-    to_nodal = line.frames.blocks(wire.nodes)
-    dofs = WireDofs(idx, np.zeros(idx.shape), line.frames.R[wire.nodes])
-    u, v, acc = line.u[free].copy(), np.zeros(len(free)), np.zeros(len(free))
-    f0 = line.f0
-    z3 = state.case.catenary.contact_wire_height_m - pantograph.roof_height_m + 0.01
-    element = 0
-    t0 = time.perf_counter()
-    for k in range(steps):
-        r0, A = base_pose(state, pantograph, float(passage.s_at((k + 1) * h)))
-        ra, rb = pantograph.strip_ends(r0 + z3 * A[:, 2], A)
-        cp = contact(wire, dofs, u, ra, rb, A[:, 2], passage.contact_stiffness, passage.wire_radius_m, element)
-        fc = np.zeros(len(free))
-        if cp is not None:
-            element = e = cp.element
-            d = idx[e:e + 2].ravel()
-            ok = d >= 0
-            fc[d[ok]] = element_to_nodal(to_nodal[e:e + 2], cp.node_forces)[ok]
-        rhs = f0 + fc + M @ (u / (BETA * h * h) + v / (BETA * h) + (0.5 / BETA - 1) * acc) \
-            + C @ (GAMMA / (BETA * h) * u + (GAMMA / BETA - 1) * v + h * (0.5 * GAMMA / BETA - 1) * acc)
-        u_new = lu.solve(rhs)
-        a_new = (u_new - u) / (BETA * h * h) - v / (BETA * h) - (0.5 / BETA - 1) * acc
-        v = v + h * ((1 - GAMMA) * acc + GAMMA * a_new)
-        u, acc = u_new, a_new
-    return steps / (time.perf_counter() - t0)
-
-
 def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None, dynamic_spans: tuple[int, int] | None = None,
           dt_s: float | None = None, repeat: int = 1, trains: tuple[int, ...] = (), spacing_m: float = 200.0,
           strips: int = 1) -> list[dict]:
@@ -161,7 +112,7 @@ def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None, dynamic_spans: tupl
     out = out or sys.stdout
     rows = []
     print(f"{'case':10s} {'spans':>5s} {'dofs':>7s} {'dt_s':>8s} {'steps/s':>9s} {'RTF':>7s} "
-          f"{'limit/s':>9s} {'ratio':>6s}", file=out, flush=True)
+          f"{'limit/s':>9s} {'ratio':>6s} {'floor/s':>9s} {'÷floor':>6s}", file=out, flush=True)
     for name, curved in (("straight", False), ("r4000", True)):
         base = load_case(CASES / f"{name}.toml")
         if dt_s is not None:
@@ -169,20 +120,24 @@ def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None, dynamic_spans: tupl
         for n in spans:
             state = initialise(case_with_spans(base, n, curved))
             paired = initialise(with_strip_pair(state.case, STRIP_SPACING_M)) if strips == 2 else None
-            monos, limits, twos = [], [], []
+            monos, limits, floors, twos = [], [], [], []
             for _ in range(repeat):  # alternated, so that the machine's noise falls on both alike
                 monos.append(monolithic_steps_per_s(state, steps))
                 limits.append(limit_steps_per_s(state, steps))
+                floors.append(floor_steps_per_s(state, steps)[0])
                 if paired is not None:
                     twos.append(monolithic_steps_per_s(paired, steps)[0])
             mono, limit, dofs = float(np.median([m for m, _ in monos])), float(np.median(limits)), monos[-1][1]
             ratio = _paired_ratio(limits, [m for m, _ in monos])
             dt = state.case.run.dt_s
+            floor = float(np.median(floors))
             row = {"case": name, "spans": n, "dofs": dofs, "dt_s": dt, "steps_per_s": mono,
-                   "realtime_factor": mono * dt, "limit_steps_per_s": limit, "ratio": ratio}
+                   "realtime_factor": mono * dt, "limit_steps_per_s": limit, "ratio": ratio,
+                   "floor_steps_per_s": floor, "ratio_to_floor": _paired_ratio(floors, [m for m, _ in monos])}
             rows.append(row)
             print(f"{name:10s} {n:5d} {dofs:7d} {dt:8.1e} {mono:9.1f} {mono * dt:7.3f} {limit:9.1f} "
-                  f"{ratio:6.2f}", file=out, flush=True)
+                  f"{ratio:6.2f} {floor:9.1f} {row['ratio_to_floor']:6.2f}", file=out, flush=True)
+            _warn_if_unstable(row, [m for m, _ in monos], out)
             if paired is not None:
                 rows.append(_strip_row(name, n, dofs + 3, dt, twos, [m for m, _ in monos], out))
             if dynamic_spans is not None:
@@ -216,11 +171,12 @@ def _window_rows(name, state, n, dynamic_spans, steps, repeat, limit, trains, sp
         except CaseError as e:
             print(f"  ({k} pantographs {spacing_m:g} m apart do not fit on {n} spans: {e.allowed})", file=out)
     windows = {k: [] for k in states}
-    w_limits = []
+    w_limits, w_floors = [], []
     for _ in range(repeat):
         for k, st in states.items():
             windows[k].append(windowed_steps_per_s(st, dynamic_spans, steps))
         w_limits.append(limit_steps_per_s(windows[1][-1][2], steps))
+        w_floors.append(floor_steps_per_s(windows[1][-1][2], steps)[0])
     dt = state.case.run.dt_s
     one = [w[0] for w in windows[1]]
     rows = []
@@ -231,16 +187,34 @@ def _window_rows(name, state, n, dynamic_spans, steps, repeat, limit, trains, sp
         row = {"case": label, "spans": n, "dofs": w_dofs, "dt_s": dt, "steps_per_s": rate,
                "realtime_factor": rate * dt}
         if k == 1:
-            w_limit = float(np.median(w_limits))
+            w_limit, w_floor = float(np.median(w_limits)), float(np.median(w_floors))
             row |= {"limit_steps_per_s": w_limit, "ratio": _paired_ratio(w_limits, one),
-                    "ratio_to_whole_line_limit": limit / rate}
-            note = f"{w_limit:9.1f} {row['ratio']:6.2f}  (whole-line limit / window: {limit / rate:.2f})"
+                    "ratio_to_whole_line_limit": limit / rate, "floor_steps_per_s": w_floor,
+                    "ratio_to_floor": _paired_ratio(w_floors, one)}
+            note = (f"{w_limit:9.1f} {row['ratio']:6.2f} {w_floor:9.1f} {row['ratio_to_floor']:6.2f}  "
+                    f"(whole-line limit / window: {limit / rate:.2f})")
         else:
             row |= {"pantographs": k, "ratio_to_one_pantograph": _paired_ratio(one, [w[0] for w in measured])}
             note = f"{'':9s} {'':6s}  (cost per simulated second / one pantograph's: {row['ratio_to_one_pantograph']:.2f})"
         rows.append(row)
         print(f"{label:10s} {n:5d} {w_dofs:7d} {dt:8.1e} {rate:9.1f} {rate * dt:7.3f} {note}", file=out, flush=True)
+        _warn_if_unstable(row, [w[0] for w in measured], out)
     return rows
+
+
+UNSTABLE_SPREAD = 0.10  # a row whose repeats spread by more than this (max / min - 1) is flagged
+
+
+def _warn_if_unstable(row: dict, rates: list[float], out) -> None:
+    """With repeats: their spread in the row ("spread"), and a warning line above
+    UNSTABLE_SPREAD (the machine's speed moved between them)."""
+    if len(rates) < 2:
+        return
+    row["spread"] = spread = max(rates) / min(rates) - 1
+    if spread > UNSTABLE_SPREAD:
+        print(f"  warning: {row['case']}: its {len(rates)} measurements spread by {100 * spread:.0f} % "
+              f"(> {100 * UNSTABLE_SPREAD:.0f} %): the machine's speed moved; measure again when it is idle",
+              file=out, flush=True)
 
 
 def _paired_ratio(limits: list[float], monos: list[float]) -> float:

@@ -26,7 +26,7 @@ def test_bench_json(tmp_path, capsys):
     rows = json.loads(out.read_text())["rows"]
     assert [r["case"] for r in rows] == ["straight", "r4000"]
     assert set(rows[0]) == {"case", "spans", "dofs", "dt_s", "steps_per_s", "realtime_factor",
-                            "limit_steps_per_s", "ratio"}
+                            "limit_steps_per_s", "ratio", "floor_steps_per_s", "ratio_to_floor"}
     for r in rows:
         assert r["ratio"] > 0 and abs(r["realtime_factor"] - r["steps_per_s"] * r["dt_s"]) < 1e-12
     assert "ratio" in capsys.readouterr().out
@@ -76,10 +76,13 @@ def test_bench_repeat_takes_medians(monkeypatch, capsys):
     limit = iter([900.0, 600.0, 1200.0] * 2)
     monkeypatch.setattr(bench, "monolithic_steps_per_s", lambda state, steps: (calls.append("m") or next(mono), 42))
     monkeypatch.setattr(bench, "limit_steps_per_s", lambda state, steps: calls.append("l") or next(limit))
+    monkeypatch.setattr(bench, "floor_steps_per_s", lambda state, steps: (calls.append("f") or 2000.0, 16))
     rows = bench.bench(spans=(3,), steps=10, repeat=3)
-    assert calls == ["m", "l"] * 6  # alternated, three of each per row
+    assert calls == ["m", "l", "f"] * 6  # alternated, three of each per row
     for r in rows:
         assert (r["steps_per_s"], r["limit_steps_per_s"], r["ratio"], r["dofs"]) == (300.0, 900.0, 4.0, 42)
+        assert r["ratio_to_floor"] == 2000.0 / 300.0 and r["spread"] == 4.0  # 500 / 100 - 1
+    assert "spread by 400 %" in capsys.readouterr().out  # the stand-ins' spread is flagged
     with pytest.raises(SystemExit) as e:
         main(["bench", "--spans", "3", "--repeat", "0"])
     assert e.value.code == 2
@@ -137,3 +140,22 @@ def test_bench_strip_rows(tmp_path):
     rows = json.loads(out.read_text())["rows"]
     assert [r["case"] for r in rows] == ["straight", "straight 2 strips", "r4000", "r4000 2 strips"]
     assert all(r["ratio_to_one_strip"] > 0 and r["dofs"] == rows[0]["dofs"] + 3 for r in rows[1:2])
+
+
+def test_the_floor_loop_integrates_as_the_limit_loop():
+    """The floor (band Cholesky along the line, the step compiled) and the limit (splu)
+    integrate the same catenary: the same displacement after 200 steps to 1e-9 relative
+    (measured 6e-11 straight, 1.8e-10 on the curve at 22 spans); the band is narrow."""
+    import numpy as np
+
+    from pantoexu import initialise, load_case
+    from pantoexu.bench import CASES
+    from pantoexu.reference_loops import floor_steps_per_s, limit_steps_per_s
+
+    for name, curved in (("straight", False), ("r4000", True)):
+        state = initialise(case_with_spans(load_case(CASES / f"{name}.toml"), 5, curved))
+        a, b = {}, {}
+        limit_steps_per_s(state, 200, a)
+        _, kd = floor_steps_per_s(state, 200, b)
+        assert kd <= 20
+        assert np.abs(a["u"] - b["u"]).max() <= 1e-9 * np.abs(a["u"]).max()

@@ -16,6 +16,8 @@ MAX_STAGE_STROKE_M = 0.1
 # the most stages a lumped pantograph model may have (two to four are usual: method.md 13)
 MAX_STAGES = 5
 MAX_STRIP_SPACING_M = 1.0  # between a head's two collector strips along the track [m]
+# the least remaining section of a worn contact wire (it is renewed at 20-30 % wear)
+MIN_REMAINING_AREA = 0.5
 # the range of a steady arm's support stiffness per direction [N/m] (registration hardware)
 MIN_SUPPORT_STIFFNESS, MAX_SUPPORT_STIFFNESS = 1e2, 1e9
 # the largest damping of that support per direction [N s/m] and mass at its hinge [kg]
@@ -224,6 +226,40 @@ class Installation:
 
 
 @dataclass(frozen=True)
+class PointMass:
+    """What a wire carries at s_m [m] (method.md 13): mass_kg [kg] on the contact or the
+    messenger wire (`wire`), at its nearest node, or spread evenly over length_m [m] (a
+    section insulator, a splice) whose bending stiffness EI_Nm2 [N m^2] replaces the
+    wire's there where given."""
+
+    s_m: float
+    wire: str  # "contact" | "messenger"
+    mass_kg: float
+    length_m: float = 0.0
+    EI_Nm2: float | None = None
+
+
+@dataclass(frozen=True)
+class Wear:
+    """The contact wire worn over from_m..to_m [m] to remaining_area of its section: its
+    mass and EA scale with the area, EI and GJ with its square (a round section); the
+    tension stays (the balance weight sets it)."""
+
+    from_m: float
+    to_m: float
+    remaining_area: float
+
+
+@dataclass(frozen=True)
+class HeightProfile:
+    """A contact-wire height irregularity [mm] (+ up) tabulated at s_m [m], linear between
+    and held beyond: added to the installation's errors at every dropper and steady arm."""
+
+    s_m: tuple[float, ...]
+    height_mm: tuple[float, ...]
+
+
+@dataclass(frozen=True)
 class CatenarySpec:
     contact_wire: Wire
     messenger_wire: Wire
@@ -243,6 +279,12 @@ class CatenarySpec:
     sections: tuple[Section, ...]  # empty: one section over all poles
     elements_between_droppers: int
     installation: Installation = Installation()  # as-built deviations (default: none)
+    # what the line carries (method.md 13): point masses, broken droppers (indices in
+    # statics.json's order), worn contact wire, a height irregularity
+    point_masses: tuple[PointMass, ...] = ()
+    missing_droppers: tuple[int, ...] = ()
+    wear: tuple[Wear, ...] = ()
+    irregularity: HeightProfile | None = None
 
 
 @dataclass(frozen=True)

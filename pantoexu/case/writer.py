@@ -63,6 +63,14 @@ def case_data(case: Case) -> dict:
                       "supports": [asdict(o) for o in sec.supports]} for sec in design.sections]
     if design.installation != Installation():
         c["installation"] = _lists(asdict(design.installation))
+    if design.point_masses:
+        c["point_masses"] = [{k: v for k, v in asdict(p).items() if v is not None} for p in design.point_masses]
+    if design.missing_droppers:
+        c["defects"] = {"missing_droppers": list(design.missing_droppers)}
+    if design.wear:
+        c["wear"] = [asdict(w) for w in design.wear]
+    if design.irregularity is not None:
+        c["irregularity"] = _lists(asdict(design.irregularity))
     r = {"speed_kmh": run.speed_kmh, "dt_s": run.dt_s, "window_m": list(run.window_m), "filter_hz": run.filter_hz,
          "uplift_allowance_m": run.uplift_allowance_m, "windows": {n: list(w) for n, w in run.windows},
          "allow_speed_above_wave_speed": run.allow_speed_above_wave_speed}

@@ -15,6 +15,7 @@ from ..case import Case
 from ..constants import G
 from ..laws import dropper as dropper_law
 from .beam import bar_matrices, beam_local, local_axes, rotate
+from .line_parts import point_mass_nodes, with_line_parts
 from .mesh import CW, Mesh, wire_of
 
 
@@ -53,11 +54,12 @@ def beam_properties(case: Case, mesh: Mesh):
 
 
 def assemble_wires(case: Case, mesh: Mesh) -> WireMatrices:
-    """Wire beams (stress-stiffened), clamp masses and dropper masses; gravity and pre-stress."""
+    """Wire beams (stress-stiffened; worn stretches, insulators: catenary.line_parts), clamp
+    masses, dropper masses and the point masses the wires carry; gravity and pre-stress."""
     n = mesh.n_dofs
     p1, p2 = mesh.xyz[mesh.beam_nodes[:, 0]], mesh.xyz[mesh.beam_nodes[:, 1]]
     R, L = local_axes(p1, p2)
-    EA, EI, GJ, rhoA, rhoIp, r2, T = beam_properties(case, mesh)
+    EA, EI, GJ, rhoA, rhoIp, r2, T = with_line_parts(case, mesh, beam_properties(case, mesh))
     KL, KG, Ml = beam_local(L, EA, EI, GJ, rhoA, rhoIp, r2)
     dofs = node_dofs(mesh.beam_nodes)
     K = scatter(rotate(KL + T[:, None, None] * KG, R), dofs, n)
@@ -70,8 +72,10 @@ def assemble_wires(case: Case, mesh: Mesh) -> WireMatrices:
                          case.catenary.droppers.mass_kg_per_m * Ld)
     M = M + scatter(Md, node_dofs(dn, range(3)), n)
     lump = np.zeros(n)
+    carried, carried_kg = point_mass_nodes(case, mesh)  # isotropic, as the clamps: any nodal frame
     for j in range(3):
         np.add.at(lump, 6 * mesh.lumped_nodes + j, mesh.lumped_kg)
+        np.add.at(lump, 6 * carried + j, carried_kg)
     M = (M + sp.diags(lump)).tocsr()
     g = np.zeros(n)
     g[2::6] = -G

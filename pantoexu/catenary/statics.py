@@ -13,7 +13,7 @@ M u'' + C u' + K u = f0 (all droppers taut) and the droppers' data for slackenin
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.sparse as sp
@@ -30,6 +30,7 @@ from ..wind import TurbulentDrag, aerodynamic_damping, turbulent_drag, wind_load
 from ..track import Track
 from .assemble import (Droppers, HingeSupports, assemble_wires, droppers, ground_bars, ground_springs,
                        node_dofs, prune)
+from .line_parts import as_built, dropper_EA
 from .mesh import Mesh
 from .registration import support_of
 
@@ -227,14 +228,10 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh,
     f = wm.f_gravity + wm.f_tension
     np.add.at(f, 6 * arm_nodes + 2, -0.5 * design.steady_arm.mass_kg * G)
 
-    pinned = fixed_dofs(mesh, pinned_supports=True)
-    l0, sol = find_dropper_lengths(wm.K, f, pinned, drop, mesh)
-    inst = design.installation
-    if inst.dropper_length_errors_mm:  # cut as built: the design's lengths plus the errors
-        l0 = l0 + 1e-3 * np.asarray(inst.dropper_length_errors_mm)
-    reaction = (wm.K + drop.stiffness(l0, sol.taut)) @ sol.u - (f + drop.load(l0, sol.taut))  # on the structure
-    R_cw = reaction[node_dofs(arm_nodes, range(3))]
-    R_mw = reaction[node_dofs(mw_nodes, range(3))]
+    inst = as_built(case, layout, mesh)
+    l0, sol, R_cw, R_mw = _designed(wm, f, drop, mesh, inst, arm_nodes, mw_nodes)
+    # installed as designed, then the missing droppers broke: no force, no stiffness
+    drop = replace(drop, EA_N=dropper_EA(case, len(l0)))
 
     # release: steady arms along the reaction, messenger springs preloaded with it
     F_arm = np.linalg.norm(R_cw, axis=1)
@@ -273,6 +270,18 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh,
                        _blowout(case, track, layout, mesh, rel.u - still.u) if windy else (),
                        _max_lateral(case, track, mesh, rel.u) if windy else None,
                        turbulent_drag(case, mesh, f_wind, _line_time_s(case, mesh), turbulence))
+
+
+def _designed(wm, f, drop, mesh, inst, arm_nodes, mw_nodes):
+    """The dropper lengths for the design shape (pinned supports), cut as built (the
+    installation's errors), and the supports' reactions on the wires there: l0, the
+    solution, the reactions at the steady arms' and messenger supports' nodes (A, 3)."""
+    pinned = fixed_dofs(mesh, pinned_supports=True)
+    l0, sol = find_dropper_lengths(wm.K, f, pinned, drop, mesh)
+    if inst.dropper_length_errors_mm:  # cut as built: the design's lengths plus the errors
+        l0 = l0 + 1e-3 * np.asarray(inst.dropper_length_errors_mm)
+    reaction = (wm.K + drop.stiffness(l0, sol.taut)) @ sol.u - (f + drop.load(l0, sol.taut))  # on the structure
+    return l0, sol, reaction[node_dofs(arm_nodes, range(3))], reaction[node_dofs(mw_nodes, range(3))]
 
 
 def _damping(case, track, mesh, M, K, C_supports) -> sp.csr_matrix:
