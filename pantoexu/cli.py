@@ -372,9 +372,11 @@ def build_parser() -> argparse.ArgumentParser:
     _add_run(sub)
     _add_sweep(sub)
     _add_other(sub)
+    from .approval.command import add_to as add_approve
     from .pantograph_commands import add_to
 
     add_to(sub)
+    add_approve(sub, _positive, _positive_int, _add_dynamic_spans)
     return p
 
 
@@ -485,6 +487,7 @@ def main(argv: list[str] | None = None) -> int:
     from .results import PartialWindowWarning
 
     args = build_parser().parse_args(argv)
+    args.argv = list(argv) if argv is not None else sys.argv[1:]  # the command as given (approve's dossier)
     try:
         with interrupt.handled(), warnings.catch_warnings():
             warnings.simplefilter("always", PartialWindowWarning)

@@ -117,3 +117,18 @@ def test_wind_cost_quick():
     out = _main(ROOT / "notes" / "scripts" / "wind_cost.py")(["--quick"])
     assert set(out["ratios"]) == {"turbulent/calm", "turbulent/steady", "steady/calm"}
     assert all(r > 0 for r in out["ratios"].values())
+
+
+def test_the_approval_study_runs(tmp_path):
+    found = _main(ROOT / "cases" / "approval" / "study.py")(["--quick", "--out", str(tmp_path)])
+    assert found["short"]["jobs"] == 1 and (tmp_path / "short" / "report.html").exists()
+
+
+def test_the_start_independence_script_runs():
+    """Two starts whose reflections from the first anchor pass before the short case's
+    window: the same mean within 0.5 % (measured 0.05 %); sigma within 2 % (measured
+    1.2 %: on 4 spans the far anchor's reflections of the start reach the window's end,
+    which the 22-span table in notes/dynamics.md keeps out)."""
+    found = _main(ROOT / "notes" / "scripts" / "start_independence.py")(["--quick"])
+    (m2, s2), (m10, s10) = (found[("whole line", s, (55.0, 165.0))] for s in (2.0, 10.0))
+    assert abs(m10 / m2 - 1) < 0.005 and abs(s10 / s2 - 1) < 0.02, (m2, s2, m10, s10)
