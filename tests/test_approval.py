@@ -47,6 +47,7 @@ def test_the_verdict_takes_the_worst_run_and_the_highest_passing_speed():
     assert sigma["value"] == 30.0 and sigma["spread"] == [25.0, 30.0] and sigma["runs"] == 2
     assert sigma["limit"] == pytest.approx(0.3 * 121.0) and sigma["margin"] == pytest.approx(0.3 * 121.0 - 30.0)
     assert "from 320 km/h (1 pantograph): standard deviation 52 against the limit 48" in v["answer"]
+    assert v["max_speed_by_arrangement_kmh"] == {"1 pantograph": 300.0}
     failed = verdict(runs[:2] + [StudyRun(300.0, "1 pantograph", "e", "failed", None, "dewirement at t = 1 s")],
                      "AC", 0.16)
     assert failed["max_speed_kmh"] == 250.0 and "dewirement" in failed["answer"]
@@ -100,6 +101,7 @@ def test_a_study_writes_its_verdict_and_dossier_and_resumes(study, capsys):
     assert {c["pantograph"] for c in two["criteria"]} == {"leading", "trailing"}
     # the short case presses 169 N: above the TSI curve at 250 km/h (130.6 N)
     assert v["max_speed_kmh"] is None and "mean force, upper" in v["answer"]
+    assert v["answer"].startswith("fails at the lowest speed studied, 250 km/h (1 pantograph: none; 2 pantographs")
     page = (study / "report.html").read_text()
     assert page.count("data:image/png;base64,") >= 4 and "http://" not in page and "https://" not in page
     assert "What was not verified" in page and "pantoexu approve" in page

@@ -92,21 +92,28 @@ def verdict(runs: list[StudyRun], system: str, free_space_m: float) -> dict:
         groups.setdefault((r.speed_kmh, r.arrangement), []).append(r)
     entries = [judge_group(g, system, free_space_m) for _, g in sorted(groups.items())]
     speeds = sorted({e["speed_kmh"] for e in entries})
-    max_speed = None
+    by_arrangement = {a: _max_speed([e for e in entries if e["arrangement"] == a], speeds)
+                      for a in sorted({e["arrangement"] for e in entries})}
+    max_speed = _max_speed(entries, speeds)
+    return {"system": system, "free_space_m": free_space_m, "speeds": entries, "max_speed_kmh": max_speed,
+            "max_speed_by_arrangement_kmh": by_arrangement, "answer": answer(entries, speeds, max_speed, by_arrangement)}
+
+
+def _max_speed(entries: list[dict], speeds: list[float]) -> float | None:
+    """The highest speed up to which every entry passes at every speed studied."""
+    best = None
     for s in speeds:
         if not all(e["ok"] for e in entries if e["speed_kmh"] == s):
             break
-        max_speed = s
-    return {"system": system, "free_space_m": free_space_m, "speeds": entries, "max_speed_kmh": max_speed,
-            "answer": answer(entries, speeds, max_speed)}
+        best = s
+    return best
 
 
-def answer(entries: list[dict], speeds: list[float], max_speed: float | None) -> str:
+def answer(entries: list[dict], speeds: list[float], max_speed: float | None, by_arrangement: dict) -> str:
     """The one-line verdict."""
-    arrangements = sorted({e["arrangement"] for e in entries})
     span = f"{speeds[0]:g}-{speeds[-1]:g} km/h" if len(speeds) > 1 else f"{speeds[0]:g} km/h"
     if max_speed == speeds[-1]:
-        return f"meets every criterion at every speed studied ({span}; {', '.join(arrangements)})"
+        return f"meets every criterion at every speed studied ({span}; {', '.join(by_arrangement)})"
     first = next(s for s in speeds if max_speed is None or s > max_speed)
     bad = [e for e in entries if e["speed_kmh"] == first and not e["ok"]][0]
     if bad["failed_runs"]:
@@ -115,5 +122,8 @@ def answer(entries: list[dict], speeds: list[float], max_speed: float | None) ->
         c = min((c for c in bad["criteria"] if not c["ok"]), key=lambda c: c["margin"])
         who = "" if c["pantograph"] == "single" else f" of the {c['pantograph']} pantograph"
         why = f"{c['name']}{who} {c['value']:.4g} against the limit {c['limit']:.4g}"
-    upto = f"up to {max_speed:g} km/h" if max_speed is not None else "at no speed studied"
-    return f"meets every criterion {upto}; from {first:g} km/h ({bad['arrangement']}): {why}"
+    each = "" if len(by_arrangement) == 1 else " (" + "; ".join(
+        f"{a}: {'up to ' + format(m, 'g') + ' km/h' if m is not None else 'none'}" for a, m in by_arrangement.items()) + ")"
+    if max_speed is None:
+        return f"fails at the lowest speed studied, {first:g} km/h{each}: {bad['arrangement']}, {why}"
+    return f"meets every criterion up to {max_speed:g} km/h{each}; from {first:g} km/h ({bad['arrangement']}): {why}"
