@@ -373,10 +373,12 @@ def build_parser() -> argparse.ArgumentParser:
     _add_sweep(sub)
     _add_other(sub)
     from .approval.command import add_to as add_approve
+    from .design.command import add_to as add_design
     from .pantograph_commands import add_to
 
     add_to(sub)
     add_approve(sub, _positive, _positive_int, _add_dynamic_spans)
+    add_design(sub, _positive, _positive_int, _add_dynamic_spans)
     return p
 
 
