@@ -72,8 +72,8 @@ def design_markdown(case, best, checked, limits, wind, speed, search_s, static_o
     lines += ["", "What bound the choices: the number of poles by the longest span the limits allow at each pole "
               "(the spans then evened out); each stagger by the largest margin in the pull at the pole before it "
               "and the best the next pole can still have; the arms' angle from the closed form's weight on the "
-              "registration, checked by the statics. Not modelled in the search: overlaps and tension sections (one "
-              "section from the first pole to the track's end)."]
+              "registration, checked by the statics (as is the wind's load on the registrations). Not modelled in the "
+              "search: overlaps and tension sections (one section from the first pole to the track's end)."]
     return "\n".join(lines) + "\n"
 
 
