@@ -130,11 +130,34 @@ def _next_margin(line, limits, s, l, y, y_next, end_m, L2, Y2, k_at) -> float:
 
 
 def _why_not(line: LineData, limits: DesignLimits, s: float, k: float) -> str:
+    """DesignError's line: where, what the criteria are, and what the periodic rule
+    (design.rule) admits nearby: the smallest radius at this wind, the largest wind at
+    this radius."""
+    from .rule import rule_for_radius
+
     radius = "straight track" if abs(k) < 1e-9 else f"R = {1 / abs(k):.0f} m"
+    hint = []
+    if abs(k) > 1e-9:
+        lo, hi = 0.0, abs(k)  # curvatures: lo admits a layout (straight, if anything does), hi does not
+        if rule_for_radius(line, np.inf, limits):
+            for _ in range(30):
+                mid = (lo + hi) / 2
+                lo, hi = (mid, hi) if rule_for_radius(line, 1 / mid, limits) else (lo, mid)
+            hint.append(f"R >= {1 / lo:.0f} m could pass at this wind")
+    if line.drag_N_per_m > 0:
+        w_lo, w_hi = 0.0, 1.0  # shares of the design wind's drag
+        here = np.inf if abs(k) < 1e-9 else 1 / abs(k)
+        if rule_for_radius(replace(line, drag_N_per_m=0.0), here, limits):
+            for _ in range(30):
+                mid = (w_lo + w_hi) / 2
+                ok = rule_for_radius(replace(line, drag_N_per_m=mid * line.drag_N_per_m), here, limits)
+                w_lo, w_hi = (mid, w_hi) if ok else (w_lo, mid)
+            hint.append(f"a wind of <= {np.sqrt(w_lo) * 100:.0f} % of the design wind could pass here")
     return (f"no layout meets the criteria at s = {s:.0f} m ({radius}): no span of {limits.min_span_m:g}-"
             f"{limits.max_span_m:g} m and stagger within +-{limits.max_stagger_m:g} m gives the arm there "
-            f">= {limits.f_lat_min_N:g} N within {limits.angle_max_deg:g} deg (and a {limits.pull_margin_N:g} N margin) with the wire within +-{limits.usable_half_length_m:g} m and a sweep of "
-            f">= {limits.min_sweep_m:g} m (a larger --max-stagger or a smaller wind could pass)")
+            f">= {limits.f_lat_min_N:g} N within {limits.angle_max_deg:g} deg (and a {limits.pull_margin_N:g} N margin) "
+            f"with the wire within +-{limits.usable_half_length_m:g} m and a sweep of >= {limits.min_sweep_m:g} m"
+            + (f" ({'; '.join(hint)})" if hint else " (a larger --max-stagger or --max-span could pass)"))
 
 
 def candidates(case: Case, track, line: LineData, limits: DesignLimits, k: int) -> list[Candidate]:
