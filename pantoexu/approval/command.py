@@ -106,8 +106,6 @@ def approve_command(args) -> int:
 
 def _print_plan(planned, study, args) -> int:
     """The jobs, and their time estimated from a short measured run of the first job's case."""
-    import numpy as np
-
     from ..bench import monolithic_steps_per_s, windowed_steps_per_s
     from ..model import initialise
     from ..sweep import worker_count
@@ -129,7 +127,7 @@ def _print_plan(planned, study, args) -> int:
     workers = worker_count(args.jobs, len(planned))
     print(f"{len(planned)} run(s), ~{total / 60:.1f} min of work, ~{total / workers / 60:.1f} min on {workers} "
           f"worker(s) (measured here: {rate:.0f} steps/s, {setup:.0f} s to measure); nothing run")
-    return 0 if np.isfinite(total) else 1
+    return 0
 
 
 def _steps(case) -> int:

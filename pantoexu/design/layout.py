@@ -45,6 +45,7 @@ class Candidate:
     stagger_m: np.ndarray
     pull_N: np.ndarray
     margin_N: float
+    bound_by: tuple[str, ...] = ()  # per span: what kept it from being longer
 
     @property
     def spans_m(self) -> np.ndarray:
@@ -76,32 +77,37 @@ def walk(case: Case, track, line: LineData, limits: DesignLimits, start_m: float
     def k_at(s):
         return float(track.curvature(min(max(s, 0.0), track.length_m)))
 
-    poles, stag, pulls = [start_m], [float(ys[-1])], [0.0]
+    poles, stag, pulls, bound = [start_m], [float(ys[-1])], [0.0], []
     l_prev = None
     while poles[-1] < end_m - 1e-6:
         s = poles[-1]
-        best = None
+        best, why, last_why = None, "the span limit", "the span limit"
         for l in spans:
             rest = end_m - s - l
             if rest < -1e-9 or 0 < rest < limits.min_span_m - 1e-9:
+                last_why = "the line's end"
                 continue
             k_span = k_at(s + l / 2)
             ok = _path_ok(line, limits, np.full(len(ys), stag[-1]), ys, np.full(len(ys), l), np.full(len(ys), k_span))
+            why = "the wire's path (wind, strip, sweep)" if not ok.any() else "the arm at the pole"
             for j in np.flatnonzero(ok):
                 y_next = float(ys[j])
                 f = _pull(line, stag[-2], stag[-1], y_next, l_prev, l, k_at(s)) if l_prev is not None else 0.0
                 margin = abs(f) - float(least_pull_N(line, limits, l_prev, l)) if l_prev is not None else np.inf
                 if margin < 0:
                     continue
+                why = "the next pole's arm"
                 ahead = _next_margin(line, limits, s + l, l, stag[-1], y_next, end_m, L2, Y2, k_at)
                 score = min(margin, ahead)  # the pole now and the best the next can do
                 if ahead >= 0 and (best is None or score > best[0]):
                     best = (score, float(l), y_next, f)
             if best is not None:
                 break
+            last_why = why
         if best is None:
             raise DesignError(_why_not(line, limits, s, k_at(s)))
         _, l, y_next, f = best
+        bound.append("the span limit" if l >= spans[0] - 1e-9 else last_why)
         pulls[-1] = f
         poles.append(min(s + l, end_m))
         stag.append(y_next)
@@ -111,7 +117,7 @@ def walk(case: Case, track, line: LineData, limits: DesignLimits, start_m: float
     spans = np.diff(poles)
     need = least_pull_N(line, limits, spans[:-1], spans[1:]) - limits.pull_margin_N
     return Candidate(limits, poles, np.array(stag), pulls,
-                     float((np.abs(pulls[1:-1]) - need).min()) if len(spans) > 1 else np.inf)
+                     float((np.abs(pulls[1:-1]) - need).min()) if len(spans) > 1 else np.inf, tuple(bound))
 
 
 def _next_margin(line, limits, s, l, y, y_next, end_m, L2, Y2, k_at) -> float:

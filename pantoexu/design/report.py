@@ -43,14 +43,16 @@ def design_markdown(case, best, checked, limits, wind, speed, search_s, static_o
              f"under the wind, a sweep of >= {limits.min_sweep_m:g} m per span, spans "
              f"{limits.min_span_m:g}-{limits.max_span_m:g} m. `layout.toml` is the case.", "",
              "## The poles", "",
-             "| pole | s [m] | span after [m] | stagger, outside + [mm] | pull (closed form) [N] | f_lat (statics) [N] | "
-             "angle [deg] |", "|---|---|---|---|---|---|---|"]
+             "| pole | s [m] | span after [m] | span bound by | stagger, outside + [mm] | pull (closed form) [N] | "
+             "f_lat (statics) [N] | angle [deg] |", "|---|---|---|---|---|---|---|---|"]
     arms = {a["pole"]: a for a in best.arms}
     spans = list(c.spans_m) + [float("nan")]
+    bound = list(c.bound_by) + [""]
     b_mm = _outside_mm(best)
-    for i, (s, span, b, f) in enumerate(zip(c.pole_s_m, spans, b_mm, c.pull_N)):
+    for i, (s, span, why, b, f) in enumerate(zip(c.pole_s_m, spans, bound, b_mm, c.pull_N)):
         a = arms.get(i)
-        lines.append(f"| {i} | {s:.1f} | {'' if math.isnan(span) else f'{span:.1f}'} | {b:+.0f} | {abs(f):.0f} | "
+        limit = f" ({c.limits.max_span_m:g} m)" if why == "the span limit" else ""
+        lines.append(f"| {i} | {s:.1f} | {'' if math.isnan(span) else f'{span:.1f}'} | {why}{limit} | {b:+.0f} | {abs(f):.0f} | "
                      + (f"{a['f_lat_N']:.0f} | {a['angle_deg']:.1f} |" if a else "anchor | |"))
     if best.max_lateral_m is not None:
         lines += ["", f"Under the design wind the running wire is at most {best.max_lateral_m * 1000:.0f} mm from the "
@@ -70,7 +72,7 @@ def design_markdown(case, best, checked, limits, wind, speed, search_s, static_o
                 row += f" {ch.why} | |"
         lines.append(row)
     lines += ["", "What bound the choices: the number of poles by the longest span the limits allow at each pole "
-              "(the spans then evened out); each stagger by the largest margin in the pull at the pole before it "
+              "(the spans then evened out: the span limit in the table is the evened one); each stagger by the largest margin in the pull at the pole before it "
               "and the best the next pole can still have; the arms' angle from the closed form's weight on the "
               "registration, checked by the statics (as is the wind's load on the registrations). Not modelled in the "
               "search: overlaps and tension sections (one section from the first pole to the track's end)."]
