@@ -31,7 +31,7 @@ same pantograph with its head stage split into two collector strips 0.4 m apart
 (case.with_strip_pair), measured alternately with the one-strip row; its
 ratio_to_one_strip is the median of the pairs' cost ratios per step.
 
-With --repeat N each row's figures are the medians of N measurements of the monolithic
+With --repeat N (default 3) each row's figures are the medians of N measurements of the monolithic
 path and the limit taken alternately, and its ratio the median of the N pairs' ratios
 (each pair measured back to back: these machines' speed wanders by 10–50 % within
 minutes, notes/performance.md, which a ratio of medians taken minutes

@@ -465,8 +465,9 @@ def _add_other(sub) -> None:
     b.add_argument("--json", help="also write the rows to this JSON file")
     _add_dynamic_spans(b, "also measure the moving catenary window")
     b.add_argument("--dt", type=_positive("--dt"), help="time step [s] (default: the cases' 1 ms)")
-    b.add_argument("--repeat", type=_positive_int("--repeat"), default=1,
-                   help="medians of this many alternated measurements per row (default 1)")
+    b.add_argument("--repeat", type=_positive_int("--repeat"), default=3,
+                   help="medians of this many alternated measurements per row (default 3: within 4 %% from call to "
+                        "call on an idle machine, against 13 %% for one)")
     b.add_argument("--pantographs", type=_positive_int("--pantographs"), nargs="+", default=[1],
                    help="with --dynamic-spans, also trains of these many pantographs (e.g. 2 3)")
     b.add_argument("--spacing", type=_positive("--spacing"), default=200.0,

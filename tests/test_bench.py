@@ -26,7 +26,7 @@ def test_bench_json(tmp_path, capsys):
     rows = json.loads(out.read_text())["rows"]
     assert [r["case"] for r in rows] == ["straight", "r4000"]
     assert set(rows[0]) == {"case", "spans", "dofs", "dt_s", "steps_per_s", "realtime_factor",
-                            "limit_steps_per_s", "ratio", "floor_steps_per_s", "ratio_to_floor"}
+                            "limit_steps_per_s", "ratio", "floor_steps_per_s", "ratio_to_floor", "spread"}
     for r in rows:
         assert r["ratio"] > 0 and abs(r["realtime_factor"] - r["steps_per_s"] * r["dt_s"]) < 1e-12
     assert "ratio" in capsys.readouterr().out
