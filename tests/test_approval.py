@@ -132,3 +132,17 @@ def test_the_dossier_loads_in_a_headless_browser(study, tmp_path):
     subprocess.run([browser, *flags, "--window-size=1200,1600", f"--screenshot={shot}", page], capture_output=True,
                    timeout=120)
     assert shot.stat().st_size > 20_000
+
+
+@pytest.mark.slow
+def test_tolerance_samples_are_judged_at_their_worst_with_their_spread(tmp_path):
+    from pantoexu.cli import main
+
+    out = tmp_path / "tol"
+    assert main(["approve", str(SHORT), "--speeds", "300", "--out", str(out), "--whole-line",
+                 "--tolerance", "dropper_length", "normal", "0", "5", "--samples", "2"]) == 0
+    v = json.loads((out / "verdict.json").read_text())
+    sigma = next(c for c in v["speeds"][0]["criteria"] if c["name"] == "standard deviation")
+    assert sigma["runs"] == 3 and sigma["spread"][0] < sigma["spread"][1]  # the nominal line and two samples
+    assert sigma["value"] == pytest.approx(sigma["spread"][1])  # the worst is the largest
+    assert "Spread over the tolerance samples" in (out / "report.html").read_text()

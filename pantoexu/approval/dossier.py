@@ -65,7 +65,7 @@ def write_dossier(out: Path, study, planned, v: dict, command: str) -> Path:
     case_toml = _case_toml(planned, v)
     parts = [f"<h1>Approval study: {_e(v['case'])}</h1>", _banner(v), _header(v, case_toml, command),
              "<h2>Verdict</h2>", _verdict_table(v), "<h2>Mean force and standard deviation against speed</h2>",
-             _png(_force_figure(v)), "<h2>Each speed</h2>", _per_speed(v, planned, out),
+             _png(_force_figure(v)), _spreads(v), "<h2>Each speed</h2>", _per_speed(v, planned, out),
              "<h2>The installed line</h2>", _installed(planned, out), "<h2>What was not verified</h2>",
              _not_verified(), "<h2>The case</h2>", f"<pre>{_e(case_toml)}</pre>"]
     page = ("<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>pantoexu approval: "
@@ -144,6 +144,30 @@ def _force_figure(v: dict):
         a.legend(fontsize=7)
     fig.tight_layout()
     return fig
+
+
+def _spreads(v: dict) -> str:
+    """With several runs per speed (tolerance samples, wind seeds): σ and the maximum's
+    range over them against speed, per arrangement and pantograph."""
+    if not any(c["runs"] > 1 for e in v["speeds"] for c in e["criteria"]):
+        return "<p>One run per speed and arrangement: no tolerance or wind spread.</p>"
+    fig, ax = plt.subplots(1, 2, figsize=(11, 3.6))
+    for k, name in enumerate(("standard deviation", "filtered maximum")):
+        series: dict[tuple, list] = {}
+        for e in v["speeds"]:
+            for c in e["criteria"]:
+                if c["name"] == name:
+                    series.setdefault((e["arrangement"], c["pantograph"]), []).append((e["speed_kmh"], *c["spread"]))
+        for (arr, who), pts in sorted(series.items()):
+            sp, lo, hi = np.array(pts).T
+            ax[k].fill_between(sp, lo, hi, alpha=0.3, label=f"{arr}, {who}")
+            ax[k].plot(sp, hi, lw=0.8)
+        ax[k].set_title(f"{name}: range over the samples and seeds [N]")
+        ax[k].set_xlabel("speed [km/h]")
+        ax[k].grid(alpha=0.3)
+        ax[k].legend(fontsize=7)
+    fig.tight_layout()
+    return "<h2>Spread over the tolerance samples and wind seeds</h2>" + _png(fig)
 
 
 def _per_speed(v: dict, planned, out: Path) -> str:
