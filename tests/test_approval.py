@@ -144,5 +144,6 @@ def test_tolerance_samples_are_judged_at_their_worst_with_their_spread(tmp_path)
     v = json.loads((out / "verdict.json").read_text())
     sigma = next(c for c in v["speeds"][0]["criteria"] if c["name"] == "standard deviation")
     assert sigma["runs"] == 3 and sigma["spread"][0] < sigma["spread"][1]  # the nominal line and two samples
-    assert sigma["value"] == pytest.approx(sigma["spread"][1])  # the worst is the largest
+    assert sigma["spread"][0] <= sigma["value"] <= sigma["spread"][1]  # the worst run's, by its margin
+    assert sigma["margin"] == pytest.approx(sigma["limit"] - sigma["value"])
     assert "Spread over the tolerance samples" in (out / "report.html").read_text()
