@@ -82,7 +82,6 @@ class LineData:
     ref_span_m: float
     registration_N: float
     drag_N_per_m: float
-    cw_drag_N_per_m: float = 0.0  # the contact wire's share
 
     @classmethod
     def of(cls, case, wind_m_per_s: float | None = None) -> "LineData":
@@ -93,7 +92,7 @@ class LineData:
         q = q_cw + pressure * w.mw_drag_coefficient * 2 * c.messenger_wire.radius_m
         first = min(c.droppers.positions_m)
         return cls(c.contact_wire.tension_N, c.messenger_wire.tension_N, c.contact_wire.mass_kg_per_m, first,
-                   c.droppers.reference_span_m, (c.steady_arm.clamp_kg + 0.5 * c.steady_arm.mass_kg) * G, q, q_cw)
+                   c.droppers.reference_span_m, (c.steady_arm.clamp_kg + 0.5 * c.steady_arm.mass_kg) * G, q)
 
     def arm_weight_N(self, l_prev: float, l_next: float) -> float:
         """f_z: the contact wire out to the first dropper on each side, clamp and half the arm."""
@@ -119,11 +118,6 @@ def arm_ok(line: LineData, limits: DesignLimits, f_in: float, l_prev: float, l_n
     margin [N] over that least pull."""
     margin = abs(f_in) - float(least_pull_N(line, limits, l_prev, l_next))
     return margin >= 0.0, margin
-
-
-def estimated_angle_deg(line: LineData, f_in: float, l_prev: float, l_next: float) -> float:
-    """The arm's angle from horizontal, atan(f_z / |f_in|) (straight, level track)."""
-    return math.degrees(math.atan2(line.arm_weight_N(l_prev, l_next), abs(f_in)))
 
 
 def mid_span_m(line: LineData, b, b_next, l, k) -> tuple[float, float]:
