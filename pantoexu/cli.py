@@ -193,10 +193,33 @@ def _check_window_solver(args) -> None:
                          f"for --solver exudyn only; the co-simulation reference runs the whole line")
 
 
+def tolerance_plan(args):
+    """--tolerance NAME DIST P1 P2 ... with --samples N --seed S as a sweep.TolerancePlan
+    (None without --tolerance); UsageError for one without the other or a bad tolerance."""
+    from .sweep import TolerancePlan
+    from .tolerance import ToleranceError, parse_tolerance
+
+    if not args.tolerance:
+        if args.samples is not None:
+            raise UsageError(f"--samples {args.samples}: give the tolerances to sample (--tolerance NAME DIST P1 P2)")
+        return None
+    if args.samples is None:
+        raise UsageError("--tolerance: give the number of samples too (--samples N)")
+    try:
+        return TolerancePlan(tuple(parse_tolerance(*t[:2], t[2:]) for t in args.tolerance), args.samples, args.seed)
+    except ToleranceError as e:
+        raise UsageError(str(e)) from None
+
+
+def check_workers(args) -> None:
+    """--jobs and --scheduler exclude each other."""
+    if args.scheduler is not None and args.jobs is not None:
+        raise UsageError(f"--jobs {args.jobs} with --scheduler: the cluster's workers decide how many jobs run at once")
+
+
 def _cmd_sweep(args) -> int:
     from .cluster import SchedulerError
-    from .sweep import RunOptions, TolerancePlan, Variation, parse_value, plan_sweep, read_plan, run_sweep, worker_count
-    from .tolerance import ToleranceError, parse_tolerance
+    from .sweep import RunOptions, Variation, parse_value, plan_sweep, read_plan, run_sweep, worker_count
 
     variations = []
     for field, *values in args.vary or []:
@@ -209,19 +232,8 @@ def _cmd_sweep(args) -> int:
         if value is not None and any(v.field == field for v in variations):
             raise UsageError(f"{option} and --vary {field}: give {what} either for all jobs or as a variation")
     spans = None if args.whole_line else (tuple(args.dynamic_spans) if args.dynamic_spans else "case")
-    tolerance = None
-    if args.tolerance:
-        if args.samples is None:
-            raise UsageError("--tolerance: give the number of samples too (--samples N)")
-        try:
-            tolerance = TolerancePlan(tuple(parse_tolerance(*t[:2], t[2:]) for t in args.tolerance), args.samples,
-                                      args.seed)
-        except ToleranceError as e:
-            raise UsageError(str(e)) from None
-    elif args.samples is not None:
-        raise UsageError(f"--samples {args.samples}: give the tolerances to sample (--tolerance NAME DIST P1 P2)")
-    if args.scheduler is not None and args.jobs is not None:
-        raise UsageError(f"--jobs {args.jobs} with --scheduler: the cluster's workers decide how many jobs run at once")
+    tolerance = tolerance_plan(args)
+    check_workers(args)
     variants = read_plan(args.plan) if args.plan else None
     jobs = plan_sweep(args.cases, variations, args.pantograph_offsets, variants, tolerance, args.plan or "<plan>")
     if args.dt is not None:

@@ -60,6 +60,7 @@ def test_the_verdict_takes_the_worst_run_and_the_highest_passing_speed():
     (["--speeds", "500"], "'run.speed_kmh'"),
     (["--speeds", "250", "--pantographs", "2", "--spacing", "400"], "pantographs.1.offset_m"),
     (["--speeds", "250", "--seeds", "3"], "need a wind"),
+    (["--speeds", "250", "--samples", "4"], "give the tolerances to sample"),
 ])
 def test_bad_studies_are_one_line_exit_2(tmp_path, capsys, args, says):
     from pantoexu.cli import main

@@ -49,34 +49,22 @@ def add_to(sub, positive, positive_int, add_dynamic_spans) -> None:
 
 
 def _study(args):
+    from ..cli import check_workers, tolerance_plan
     from ..job import RunOptions
-    from ..sweep import TolerancePlan
-    from ..tolerance import ToleranceError, parse_tolerance
-    from .criteria import CriteriaError, systems
+    from .criteria import CriteriaError, check_system
     from .study import ApprovalStudy, parse_speeds
 
     try:
         speeds = parse_speeds(args.speeds)
-    except ValueError as e:
+        check_system(args.system)
+    except (ValueError, CriteriaError) as e:
         raise UsageError(str(e)) from None
-    if args.system not in systems():
-        raise UsageError(str(CriteriaError(f"--system {args.system}: the criteria table has {', '.join(systems())} "
-                                           f"only (pantoexu/rules/criteria.toml; the DC limits could not be verified)")))
-    tolerance = None
-    if args.tolerance:
-        if args.samples is None:
-            raise UsageError("--tolerance: give the number of samples too (--samples N)")
-        try:
-            tolerance = TolerancePlan(tuple(parse_tolerance(*t[:2], t[2:]) for t in args.tolerance), args.samples,
-                                      args.seed)
-        except ToleranceError as e:
-            raise UsageError(str(e)) from None
+    tolerance = tolerance_plan(args)
     if args.seeds > 1 and args.wind is None:
         raise UsageError(f"--seeds {args.seeds}: turbulence seeds need a wind (--wind SPEED)")
     if args.wind is not None and not 0 <= args.wind <= 60:
         raise UsageError(f"--wind {args.wind:g}: a mean wind speed of 0-60 m/s")
-    if args.scheduler is not None and args.jobs is not None:
-        raise UsageError(f"--jobs {args.jobs} with --scheduler: the cluster's workers decide how many jobs run at once")
+    check_workers(args)
     spans = None if args.whole_line else (tuple(args.dynamic_spans) if args.dynamic_spans else "case")
     return ApprovalStudy(args.case, speeds, tuple(sorted(set(args.pantographs))), args.spacing, tolerance, args.wind,
                          args.seeds, args.system, args.free_space, RunOptions("exudyn", args.dt, spans))

@@ -88,9 +88,14 @@ def systems() -> tuple[str, ...]:
     return tuple(sorted({s for c in criteria_table() for s in c.systems}))
 
 
-def criteria_for(system: str, speed_kmh: float) -> tuple[Criterion, ...]:
-    """The criteria that apply to `system` at speed_kmh."""
+def check_system(system: str) -> None:
+    """CriteriaError (one line) for a current system the table has no rows for."""
     if system not in systems():
         raise CriteriaError(f"--system {system}: the criteria table has {', '.join(systems())} only "
                             f"(pantoexu/rules/criteria.toml; the DC limits could not be verified here)")
+
+
+def criteria_for(system: str, speed_kmh: float) -> tuple[Criterion, ...]:
+    """The criteria that apply to `system` at speed_kmh."""
+    check_system(system)
     return tuple(c for c in criteria_table() if system in c.systems and c.speeds_kmh[0] <= speed_kmh < c.speeds_kmh[1])
