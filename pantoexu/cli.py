@@ -16,6 +16,7 @@ from . import interrupt
 from .case import Case, CaseError, load_case, vary, with_pantograph_offsets
 from .constants import STD_LIMIT_FRACTION
 from .errors import Interrupted, SimulationError, UsageError
+from .cli_options import check_workers, tolerance_plan
 from .output import OutputError, output_file, output_folder
 
 
@@ -191,30 +192,6 @@ def _check_window_solver(args) -> None:
     if args.dynamic_spans is not None and args.solver != "exudyn":
         raise UsageError(f"--dynamic-spans {' '.join(map(str, args.dynamic_spans))}: the moving window is "
                          f"for --solver exudyn only; the co-simulation reference runs the whole line")
-
-
-def tolerance_plan(args):
-    """--tolerance NAME DIST P1 P2 ... with --samples N --seed S as a sweep.TolerancePlan
-    (None without --tolerance); UsageError for one without the other or a bad tolerance."""
-    from .sweep import TolerancePlan
-    from .tolerance import ToleranceError, parse_tolerance
-
-    if not args.tolerance:
-        if args.samples is not None:
-            raise UsageError(f"--samples {args.samples}: give the tolerances to sample (--tolerance NAME DIST P1 P2)")
-        return None
-    if args.samples is None:
-        raise UsageError("--tolerance: give the number of samples too (--samples N)")
-    try:
-        return TolerancePlan(tuple(parse_tolerance(*t[:2], t[2:]) for t in args.tolerance), args.samples, args.seed)
-    except ToleranceError as e:
-        raise UsageError(str(e)) from None
-
-
-def check_workers(args) -> None:
-    """--jobs and --scheduler exclude each other."""
-    if args.scheduler is not None and args.jobs is not None:
-        raise UsageError(f"--jobs {args.jobs} with --scheduler: the cluster's workers decide how many jobs run at once")
 
 
 def _cmd_sweep(args) -> int:

@@ -463,10 +463,7 @@ class PantographBDF:
         _, A0 = base_pose(st, model, passage.start_m)
         n, gap = len(model.m), 0.15
         self.parents, self.strips = np.asarray(model.parents), np.asarray(model.contact_dofs)
-        depth = np.zeros(n, int)  # the stages below each mass
-        for i, parent in enumerate(self.parents):
-            depth[i] = depth[parent] + 1 if parent >= 0 else 0
-        self.z_ref = z3_m - gap * (depth.max() - depth)
+        self.z_ref = z3_m - gap * model.stages_below_strips  # start geometry only; the preloads carry the forces
         F = force_N
         self.pre = model.stage_preloads(F, G * A0[2, 2])
         self.lengths = self.z_ref - self._below(self.z_ref)

@@ -49,7 +49,7 @@ def add_to(sub, positive, positive_int, add_dynamic_spans) -> None:
 
 
 def _study(args):
-    from ..cli import check_workers, tolerance_plan
+    from ..cli_options import check_workers, tolerance_plan
     from ..job import RunOptions
     from .criteria import CriteriaError, check_system
     from .study import ApprovalStudy, parse_speeds

@@ -44,7 +44,7 @@ def add_to(sub, positive, positive_int, add_dynamic_spans) -> None:
 def _limits(args, case):
     from .rule import DesignLimits
 
-    if args.max_stagger >= case.catenary.contact_wire.radius_m and args.max_stagger > case.wind.usable_half_length_m:
+    if args.max_stagger > case.wind.usable_half_length_m:
         raise UsageError(f"--max-stagger {args.max_stagger:g}: the stagger must stay within the strip's usable "
                          f"half-length ({case.wind.usable_half_length_m:g} m)")
     if args.min_span >= args.max_span:
@@ -72,7 +72,7 @@ def design_command(args) -> int:
 
 
 def _design(args, case, limits) -> int:
-    from ..case import vary
+    from ..case import case_data, vary
     from ..job import RunOptions
     from ..output import atomic_write_text, output_folder, toml_text
     from ..track import Track
@@ -95,7 +95,7 @@ def _design(args, case, limits) -> int:
         spans = tuple(args.dynamic_spans) if args.dynamic_spans else (2, 3)
         checked = rank_dynamically(checked, speed, out, RunOptions("exudyn", args.dt, spans), args.jobs, progress=True)
     best = next(ch for ch in checked if ch.ok)
-    atomic_write_text(out / "layout.toml", toml_text(_document(best.case)))
+    atomic_write_text(out / "layout.toml", toml_text(case_data(best.case)))
     design_figure(best, track, out / "design.png")
     atomic_write_text(out / "design.md", design_markdown(case, best, checked, limits, wind, speed, search_s,
                                                          args.static_only))
@@ -103,12 +103,6 @@ def _design(args, case, limits) -> int:
     print(f"{case.name}: {n} poles, spans {best.candidate.spans_m.min():.0f}-{best.candidate.spans_m.max():.0f} m; "
           f"wrote {out}/layout.toml, design.md, design.png (search {search_s:.1f} s)")
     return 0
-
-
-def _document(case) -> dict:
-    from ..case import case_data
-
-    return case_data(case)
 
 
 def _rule_command(args) -> int:

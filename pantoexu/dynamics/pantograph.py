@@ -73,7 +73,7 @@ class PantographPart(Part):
         self.pantograph, self.motion, self.passage = pantograph, motion, motion.passage
         self.preload_N, self.handed_over, self.policy = preload_N, handover, jacobian
         self.time_offset_s = time_offset_s
-        self.z0 = handover.z0 if handover is not None else start_z3_m - stage_gap_m * _below_strips(pantograph)
+        self.z0 = handover.z0 if handover is not None else start_z3_m - stage_gap_m * pantograph.stages_below_strips
         self.jacobian_refreshes = 0
         self.refresh_requested = False
 
@@ -340,13 +340,3 @@ class PantographPart(Part):
         return PantographHandover(self.chain_ref + q[self.chain_xyz], v[self.chain_xyz], self.z0.copy(),
                                   np.array(self.stage_len, float), np.array(self.stage_pre, float), self.rows.copy(),
                                   a[self.chain_xyz])
-
-
-def _below_strips(pantograph: Pantograph) -> np.ndarray:
-    """How many stages each DOF sits below the strips (n,): its start height is the strips'
-    less that many stage gaps (geometry only; the preloads carry the forces)."""
-    parents = pantograph.parents
-    depth = np.zeros(len(parents), int)
-    for i, parent in enumerate(parents):
-        depth[i] = depth[parent] + 1 if parent >= 0 else 0
-    return depth.max() - depth

@@ -62,6 +62,15 @@ class Pantograph(ABC):
         return np.arange(self.n_dofs) - 1
 
     @property
+    def stages_below_strips(self) -> np.ndarray:
+        """How many stages each DOF sits below the strips (n,): the strips 0, the head 1
+        under a two-strip head, the base's stage the most (start geometry)."""
+        depth = np.zeros(self.n_dofs, int)
+        for i, parent in enumerate(self.parents):
+            depth[i] = depth[parent] + 1 if parent >= 0 else 0
+        return depth.max() - depth
+
+    @property
     def head(self) -> int:
         """The index of the DOF that carries the strips (a chain's last)."""
         return self.n_dofs - 1
