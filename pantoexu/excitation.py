@@ -11,8 +11,8 @@ Three kinds of input, summed:
 - a stationary Gaussian process from a one-sided PSD (case.MotionPSD): `harmonics`
   sines at one frequency in each of that many equal bins of the PSD's band (drawn
   uniformly within the bin, so the sum does not repeat), amplitude sqrt(2 S(f) df) with
-  S interpolated log-log in the table, phases uniform; all from the PSD's seed. Its
-  variance is the midpoint rule of the integral of S over the band.
+  S interpolated log-log in the table, phases uniform; all from the PSD's seed
+  (pantoexu.spectral). Its variance is the midpoint rule of the integral of S over the band.
 
 Offsets: lateral [m] along eta_t, vertical [m] along zeta_t, roll [rad] about xi_t
 (passage.base_pose applies them).
@@ -31,18 +31,14 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from .case import DIRECTIONS, BaseExcitation, MotionPSD, MotionTable, SineMotion
+from .spectral import harmonics
 
 
 @lru_cache(maxsize=64)
 def psd_sines(psd: MotionPSD) -> tuple[SineMotion, ...]:
-    """The sines that represent the PSD's process (module docstring)."""
-    f_lo, f_hi = psd.frequency_hz[0], psd.frequency_hz[-1]
-    rng = np.random.default_rng(psd.seed)
-    df = (f_hi - f_lo) / psd.harmonics
-    f = f_lo + df * (np.arange(psd.harmonics) + rng.uniform(size=psd.harmonics))
-    S = np.exp(np.interp(np.log(f), np.log(psd.frequency_hz), np.log(psd.psd)))
-    amp = np.sqrt(2.0 * S * df)
-    phase = rng.uniform(0.0, 2 * np.pi, psd.harmonics)
+    """The sines that represent the PSD's process (module docstring; spectral.harmonics)."""
+    band = (psd.frequency_hz[0], psd.frequency_hz[-1])
+    amp, f, phase = harmonics(band, psd.frequency_hz, psd.psd, psd.harmonics, psd.seed)
     return tuple(SineMotion(psd.direction, float(a), float(x), float(p)) for a, x, p in zip(amp, f, phase))
 
 

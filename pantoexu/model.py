@@ -11,8 +11,10 @@ from __future__ import annotations
 
 from dataclasses import asdict
 
+import numpy as np
+
 from .case import Case, check_case, check_installation, check_start
-from .case.line_parts import check_line_parts, check_missing_droppers
+from .case.line_parts import check_irregularity, check_line_parts, check_missing_droppers
 from .catenary.design_checks import arm_checks, checks_summary
 from .catenary.mesh import Mesh, build_mesh
 from .catenary.statics import StaticState
@@ -37,6 +39,7 @@ def geometry(case: Case) -> tuple[Track, Layout, Mesh]:
     layout = build_layout(case, track)
     check_start(case, float(layout.pole_s_m[0]), float(layout.pole_s_m[-1]))
     check_line_parts(case, float(layout.pole_s_m[0]), float(layout.pole_s_m[-1]))
+    check_irregularity(case, np.unique(np.concatenate([layout.pole_s_m, layout.dropper_s_m])))
     mesh = build_mesh(case, layout)
     check_installation(case, len(mesh.dropper_layout), len(mesh.arms))
     check_missing_droppers(case, len(mesh.dropper_layout))

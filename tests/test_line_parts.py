@@ -122,6 +122,60 @@ def test_a_height_profile_raises_the_wire_by_its_height(plain):
         assert cw_z(state, s) - cw_z(plain, s) == pytest.approx(0.020, abs=1e-3), s
 
 
+# a random profile: 3.07 mm rms, wavelengths 12-200 m, S falling as n^-2 (variance 9.4 mm^2)
+PSD = dict(spatial_frequency_per_m=(1 / 200, 1 / 12), psd_mm2_m=(2000.0, 2000.0 * (200 / 12) ** -2), seed=11)
+
+
+def test_a_random_height_profile_has_its_spectrum_variance():
+    """The harmonics' profile over 50 km: its variance the PSD's integral over the band,
+    2000 mm^2 m (n / 0.005)^-2 from 1/200 to 1/12 cycles/m = 9.4 mm^2 (within 3 %), mean 0."""
+    from pantoexu.case import HeightPSD
+    from pantoexu.case.line_parts import irregularity_mm
+
+    h = irregularity_mm(HeightPSD(**PSD), np.arange(0.0, 50000.0, 0.5))
+    assert h.var() == pytest.approx(2000.0 * 0.005 ** 2 * (200 - 12), rel=0.03)
+    assert abs(h.mean()) < 0.05
+
+
+def test_a_random_height_profile_is_the_wire_height(plain):
+    """The contact wire at every dropper and inner support h(s) higher than the plain line
+    (within 1 mm: the design shape's tolerance; measured 0.50 mm at most, |h| up to 4.7 mm),
+    and the case file round-trips the profile."""
+    from pantoexu import initialise
+    from pantoexu.case import HeightPSD, case_data, parse_case
+    from pantoexu.case.line_parts import irregularity_mm
+
+    state = initialise(case_with(irregularity=HeightPSD(**PSD)))
+    drop_s = state.layout.dropper_s_m[state.mesh.dropper_layout]
+    at = np.concatenate([drop_s, [55.0, 110.0, 165.0]])
+    h = irregularity_mm(state.case.catenary.irregularity, at)
+    rise = np.array([cw_z(state, s) - cw_z(plain, s) for s in at]) * 1e3
+    assert np.abs(h).max() > 3.0
+    assert np.abs(rise - h).max() < 1.0
+    assert parse_case(case_data(state.case), state.case.file) == state.case
+
+
+@pytest.mark.parametrize("edit, field, says", [
+    ("spatial_frequency_per_m = [0.005, 0.2]\npsd_mm2_m = [100.0, 1.0]\n",
+     "catenary.irregularity.spatial_frequency_per_m", "shorter waves would alias"),
+    ("spatial_frequency_per_m = [0.005, 0.05]\npsd_mm2_m = [1e6, 1e5]\n", "catenary.irregularity.psd_mm2_m",
+     "within +-100 mm"),
+    ("spatial_frequency_per_m = [0.05, 0.005]\npsd_mm2_m = [1.0, 1.0]\n",
+     "catenary.irregularity.spatial_frequency_per_m", "increasing strictly"),
+    ("s_m = [0.0, 100.0]\nheight_mm = [0.0, 5.0]\nspatial_frequency_per_m = [0.005, 0.05]\npsd_mm2_m = [1.0, 1.0]\n",
+     "catenary.irregularity.psd_mm2_m", "not both"),
+])
+def test_bad_height_profiles_are_one_line_exit_2(tmp_path, capsys, edit, field, says):
+    from conftest import edited_case
+    from pantoexu.cli import main
+
+    path = edited_case(tmp_path, [(r"^\[catenary.contact_wire\]", "[catenary.irregularity]\n" + edit
+                                   + "\n[catenary.contact_wire]")], base=SHORT)
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and f"'{field}'" in err and says in err, err
+
+
 @pytest.mark.parametrize("edit, field, says", [
     ("\n[[catenary.point_masses]]\ns_m = 500.0\nwire = \"contact\"\nmass_kg = 5.0\n", "catenary.point_masses.0.s_m",
      "on the line between its first and last poles"),

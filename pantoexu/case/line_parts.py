@@ -3,8 +3,12 @@
 checked against the line built from the case (check_line_parts)."""
 from __future__ import annotations
 
+import numpy as np
+
+from ..spectral import harmonics, sample
 from .fields import Reader
-from .schema import MAX_INSTALLATION_ERROR_MM, MIN_REMAINING_AREA, CaseError, Case, HeightProfile, PointMass, Wear
+from .schema import (MAX_INSTALLATION_ERROR_MM, MIN_REMAINING_AREA, CaseError, Case, HeightProfile, HeightPSD,
+                     PointMass, Wear)
 
 
 def read_point_masses(r: Reader) -> tuple[PointMass, ...]:
@@ -49,10 +53,22 @@ def read_wear(r: Reader) -> tuple[Wear, ...]:
     return tuple(out)
 
 
-def read_irregularity(r: Reader) -> HeightProfile | None:
+def read_irregularity(r: Reader) -> HeightProfile | HeightPSD | None:
+    """[catenary.irregularity]: a table (s_m, height_mm) or a PSD (spatial_frequency_per_m,
+    psd_mm2_m, harmonics, seed), not both."""
     if not r.has("irregularity"):
         return None
     t = r.sub("irregularity")
+    table, psd = t.has("s_m") or t.has("height_mm"), t.has("spatial_frequency_per_m") or t.has("psd_mm2_m")
+    if table and psd:
+        raise t.fail("psd_mm2_m", t.raw("psd_mm2_m", None), "either a table (s_m, height_mm) or a PSD "
+                     "(spatial_frequency_per_m, psd_mm2_m), not both")
+    out = _read_height_psd(t) if psd else _read_height_table(t)
+    t.finish()
+    return out
+
+
+def _read_height_table(t: Reader) -> HeightProfile:
     s = t.numbers("s_m")
     h = t.numbers("height_mm", length=len(s))
     if any(b <= a for a, b in zip(s, s[1:])):
@@ -60,8 +76,18 @@ def read_irregularity(r: Reader) -> HeightProfile | None:
     for x in h:
         if abs(x) > MAX_INSTALLATION_ERROR_MM:
             raise t.fail("height_mm", list(h), f"every entry within +-{MAX_INSTALLATION_ERROR_MM:g} mm, not {x:g}")
-    t.finish()
     return HeightProfile(tuple(s), tuple(h))
+
+
+def _read_height_psd(t: Reader) -> HeightPSD:
+    n = t.numbers("spatial_frequency_per_m", min_length=2)
+    if n[0] <= 0 or any(b <= a for a, b in zip(n, n[1:])):
+        raise t.fail("spatial_frequency_per_m", list(n), "positive and increasing strictly (cycles per metre)")
+    S = t.numbers("psd_mm2_m", length=len(n))
+    if any(not x > 0 for x in S):
+        raise t.fail("psd_mm2_m", list(S), "positive (log-log interpolation)")
+    return HeightPSD(n, S, int(t.number("harmonics", 200, min=10, max=5000, integer=True)),
+                     int(t.number("seed", 0, min=0, max=2**32 - 1, integer=True)))
 
 
 def check_line_parts(case: Case, first_pole_m: float, last_pole_m: float) -> None:
@@ -86,3 +112,32 @@ def check_missing_droppers(case: Case, n_droppers: int) -> None:
         raise CaseError(case.file, "catenary.defects.missing_droppers", list(cat.missing_droppers),
                         f"indices 0..{n_droppers - 1} (the line has {n_droppers} droppers, statics.json's order); "
                         f"{bad[0]} is not one")
+
+
+def irregularity_mm(profile: HeightProfile | HeightPSD, s) -> np.ndarray:
+    """The height irregularity h(s) [mm] (+ up) at track positions s [m]: the table linear
+    between its points and held beyond, or the PSD's harmonics summed (spectral)."""
+    if isinstance(profile, HeightProfile):
+        return np.interp(s, profile.s_m, profile.height_mm)
+    n = profile.spatial_frequency_per_m
+    return sample(*harmonics((n[0], n[-1]), n, profile.psd_mm2_m, profile.harmonics, profile.seed), s)
+
+
+def check_irregularity(case: Case, support_s_m: np.ndarray) -> None:
+    """A PSD profile must be resolved where it acts, at the droppers and steady arms
+    (support_s_m: their positions [m], increasing; shorter waves would alias), and stay
+    within the installation errors' bound there."""
+    prof = case.catenary.irregularity
+    if not isinstance(prof, HeightPSD):
+        return
+    gap = float(np.max(np.diff(support_s_m)))
+    if prof.spatial_frequency_per_m[-1] > 1.0 / (2.0 * gap):
+        raise CaseError(case.file, "catenary.irregularity.spatial_frequency_per_m", list(prof.spatial_frequency_per_m),
+                        f"a band ending at or below {1.0 / (2.0 * gap):.4g} cycles/m: the profile acts at the droppers "
+                        f"and steady arms, up to {gap:.3g} m apart here, and shorter waves would alias")
+    h = irregularity_mm(prof, support_s_m)
+    worst = float(np.max(np.abs(h)))
+    if worst > MAX_INSTALLATION_ERROR_MM:
+        raise CaseError(case.file, "catenary.irregularity.psd_mm2_m", list(prof.psd_mm2_m),
+                        f"a profile within +-{MAX_INSTALLATION_ERROR_MM:g} mm on the line; this one reaches "
+                        f"{worst:.1f} mm at s = {float(support_s_m[np.argmax(np.abs(h))]):.1f} m")

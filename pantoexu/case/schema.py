@@ -260,6 +260,20 @@ class HeightProfile:
 
 
 @dataclass(frozen=True)
+class HeightPSD:
+    """A random contact-wire height irregularity: a stationary Gaussian profile h(s) [mm]
+    along the track from its one-sided PSD psd_mm2_m [mm^2 per (cycle/m)] at
+    spatial_frequency_per_m [1/m] (log-log between them, the band their first to last),
+    as `harmonics` cosines drawn from `seed` (pantoexu.spectral); entered like a
+    HeightProfile at every dropper and steady arm."""
+
+    spatial_frequency_per_m: tuple[float, ...]
+    psd_mm2_m: tuple[float, ...]
+    harmonics: int = 200
+    seed: int = 0
+
+
+@dataclass(frozen=True)
 class CatenarySpec:
     contact_wire: Wire
     messenger_wire: Wire
@@ -284,7 +298,7 @@ class CatenarySpec:
     point_masses: tuple[PointMass, ...] = ()
     missing_droppers: tuple[int, ...] = ()
     wear: tuple[Wear, ...] = ()
-    irregularity: HeightProfile | None = None
+    irregularity: HeightProfile | HeightPSD | None = None
 
 
 @dataclass(frozen=True)

@@ -8,8 +8,9 @@ catenary.point_masses, missing_droppers, wear, irregularity):
   its square (a round section), the tension unchanged;
 - broken droppers: the line designed and installed with them, then their EA zero (no
   force, no stiffness; their masses and clamps stay);
-- a contact-wire height irregularity h(s) through the installation's errors: each
-  dropper cut h shorter, each steady arm's cantilever mounted h higher.
+- a contact-wire height irregularity h(s) (a table, or a random profile from a PSD:
+  case.line_parts.irregularity_mm): the droppers' lengths found for the design shape
+  raised by h, each steady arm's cantilever mounted h higher (as_built).
 
 Positions are along the track, s [m] (mesh.node_s).
 """
@@ -20,6 +21,7 @@ from dataclasses import replace
 import numpy as np
 
 from ..case import Case, Installation
+from ..case.line_parts import irregularity_mm
 from ..layout import Layout
 from .mesh import CW, MW, Mesh
 
@@ -88,24 +90,22 @@ def dropper_EA(case: Case, n_droppers: int):
     return out
 
 
-def as_built(case: Case, layout: Layout, mesh: Mesh) -> Installation:
-    """The installation's errors with the height irregularity h(s) added (mm): each steady
-    arm's cantilever mounted h higher at its pole (the wires rise there), each dropper cut
-    shorter by h less what its supports' rise gives it (h between the poles linearly, 0
-    at the line's pinned ends), so that the contact wire rises by h at every dropper."""
+def as_built(case: Case, layout: Layout, mesh: Mesh) -> tuple[Installation, np.ndarray]:
+    """The installation's errors with the height irregularity h(s) added, and the contact
+    wire's rise at each dropper the dropper lengths are found for [m] (D,). Each steady
+    arm's cantilever is mounted h(pole) higher; the droppers are cut so that, with the
+    supports pinned at their design places as the design is made, the contact wire is
+    h(s_d) less the linear share of its poles' rise higher at every dropper (0 at the
+    line's pinned ends): released onto the raised supports, it is then h higher at every
+    dropper and support, as the design shape is held (within 1 mm)."""
     inst, prof = case.catenary.installation, case.catenary.irregularity
     if prof is None:
-        return inst
-
-    def h(s):
-        return np.interp(s, prof.s_m, prof.height_mm)
+        return inst, np.zeros(len(mesh.dropper_layout))
     poles = layout.pole_s_m
     arm_poles = np.array([a.pole for a in mesh.arms], int)
     at_poles = np.zeros(len(poles))
-    at_poles[arm_poles] = h(poles[arm_poles])
+    at_poles[arm_poles] = irregularity_mm(prof, poles[arm_poles])
     s_d = layout.dropper_s_m[mesh.dropper_layout]
-    drops = -(h(s_d) - np.interp(s_d, poles, at_poles))
-    arms = at_poles[arm_poles]
-    drops = drops + np.asarray(inst.dropper_length_errors_mm or 0.0)
-    arms = arms + np.asarray(inst.height_errors_mm or 0.0)
-    return replace(inst, dropper_length_errors_mm=tuple(drops.tolist()), height_errors_mm=tuple(arms.tolist()))
+    rise = 1e-3 * (irregularity_mm(prof, s_d) - np.interp(s_d, poles, at_poles))
+    arms = at_poles[arm_poles] + np.asarray(inst.height_errors_mm or 0.0)
+    return replace(inst, height_errors_mm=tuple(arms.tolist())), rise

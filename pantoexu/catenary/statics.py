@@ -146,8 +146,10 @@ def _cw_dropper_dofs(mesh: Mesh) -> np.ndarray:
     return node_dofs(mesh.dropper_nodes[:, 0], range(3)).ravel()
 
 
-def find_dropper_lengths(K, f, fixed, drop: Droppers, mesh: Mesh) -> tuple[np.ndarray, _Solution]:
-    """Unstressed dropper lengths that put the static CW on its design points.
+def find_dropper_lengths(K, f, fixed, drop: Droppers, mesh: Mesh, rise_m: np.ndarray | None = None
+                         ) -> tuple[np.ndarray, _Solution]:
+    """Unstressed dropper lengths that put the static CW on its design points (raised by
+    rise_m [m] (D,) at each dropper, if given: a height irregularity).
 
     Least squares over the 3D deviations at the CW dropper points (scipy, trust region
     with the exact Jacobian of the taut set). The start is the linear solution for the
@@ -165,10 +167,13 @@ def find_dropper_lengths(K, f, fixed, drop: Droppers, mesh: Mesh) -> tuple[np.nd
         return -lu.solve(Bt)[sel_free]
 
     z_rows = np.arange(2, len(sel), 3)
+    target = np.zeros(len(sel))
+    if rise_m is not None:
+        target[z_rows] = rise_m
     u_f = np.zeros(len(f))
     u_f[free] = lu.solve(f[free])
     A = influence(lu, drop.length_m, all_taut)[z_rows]
-    n0 = np.linalg.solve(A, -u_f[sel][z_rows])
+    n0 = np.linalg.solve(A, target[z_rows] - u_f[sel][z_rows])
     x0 = drop.EA_N * drop.length_m / (drop.EA_N + n0)
 
     cache = {}
@@ -176,7 +181,7 @@ def find_dropper_lengths(K, f, fixed, drop: Droppers, mesh: Mesh) -> tuple[np.nd
     def fun(l0):
         sol = solve_static(K, f, fixed, drop, l0, cache.get("taut"))
         cache.update(taut=sol.taut, sol=sol, l0=l0.copy())
-        return sol.u[sel]
+        return sol.u[sel] - target
 
     def jac(l0):
         if "l0" not in cache or not np.array_equal(cache["l0"], l0):
@@ -228,8 +233,8 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh,
     f = wm.f_gravity + wm.f_tension
     np.add.at(f, 6 * arm_nodes + 2, -0.5 * design.steady_arm.mass_kg * G)
 
-    inst = as_built(case, layout, mesh)
-    l0, sol, R_cw, R_mw = _designed(wm, f, drop, mesh, inst, arm_nodes, mw_nodes)
+    inst, rise = as_built(case, layout, mesh)
+    l0, sol, R_cw, R_mw = _designed(wm, f, drop, mesh, inst, arm_nodes, mw_nodes, rise)
     # installed as designed, then the missing droppers broke: no force, no stiffness
     drop = replace(drop, EA_N=dropper_EA(case, len(l0)))
 
@@ -272,12 +277,12 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh,
                        turbulent_drag(case, mesh, f_wind, _line_time_s(case, mesh), turbulence))
 
 
-def _designed(wm, f, drop, mesh, inst, arm_nodes, mw_nodes):
-    """The dropper lengths for the design shape (pinned supports), cut as built (the
-    installation's errors), and the supports' reactions on the wires there: l0, the
-    solution, the reactions at the steady arms' and messenger supports' nodes (A, 3)."""
+def _designed(wm, f, drop, mesh, inst, arm_nodes, mw_nodes, rise_m):
+    """The dropper lengths for the design shape (pinned supports) raised by rise_m [m] at
+    each dropper (the height irregularity), cut as built (the installation's errors), and
+    the supports' reactions on the wires there: l0, the solution, the reactions at the steady arms' and messenger supports' nodes (A, 3)."""
     pinned = fixed_dofs(mesh, pinned_supports=True)
-    l0, sol = find_dropper_lengths(wm.K, f, pinned, drop, mesh)
+    l0, sol = find_dropper_lengths(wm.K, f, pinned, drop, mesh, rise_m if rise_m.any() else None)
     if inst.dropper_length_errors_mm:  # cut as built: the design's lengths plus the errors
         l0 = l0 + 1e-3 * np.asarray(inst.dropper_length_errors_mm)
     reaction = (wm.K + drop.stiffness(l0, sol.taut)) @ sol.u - (f + drop.load(l0, sol.taut))  # on the structure
