@@ -66,3 +66,36 @@ def test_statics_writes_the_elasticity(tmp_path, capsys):
     assert len(sp["s_m"]) == len(sp["e_mm_per_N"]) == 56 and sp["s_m"][0] == 55.0
     assert (tmp_path / "elasticity.png").stat().st_size > 10_000
     assert "non-uniformity" in capsys.readouterr().out
+
+
+def test_a_support_against_its_arm_and_the_wires_in_series(state):
+    """At a steady arm: the arm (a bar of EA along its pull F, geometric stiffness F / L
+    across it) in series with the registration tube's springs at its hinge, in parallel
+    with the wires on either side: the contact wire a string T_cw / a to the first dropper
+    a away, whose point the messenger holds as strings to its support (T_mw / a) and,
+    with the contact wire, to the next support ((T_cw + T_mw) / (l - a)). For 4.5 m and
+    55 m: 0.2035 mm/N (the arm 334 N/m, each side 2290 N/m); the model 0.1930-0.1939 mm/N
+    (-5 %: the wires' bending near the
+    clamp and the droppers' own stretch left out of the closed form)."""
+    from pantoexu.catenary.elasticity import elasticity
+    from pantoexu.catenary.registration import support_of
+
+    cat = state.case.catenary
+    T_cw, T_mw, arm = cat.contact_wire.tension_N, cat.messenger_wire.tension_N, cat.steady_arm
+    l, a = 55.0, float(state.layout.dropper_s_m[0] - state.layout.pole_s_m[0])
+    k_cw, k_hold = T_cw / a, T_mw / a + (T_cw + T_mw) / (l - a)
+    k_side = k_cw * k_hold / (k_cw + k_hold)  # the contact wire in series with its first dropper's point
+    spans = elasticity(state)
+    for i, mesh_arm in enumerate(state.mesh.arms):
+        node = mesh_arm.cw_node
+        e = state.arm_hinge[i] - (state.mesh.xyz[node] + state.u[6 * node:6 * node + 3])
+        e /= np.linalg.norm(e)
+        F = float(state.arm_force_N[i])
+        K_bar = arm.EA_N / arm.length_m * np.outer(e, e) + F / arm.length_m * (np.eye(3) - np.outer(e, e))
+        # the tube's springs (along, across, vertical) in the track frame: on straight track the global axes
+        C = np.linalg.inv(K_bar) + np.diag(1.0 / np.array(support_of(arm).stiffness_N_per_m))
+        k_arm = 1.0 / C[2, 2]
+        closed = 1.0 / (k_arm + 2 * k_side)
+        model = float(spans[mesh_arm.pole].e_m_per_N[0])
+        assert model == pytest.approx(closed, rel=0.08), (mesh_arm.pole, model, closed)
+        assert model < closed  # what the closed form leaves out stiffens the support
