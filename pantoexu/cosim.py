@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import sys
 import time
+from dataclasses import replace
 from math import sqrt
 
 import numpy as np
@@ -45,8 +46,8 @@ from .catenary.statics import StaticState
 from .constants import G, NEWMARK_BETA, NEWMARK_GAMMA
 from . import interrupt
 from .excitation import max_frequency_hz
-from .passage import (Recorder, Run, SimulationError, SnapshotRecorder, base_pose, quasi_static_contact, solver_inputs,
-                      train_run, train_time_s)
+from .passage import (Recorder, Run, SimulationError, SnapshotRecorder, base_pose, entering_contact,
+                      quasi_static_contact, solver_inputs, train_run, train_time_s)
 
 BETA, GAMMA = NEWMARK_BETA, NEWMARK_GAMMA
 
@@ -139,10 +140,12 @@ class CoSimulation:
         self.passages = [self.passage.for_pantograph(k) for k in range(len(self.pantograph_models))]
         self.progress = progress
         self.snapshot_every_s = snapshot_every_s
-        self.start = quasi_static_contact(state, self.pantograph_models, self.passage, self.passage.start_m)
+        first = self.passage.entered(0)  # a long train's others enter later (pantoexu.entering)
+        self.start = quasi_static_contact(state, self.pantograph_models[:first], self.passage, self.passage.start_m)
         self._setup_catenary()
         self.pantographs = [PantographBDF(state, p, passage, float(self.start.z3s_m[k]), float(self.start.forces_N[k]))
-                            for k, (p, passage) in enumerate(zip(self.pantograph_models, self.passages))]
+                            for k, (p, passage) in enumerate(zip(self.pantograph_models[:first], self.passages))]
+        self.entered_at_s = [0.0] * first  # each pantograph's time of entry: its BDF's time runs from it
         self.pantograph = self.pantographs[0]
 
     # ------------------------------------------------------------------ catenary
@@ -244,7 +247,7 @@ class CoSimulation:
             return (u_lin + sum(fj * cj for fj, cj in zip(f, cols))) if len(hits) else u_lin, f
 
         u_new, f = self._settle_droppers(solve, u, v, a)
-        self.a, self.v = self._newmark(u_new, u, v, a)
+        self.a, self.v = newmark(u_new, u, v, a, self.passage.dt_s)
         self.u = u_new
         return self._per_pantograph(of, f, u_new, strips)
 
@@ -283,7 +286,7 @@ class CoSimulation:
             wire_force = np.zeros(len(wires))
             for (w, *_), fi in zip(pant_hits, fk):
                 wire_force[wires.index(w)] += fi
-            lateral = self._lateral(pant_hits, fk, u_new, ra, rb) if len(pant_hits) else 0.0
+            lateral = lateral_position(pant_hits, fk, self._full(u_new), ra, rb) if len(pant_hits) else 0.0
             out.append((wire_force, lateral, len(pant_hits)))
         return out
 
@@ -292,33 +295,16 @@ class CoSimulation:
         r_c = x0 + N @ self._full(u)[w.dofs(e)]
         return float((r_c - ra) @ zeta) - r_w
 
-    def _lateral(self, hits, f, u, ra, rb):
-        ab = rb - ra
-        uab = ab / sqrt(ab @ ab)
-        mid = 0.5 * (ra + rb)
-        pos = []
-        for (w, e, xi, N) in hits:
-            r_c = w.x0[e] + xi * (w.x0[e + 1] - w.x0[e]) + N @ self._full(u)[w.dofs(e)]
-            pos.append(float(uab @ (r_c - mid)))
-        pos = np.array(pos)
-        return float(pos @ f / f.sum()) if f.sum() > 0 else float(pos[0])
-
-    def _newmark(self, u_new, u, v, a):
-        """Acceleration and velocity at t_{n+1} of the displacement u_new (Newmark)."""
-        h = self.passage.dt_s
-        a_new = (u_new - u) / (BETA * h * h) - v / (BETA * h) - (0.5 / BETA - 1) * a
-        return a_new, v + h * ((1 - GAMMA) * a + GAMMA * a_new)
-
     def _total_dropper_force(self, u_new, u, v, a):
         """Elastic plus viscous (beta K) axial force of every dropper if it were taut [N]."""
-        _, v_new = self._newmark(u_new, u, v, a)
+        _, v_new = newmark(u_new, u, v, a, self.passage.dt_s)
         return self.N0 + self.k * (self.B @ u_new + self.beta_r * (self.B @ v_new))
 
     def _slack_load(self, u_new, u, v, a):
         """Compensation for the slack droppers at the iterate u_new (velocity by Newmark)."""
         if not self.slack.any():
             return np.zeros(len(u))
-        _, v_new = self._newmark(u_new, u, v, a)
+        _, v_new = newmark(u_new, u, v, a, self.passage.dt_s)
         s = self.slack
         Bs = self.B[s]
         c = self.N0[s] + self.k[s] * (Bs @ u_new + self.beta_r * (Bs @ v_new))
@@ -332,8 +318,9 @@ class CoSimulation:
         n_wires, models = len(self.wires), self.pantograph_models
         rec = Recorder(n + 1, len(self.arm_pos), n_wires, len(models), max(p.strips for p in models))
         start = per_head(self.slots, len(self.pantographs), self._start_loads(r_w))
-        rec.add(0.0, [c[0] for c in start], [0.0] * len(models), self.u[self.arm_pos] - self.arm_static,
-                [c[2] for c in start])
+        start += [(np.full(n_wires, np.nan), np.nan, [np.nan] * p.strips) for p in models[len(start):]]
+        rec.add(0.0, [c[0] for c in start], [0.0 if j < len(self.pantographs) else np.nan for j in range(len(models))],
+                self.u[self.arm_pos] - self.arm_static, [c[2] for c in start])
         snaps = SnapshotRecorder(self.snapshot_every_s, h)
         self._snapshot(snaps, 0, 0.0, self.pantograph.z_ref[self.pantograph.strips[0]])
         self.max_slack = int(self.slack.sum())
@@ -343,21 +330,28 @@ class CoSimulation:
         for k in range(n):
             t1 = (k + 1) * h
             interrupt.check(k * h, float(passage.s_at(k * h)))
-            z3 = [bdf.head_at(t1) for bdf in self.pantographs]  # per pantograph, its strips' heights
-            strips = [self._strip(j, t1, z3[j][strip], strip) for j, strip in self.slots]
+            for j in range(len(self.pantographs), passage.entered(k)):
+                self._enter(j, k)
+            t_own = [t1 - t0 for t0 in self.entered_at_s]  # each pantograph's own time
+            z3 = [bdf.head_at(t) for bdf, t in zip(self.pantographs, t_own)]  # per pantograph, its strips' heights
+            slots = [(j, strip) for j, strip in self.slots if j < len(self.pantographs)]
+            strips = [self._strip(j, t1, z3[j][strip], strip) for j, strip in slots]
             contacts = self._catenary_step(t1, strips, r_w, Kp)
             arm = self.u[self.arm_pos] - self.arm_static
-            for (j, strip), (wire_force, _, n_hits) in zip(self.slots, contacts):
+            for (j, strip), (wire_force, _, n_hits) in zip(slots, contacts):
                 bdf = self.pantographs[j]
-                self._check(j, t1, float(wire_force.sum()), n_hits, arm, z3[j][strip] - bdf.z_ref[bdf.strips[strip]])
-            heads = per_head(self.slots, len(self.pantographs), contacts)
-            rec.add(t1, [c[0] for c in heads], [c[1] for c in heads], arm, [c[2] for c in heads])
+                check_step(float(self.passages[j].s_at(t1)), j, t1, float(wire_force.sum()), n_hits, arm,
+                           z3[j][strip] - bdf.z_ref[bdf.strips[strip]])
+            heads = per_head(slots, len(self.pantographs), contacts)
+            absent = [(np.full(n_wires, np.nan), np.nan, [np.nan] * p.strips) for p in models[len(heads):]]
+            rec.add(t1, [c[0] for c in heads + absent], [c[1] for c in heads + absent], arm,
+                    [c[2] for c in heads + absent])
             self._snapshot(snaps, k + 1, t1, z3[0][0])
             self.max_slack = max(self.max_slack, int(self.slack.sum()))
-            for bdf, (_, _, strip_force) in zip(self.pantographs, heads):
-                bdf.f_hist = [(t1, np.array(strip_force)), bdf.f_hist[0]]
+            for bdf, t, (_, _, strip_force) in zip(self.pantographs, t_own, heads):
+                bdf.f_hist = [(t, np.array(strip_force)), bdf.f_hist[0]]
                 if k + 1 < n:
-                    bdf.advance(t1 + h)
+                    bdf.advance(t + h)
             now = time.perf_counter()
             if self.progress and now - last > 2.0:
                 last = now
@@ -375,13 +369,27 @@ class CoSimulation:
                                "max_slack_droppers": self.max_slack, "start_force_N": self.start.force_N},
                          snapshots=snaps.result())
 
+    def _enter(self, j: int, k: int) -> None:
+        """Pantograph j enters the line at step k (pantoexu.entering): its quasi-static
+        contact on the static line added to the wire's state, its BDF started there."""
+        h, st = self.passage.dt_s, self.state
+        model = self.pantograph_models[j]
+        force, z3, du, taut = entering_contact(st, model, self.passage, float(self.passage.s_at(k * h)), self._full(self.u))
+        self.u = self.u + du[self.free]
+        self.slack = self.slack | ~taut
+        own = replace(self.passages[j], start_m=float(self.passages[j].s_at(k * h)), n_steps=self.passage.n_steps - k)
+        bdf = PantographBDF(st, model, own, z3, force)
+        bdf.advance(h)
+        self.pantographs.append(bdf)
+        self.entered_at_s.append(k * h)
+
     def _start_loads(self, r_w) -> list[tuple]:
         """The catenary's initial accelerations from its equations with the static start's
         contact forces (a static start: ~0), each pantograph's shared equally by its
         strips; returns per strip (force per wire, 0, wires crossing)."""
         b = np.zeros(len(self.u))
         out = []
-        for (j, strip), wires in zip(self.slots, self.wires_of):
+        for (j, strip), wires in zip([sl for sl in self.slots if sl[0] < len(self.pantographs)], self.wires_of):
             bdf = self.pantographs[j]
             ra, rb, zeta = self._strip(j, 0.0, bdf.z_ref[bdf.strips[strip]], strip)
             hits = self._contact_geometry(self.u, ra, rb, zeta, r_w, wires)
@@ -396,15 +404,6 @@ class CoSimulation:
         r = self._load(0.0) + b + self._slack_load_static() - self.K @ self.u - self.C @ self.v
         self.a = splu(self.M.tocsc()).solve(r)
         return out
-
-    def _check(self, j: int, t1: float, force: float, n_hits: int, arm: np.ndarray, head_dz: float) -> None:
-        """Stop the run if pantograph j lost every wire or the solution ran away."""
-        s = float(self.passages[j].s_at(t1))
-        who = f" (pantograph {j})" if j else ""
-        if n_hits == 0:
-            raise SimulationError(f"no contact wire crosses the strip at t = {t1:.4f} s (s = {s:.2f} m){who}")
-        if not np.isfinite(force) or np.abs(arm).max() > RUNAWAY_M or abs(head_dz) > RUNAWAY_M:
-            raise SimulationError(f"runaway or non-finite solution at t = {t1:.4f} s (s = {s:.2f} m){who}")
 
     def _snapshot(self, snaps, step, t, z3):
         if snaps.due(step):
@@ -427,6 +426,35 @@ class CoSimulation:
         offset = model.strip_offsets_m[strip]
         ra, rb = strip_ends(centre + offset * A[:, 0] if offset else centre, A, model.strip_length_m)
         return ra, rb, A[:, 2]
+
+
+def newmark(u_new, u, v, a, h: float):
+    """Acceleration and velocity at t_{n+1} of the displacement u_new (Newmark, step h [s])."""
+    a_new = (u_new - u) / (BETA * h * h) - v / (BETA * h) - (0.5 / BETA - 1) * a
+    return a_new, v + h * ((1 - GAMMA) * a + GAMMA * a_new)
+
+
+def lateral_position(hits, f, u_full, ra, rb) -> float:
+    """The contact point's position along the strip from its centre [m] (left +), the
+    hits' positions weighted by their forces f; u_full the wire's displacement (all DOFs)."""
+    ab = rb - ra
+    uab = ab / sqrt(ab @ ab)
+    mid = 0.5 * (ra + rb)
+    pos = []
+    for (w, e, xi, N) in hits:
+        r_c = w.x0[e] + xi * (w.x0[e + 1] - w.x0[e]) + N @ u_full[w.dofs(e)]
+        pos.append(float(uab @ (r_c - mid)))
+    pos = np.array(pos)
+    return float(pos @ f / f.sum()) if f.sum() > 0 else float(pos[0])
+
+
+def check_step(s_m: float, j: int, t1: float, force: float, n_hits: int, arm: np.ndarray, head_dz: float) -> None:
+    """Stop the run if pantograph j (at s_m [m]) lost every wire or the solution ran away."""
+    who = f" (pantograph {j})" if j else ""
+    if n_hits == 0:
+        raise SimulationError(f"no contact wire crosses the strip at t = {t1:.4f} s (s = {s_m:.2f} m){who}")
+    if not np.isfinite(force) or np.abs(arm).max() > RUNAWAY_M or abs(head_dz) > RUNAWAY_M:
+        raise SimulationError(f"runaway or non-finite solution at t = {t1:.4f} s (s = {s_m:.2f} m){who}")
 
 
 def per_head(slots: list[tuple[int, int]], n_pantographs: int, per_strip: list[tuple]) -> list[tuple]:

@@ -37,7 +37,7 @@ def geometry(case: Case) -> tuple[Track, Layout, Mesh]:
     """Track, layout (with the start position checked against its poles) and mesh."""
     track = Track.from_spec(case.track)
     layout = build_layout(case, track)
-    check_start(case, float(layout.pole_s_m[0]), float(layout.pole_s_m[-1]))
+    check_start(case, float(layout.pole_s_m[0]), float(layout.pole_s_m[-1]), float(layout.pole_s_m[1] - layout.pole_s_m[0]))
     check_line_parts(case, float(layout.pole_s_m[0]), float(layout.pole_s_m[-1]))
     check_irregularity(case, np.unique(np.concatenate([layout.pole_s_m, layout.dropper_s_m])))
     mesh = build_mesh(case, layout)

@@ -100,6 +100,10 @@ class MonolithicModel:
         and sensors see, runs from it, so that it is the passage's time in every model."""
         self.state, self.options = state, options if options is not None else ModelOptions()
         self.pantograph_models, self.passage = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
+        if self.passage.enters:
+            raise ValueError(f"pantographs {[k for k, n in enumerate(self.passage.entry_steps) if n]} enter the line "
+                             f"after the start: one model cannot add them; pantoexu.simulate runs such a train in "
+                             f"phases (pantoexu.entering), or start the leading one further along (start_m)")
         self.passages = [self.passage.for_pantograph(k) for k in range(len(self.pantograph_models))]
         self.progress, self.snapshot_every_s, self.time_offset_s = progress, snapshot_every_s, float(time_offset_s)
         self.start = start.resolve(state, self.pantograph_models, self.passages)
@@ -192,7 +196,8 @@ class MonolithicModel:
         factorisation of the mass matrix and constraints: 10-14 ms per window). The DOFs
         the last model held start at rest. Returns whether it did."""
         handover, sd = self.start.handover, self.mbs.systemData
-        if handover is None or handover.a is None or len(handover.multipliers) != sd.GetAECoordinates().size:
+        if handover is None or handover.a is None or handover.multipliers is None \
+                or len(handover.multipliers) != sd.GetAECoordinates().size:
             return False
         a = np.zeros(len(sd.GetODE2Coordinates()))
         a[:self.n_cat] = self.catenary.initial_accelerations(handover.a)

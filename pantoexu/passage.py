@@ -4,10 +4,17 @@ Time t [s] maps to the leading pantograph's track position s = start_m + v t; a 
 pantograph k runs offset_m[k] behind it, at s - offset_m[k] (Passage.for_pantograph
 gives its own passage). Every pantograph starts in contact, its head placed on the
 static wire with the penetration F0 / K of its static force, and runs at constant speed
-until the leading one reaches end_m. Both solvers fill the same :class:`Run`.
+until the leading one reaches end_m. A train no longer than the line's first span starts
+together, its last pantograph where the case starts (2 m past the first pole by
+default); a longer one's pantographs more than a span behind the leading one enter the
+line there one by one, each at the first step it is there (entry_steps;
+pantoexu.entering), its quasi-static contact added to the wire's state then, so that no
+pantograph starts further along than a span and carries its start's reflection at the
+first anchor into the line (notes/dynamics.md). Both solvers fill the same :class:`Run`.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -33,6 +40,7 @@ class Passage:
     wire_radius_m: float
     wires: tuple[WireGeometry, ...]  # contact wires, one per section
     offsets_m: tuple[float, ...] = (0.0,)  # each pantograph's distance behind the leading one [m]
+    entry_steps: tuple[int, ...] = (0,)  # the step at which each pantograph enters the line
 
     @property
     def duration_s(self) -> float:
@@ -47,14 +55,24 @@ class Passage:
         if k == 0 and len(self.offsets_m) == 1:
             return self
         off = self.offsets_m[k]
-        return replace(self, start_m=self.start_m - off, end_m=self.end_m - off, offsets_m=(0.0,))
+        return replace(self, start_m=self.start_m - off, end_m=self.end_m - off, offsets_m=(0.0,), entry_steps=(0,))
+
+    def entered(self, step: int) -> int:
+        """How many pantographs (the leading one first) are on the line at `step`."""
+        return sum(1 for n in self.entry_steps if n <= step)
+
+    @property
+    def enters(self) -> bool:
+        """Whether a pantograph enters the line after the start (the run goes in phases)."""
+        return any(self.entry_steps)
 
 
 def plan_passage(state: StaticState, dt_s: float | None = None, start_m: float | None = None,
                  end_m: float | None = None) -> Passage:
     """Speed, step and extent of a run; start_m and end_m are the leading pantograph's.
-    Default extent: the whole catenary, 2 m clear of the end poles (every pantograph must
-    start on the wire, not at an anchor: the last one where the case starts)."""
+    Default extent: the whole catenary from lead_start_m to 2 m clear of the last pole. A
+    pantograph behind where the case starts (case_start_m) enters the line there when it
+    gets there (entry_steps; pantoexu.entering)."""
     case = state.case
     poles = state.layout.pole_s_m
     v = case.run.speed_kmh / 3.6
@@ -62,14 +80,21 @@ def plan_passage(state: StaticState, dt_s: float | None = None, start_m: float |
     offsets = tuple(p.offset_m for p in case.pantographs)
     start = start_m if start_m is not None else lead_start_m(state)
     end = end_m if end_m is not None else poles[-1] - 2.0
-    if not (poles[0] < start - offsets[-1] and start < end < poles[-1]):
-        last = f" (the last pantograph from {start - offsets[-1]:g} m)" if offsets[-1] > 0 else ""
-        raise ValueError(f"passage {start:g}..{end:g} m{last} must lie inside the catenary "
-                         f"{poles[0]:g}..{poles[-1]:g} m")
+    if not (poles[0] < start < end < poles[-1]):
+        raise ValueError(f"passage {start:g}..{end:g} m must lie inside the catenary {poles[0]:g}..{poles[-1]:g} m")
     n = int(round((end - start) / v / dt))
     wires = tuple(wire_geometry(c.nodes, state.mesh.xyz) for c in state.mesh.cw_chains())
     return Passage(v, dt, start, start + n * v * dt, n, case.contact.stiffness_N_per_m,
-                   case.catenary.contact_wire.radius_m, wires, offsets)
+                   case.catenary.contact_wire.radius_m, wires, offsets,
+                   entry_steps(start, offsets, min(case_start_m(state), start), v * dt))
+
+
+def entry_steps(start_m: float, offsets_m, entry_m: float, step_m: float) -> tuple[int, ...]:
+    """The step at which each pantograph (offsets_m behind the leading one, which starts at
+    start_m) is first at or past entry_m [m]: 0 for those already there (to within a
+    micrometre: a phase of a run starts where its last pantograph entered)."""
+    return tuple(0 if start_m - off >= entry_m - 1e-6 else int(math.ceil((entry_m - start_m + off) / step_m - 1e-9))
+                 for off in offsets_m)
 
 
 def solver_inputs(state: StaticState, dt_s: float | None = None, uplift_N=None,
@@ -108,15 +133,18 @@ def train_time_s(state: StaticState, passage: Passage, t):
 
 
 def case_start_m(state: StaticState) -> float:
-    """Where the case's passage starts [m]: run.start_m, or 2 m past the first pole (the
-    last pantograph's start)."""
+    """Where the case's passage starts [m]: run.start_m, or 2 m past the first pole (where
+    the last pantograph starting with the leading one starts, and where the others enter
+    the line)."""
     start = state.case.run.start_m
     return float(start) if start is not None else float(state.layout.pole_s_m[0]) + 2.0
 
 
 def lead_start_m(state: StaticState) -> float:
-    """Where the case's leading pantograph starts [m]: the last one's start plus its offset."""
-    return case_start_m(state) + state.case.max_offset_m
+    """Where the case's leading pantograph starts [m]: where the case starts, plus the
+    offset of the last pantograph within a span of it (those start together; the others
+    enter the line after it, pantoexu.entering)."""
+    return case_start_m(state) + state.case.together_offset_m(float(state.layout.pole_s_m[1] - state.layout.pole_s_m[0]))
 
 
 def strip_penetration_m(pantograph: Pantograph, force_N, contact_stiffness: float):
@@ -258,6 +286,27 @@ def quasi_static_contact(state: StaticState, pantographs, passage: Passage, s: f
             break
     sol, rise = solved(F, taut)
     return QuasiStaticContact(F, rise, sol.u, np.array(z3_rigid) + rise, sol.taut)
+
+
+def entering_contact(state: StaticState, pantograph: Pantograph, passage: Passage, s_m: float,
+                     u: np.ndarray) -> tuple[float, float, np.ndarray, np.ndarray]:
+    """A pantograph (offset_m behind the leading one at s_m [m]) entering the line on the
+    wire's current displacement u (n_dofs,) [m] (pantoexu.entering): its quasi-static
+    contact on the static line, with its head raised by what the wire at the contact point
+    is above its static place there. Returns its force [N], its head's height above the
+    base [m], the wire's static deflection under it (n_dofs,) [m] and the droppers' taut
+    set (D,) with it. The deflection is taken whole within a span of the contact point and
+    tapered to zero (cos^2) over the next span: its tail further along (-0.01 mm 200 m
+    on, on the benchmark line) would be a jolt, all at once, to a pantograph there."""
+    start = quasi_static_contact(state, (pantograph,), passage, s_m)
+    at = s_m - pantograph.offset_m
+    span = float(state.layout.pole_s_m[1] - state.layout.pole_s_m[0])
+    d = np.abs(state.mesh.node_s_m[np.arange(len(state.u)) // 6] - at)
+    weight = np.where(d <= span, 1.0, np.cos(0.5 * np.pi * np.clip(d / span - 1.0, 0.0, 1.0)) ** 2)
+    du = (start.u - state.u) * weight
+    dynamic = strip_contacts(state, pantograph, passage, at, u + du)[0] - strip_contacts(state, pantograph, passage, at,
+                                                                                         start.u)[0]
+    return start.force_N, start.z3_m + dynamic, du, start.taut
 
 
 @dataclass(frozen=True)

@@ -31,12 +31,20 @@ from .summary import ArmUplift, ForceStatistics, Limits, PantographSummary, Stri
 
 
 def filtered_force(run: Run) -> np.ndarray:
-    """Zero-phase 4th-order Butterworth low-pass at run.filter_hz [N]."""
+    """Zero-phase 4th-order Butterworth low-pass at run.filter_hz [N], of the record from
+    where the pantograph is on the line (a train's pantograph entering later is NaN before:
+    pantoexu.entering)."""
     fs = 1.0 / run.dt_s
     if run.filter_hz >= 0.5 * fs:
         raise ValueError(f"filter {run.filter_hz} Hz is above the Nyquist frequency {0.5 * fs:g} Hz")
     sos = butter(4, run.filter_hz, fs=fs, output="sos")
-    return sosfiltfilt(sos, run.force)
+    on = np.flatnonzero(np.isfinite(run.force))
+    if len(on) == len(run.force):
+        return sosfiltfilt(sos, run.force)
+    out = np.full(len(run.force), np.nan)
+    if len(on) > 30:
+        out[on[0]:] = sosfiltfilt(sos, run.force[on[0]:])
+    return out
 
 
 def window_mask(run: Run) -> np.ndarray:

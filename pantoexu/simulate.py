@@ -19,7 +19,7 @@ from . import interrupt
 from .catenary.statics import StaticState
 from .errors import SimulationError
 from .options import ModelOptions, WindowOptions
-from .passage import Run
+from .passage import Run, solver_inputs
 
 SOLVERS = ("exudyn", "cosim")
 
@@ -42,7 +42,8 @@ def simulate(state: StaticState, solver: str = "exudyn", dt_s: float | None = No
     the window, every window's model's unless window_options says otherwise);
     window_options: the moving window's (pantoexu.options.WindowOptions).
     on_build(model): called on every monolithic model the run builds (one for the whole
-    line, one per window), before it is assembled: add your own sensors and loads to
+    line, one per window, one per stretch between a long train's entries: pantoexu.entering),
+    before it is assembled: add your own sensors and loads to
     model.mbs there (monolithic.MonolithicModel). Not for the co-simulation reference.
 
     Raises SimulationError if the run fails, errors.Interrupted (a KeyboardInterrupt) if
@@ -72,6 +73,9 @@ def _simulate(state, solver, dt_s, uplift_N, start_m, end_m, progress, snapshot_
 
         return simulate_windowed(state, *dynamic_spans, dt_s=dt_s, uplift_N=uplift_N, start_m=start_m,
                                  end_m=end_m, progress=progress, options=window_options, on_build=on_build)
+    if solver == "exudyn" and solver_inputs(state, dt_s, uplift_N, start_m, end_m)[1].enters:
+        from .window import simulate_entering
+        return simulate_entering(state, dt_s, uplift_N, start_m, end_m, progress, snapshot_every_s, options, on_build)
     if solver == "exudyn":
         from .monolithic import MonolithicModel
 

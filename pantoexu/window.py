@@ -10,8 +10,12 @@ sigma(d) M_ii with sigma = sponge_1ps (d / sponge)^2, d the depth into the layer
 the window reaches an end of the line, the line's own anchors bound it (no sponge).
 
 A train's pantographs share one window: from `behind` spans behind the last pantograph
-to `ahead` spans ahead of the leading one (so its cost grows with their spacing), moved
-whenever either of them passes a pole.
+(or from the line's start, while one has still to enter the line there:
+pantoexu.entering) to `ahead` spans ahead of the leading one (so its cost grows with
+their spacing), moved whenever either of them passes a pole, and rebuilt when a
+pantograph enters. `run_phases` is that sequence of models, handovers and entries;
+`simulate_entering` runs it for a long train on the whole line (one model per stretch
+between entries).
 
 At every pole the window moves: the monolithic model is built for the new window and
 goes on from the state the last one ended in (monolithic.Handover): DOFs kept keep their
@@ -52,8 +56,9 @@ from .catenary.statics import StaticState
 from . import interrupt
 from .errors import Interrupted
 from .monolithic import DropperSlotsFull, MonolithicModel, RunStart
-from .options import WindowOptions
-from .passage import Run, SimulationError, quasi_static_contact, solver_inputs
+from .entering import entered, padded, uplift_of, with_pantographs
+from .options import ModelOptions, WindowOptions
+from .passage import Run, SimulationError, Snapshots, quasi_static_contact, solver_inputs
 
 def window_state(state: StaticState, lo_m: float, hi_m: float, sponge_lo_m: float = 0.0,
                  sponge_hi_m: float = 0.0, sponge_1ps: float = WindowOptions.sponge_1ps) -> StaticState:
@@ -115,37 +120,79 @@ def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float |
     """The monolithic model's passage with the moving window (behind, ahead) [spans].
 
     Starts, like the whole-line run, from the whole line's static state with the
-    pantograph pressed on. Returns one Run over the whole passage (dofs: the largest
-    window's coordinates). on_build(model) is called on every window's model before it
-    is assembled (MonolithicModel's on_build)."""
+    pantograph pressed on (a train's others enter the line later: pantoexu.entering).
+    Returns one Run over the whole passage (dofs: the largest window's coordinates).
+    on_build(model) is called on every window's model before it is assembled
+    (MonolithicModel's on_build)."""
     for name, val in (("behind", behind), ("ahead", ahead)):
         if int(val) != val or val < 0:
             raise ValueError(f"dynamic_spans {name} = {val!r}; allowed: a whole number of spans >= 0")
     options = options if options is not None else WindowOptions()
     t_wall = time.perf_counter()
     pantographs, passage = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
-    start = quasi_static_contact(state, pantographs, passage, passage.start_m)
     line = model_catenary(state, nodal_frames(state.mesh))  # rotated once: each window takes its part
-    setup_s = time.perf_counter() - t_wall  # the whole line's start, once per run
     poles, step = state.layout.pole_s_m, passage.speed_mps * passage.dt_s
-    cuts = _cuts(poles, passage)
+
+    def window_of(s_a: float):
+        # from behind the last pantograph, or the line's start while one has still to enter
+        # there (so it enters the wire as the whole line has it)
+        k = int(np.searchsorted(poles, s_a + 0.5 * step)) - 1
+        k_last = max(int(np.searchsorted(poles, s_a - passage.offsets_m[-1] + 0.5 * step)) - 1, 0)
+        window, sponge = _window(state, *_span_bounds(state, k, int(behind), int(ahead), options.sponge_spans,
+                                                      k_last), options.sponge_1ps, with_damping=False)
+        return window, restricted_catenary(line, window, sponge)
+
+    run = run_phases(state, pantographs, passage, _cuts(poles, passage), window_of, t_wall, uplift_N, progress,
+                     options, on_build, "moving catenary window")
+    run.info["dynamic_spans"] = {"behind": int(behind), "ahead": int(ahead), "sponge": options.sponge_spans,
+                                 "sponge_1ps": options.sponge_1ps, "windows": run.info.pop("phases"),
+                                 "setup_s": run.info.pop("setup_s")}
+    return run
+
+
+def simulate_entering(state: StaticState, dt_s: float | None = None, uplift_N=None, start_m: float | None = None,
+                      end_m: float | None = None, progress: bool = False, snapshot_every_s: float = 0.0,
+                      options: ModelOptions | None = None, on_build=None) -> Run:
+    """The whole line's passage of a train whose pantographs enter the line one by one
+    (pantoexu.entering): a monolithic model of the whole line per stretch between entries."""
+    t_wall = time.perf_counter()
+    pantographs, passage = solver_inputs(state, dt_s, uplift_N, start_m, end_m)
+    line = model_catenary(state, nodal_frames(state.mesh))
+    cuts = sorted({0, passage.n_steps} | {n for n in passage.entry_steps if 0 < n < passage.n_steps})
+    window_options = WindowOptions(model=options if options is not None else ModelOptions())
+    run = run_phases(state, pantographs, passage, cuts, lambda s_a: (state, line), t_wall, uplift_N,
+                     progress, window_options, on_build, "train entering the line", snapshot_every_s)
+    run.info["entering"] = {"models": run.info.pop("phases"), "setup_s": run.info.pop("setup_s")}
+    return run
+
+
+def run_phases(state, pantographs, passage, cuts, window_of, t_wall, uplift_N, progress, options: WindowOptions,
+               on_build, what: str, snapshot_every_s: float = 0.0) -> Run:
+    """The passage as one model per stretch between `cuts` (steps), each from the state the
+    last ended in, pantographs entering where the passage says (pantoexu.entering);
+    window_of(s_a) gives the (state, catenary) of the stretch from s_a [m]."""
+    first = passage.entered(0)
+    start = quasi_static_contact(state, pantographs[:first], passage, passage.start_m)
+    setup_s = time.perf_counter() - t_wall  # the whole line's start, once per run
     runs, handover, max_dofs, shown = [], None, 0, time.perf_counter()
     slots = options.dropper_slots
     for j, (a, b) in enumerate(zip(cuts[:-1], cuts[1:])):
         s_a, s_b = float(passage.s_at(a * passage.dt_s)), float(passage.s_at(b * passage.dt_s))
-        k = int(np.searchsorted(poles, s_a + 0.5 * step)) - 1
-        k_last = int(np.searchsorted(poles, s_a - passage.offsets_m[-1] + 0.5 * step)) - 1
-        window, sponge = _window(state, *_span_bounds(state, k, int(behind), int(ahead), options.sponge_spans,
-                                                      k_last), options.sponge_1ps, with_damping=False)
-        catenary = restricted_catenary(line, window, sponge)
+        count = passage.entered(a)
+        window, catenary = window_of(s_a)
+        for k in range(len(handover.pantographs) if handover is not None else count, count):
+            handover = entered(handover, state, pantographs[k], passage, s_a)
+        window = with_pantographs(window, count)
         interrupt.check(a * passage.dt_s, s_a)
         while True:
             model_options = replace(options.model, droppers=replace(options.model.droppers, slots=slots))
-            model = MonolithicModel(window, passage.dt_s, uplift_N, s_a, s_b, start=RunStart.from_contact(start) if handover is None
+            model = MonolithicModel(window, passage.dt_s, uplift_of(uplift_N, count), s_a, s_b,
+                                    start=RunStart.from_contact(start) if handover is None
                                     else RunStart.continued(handover), catenary=catenary, options=model_options,
-                                    on_build=on_build, time_offset_s=a * passage.dt_s)
+                                    on_build=on_build, time_offset_s=a * passage.dt_s,
+                                    snapshot_every_s=snapshot_every_s)
             try:
-                runs.append(model.simulate())
+                runs.append(padded(model.simulate(), passage, pantographs))
                 break
             except Interrupted as e:  # its times count from the window's start
                 raise e.at(a * passage.dt_s + e.t_s, e.s_m) from None
@@ -153,17 +200,18 @@ def simulate_windowed(state: StaticState, behind: int, ahead: int, dt_s: float |
                 if isinstance(e, DropperSlotsFull) and len(model.slot_loads) == slots:
                     slots *= 2  # the same window again, from the same handover
                     continue
-                raise SimulationError(f"{e} [moving catenary window {j + 1} of {len(cuts) - 1}: its t = 0 is "
+                raise SimulationError(f"{e} [{what}: model {j + 1} of {len(cuts) - 1}, its t = 0 is "
                                       f"t = {a * passage.dt_s:.4f} s of the passage]") from None
         handover = model.handover_state()
         max_dofs = max(max_dofs, runs[-1].dofs)
         now = time.perf_counter()
         if progress and (now - shown > 2.0 or b == passage.n_steps):
             shown = now
-            print(f"  t = {b * passage.dt_s:6.3f} / {passage.duration_s:.3f} s, s = {s_b:7.1f} m, window {j + 1}/"
+            print(f"  t = {b * passage.dt_s:6.3f} / {passage.duration_s:.3f} s, s = {s_b:7.1f} m, model {j + 1}/"
                   f"{len(cuts) - 1} ({model.n_cat} DOFs), {b / (now - t_wall):6.0f} steps/s", file=sys.stderr)
-    return _joined(runs, cuts, passage.dt_s, max_dofs, time.perf_counter() - t_wall, setup_s, (int(behind), int(ahead)),
-                   options)
+    run = _joined(runs, cuts, passage.dt_s, max_dofs, time.perf_counter() - t_wall)
+    run.info.update(phases=len(runs), setup_s=setup_s)
+    return run
 
 
 def _cuts(poles: np.ndarray, passage) -> list[int]:
@@ -173,12 +221,12 @@ def _cuts(poles: np.ndarray, passage) -> list[int]:
     starts = {passage.start_m, passage.start_m - passage.offsets_m[-1]}
     moves = {int(math.ceil((p - s) / step - 1e-9)) for s in starts for p in poles
              if s < p < s + (passage.end_m - passage.start_m)}
+    moves |= set(passage.entry_steps)  # a pantograph enters the line (pantoexu.entering)
     return sorted({0, passage.n_steps} | {m for m in moves if 0 < m < passage.n_steps})
 
 
-def _joined(runs: list[Run], cuts: list[int], dt: float, dofs: int, wall: float, setup_s: float, spans,
-            options: WindowOptions) -> Run:
-    """One Run from the windows' runs (each starts where the last ended: drop its first sample)."""
+def _joined(runs: list[Run], cuts: list[int], dt: float, dofs: int, wall: float) -> Run:
+    """One Run from the models' runs (each starts where the last ended: drop its first sample)."""
     parts = [runs[0]] + [dataclasses.replace(r, t=r.t + a * dt) for r, a in zip(runs[1:], cuts[1:-1])]
 
     def joined(name, k=None):
@@ -198,12 +246,18 @@ def _joined(runs: list[Run], cuts: list[int], dt: float, dofs: int, wall: float,
     info = dict(runs[0].info)
     sensors = _joined_sensors([r.sensors for r in runs])
     info["max_slack_droppers"] = max(r.info["max_slack_droppers"] for r in runs)
-    info["dynamic_spans"] = {"behind": spans[0], "ahead": spans[1], "sponge": options.sponge_spans,
-                             "sponge_1ps": options.sponge_1ps, "windows": len(runs), "setup_s": setup_s}
     return dataclasses.replace(runs[0], dofs=dofs, t=t, s=joined("s"), force=joined("force"), lateral=joined("lateral"),
                                arm_dz=arm_dz, wire_force=joined("wire_force"), strip_force=strips(), wall_time_s=wall,
-                               info=info,
-                               snapshots=None, followers=followers, sensors=sensors)
+                               info=info, snapshots=_joined_snapshots([p.snapshots for p in parts]),
+                               followers=followers, sensors=sensors)
+
+
+def _joined_snapshots(pieces) -> Snapshots | None:
+    """The models' snapshots in time order (None: none kept)."""
+    pieces = [p for p in pieces if p is not None and len(p.t)]
+    if not pieces:
+        return None
+    return Snapshots(*(np.concatenate([getattr(p, f.name) for p in pieces]) for f in dataclasses.fields(Snapshots)))
 
 
 def _joined_sensors(pieces: list[dict]) -> dict:

@@ -99,3 +99,16 @@ def test_a_support_against_its_arm_and_the_wires_in_series(state):
         model = float(spans[mesh_arm.pole].e_m_per_N[0])
         assert model == pytest.approx(closed, rel=0.08), (mesh_arm.pole, model, closed)
         assert model < closed  # what the closed form leaves out stiffens the support
+
+
+def test_a_curved_lines_last_support_is_found():
+    """On the R = 6000 m curve-insertion case the contact wire's last node, at the last
+    pole, lies a hair before the track's normal plane there: the elasticity takes it (it
+    stopped `pantoexu statics` and the approval dossier with "no contact wire above the
+    track at s = 1210.0 m"); the pinned end's rise is zero."""
+    from pantoexu import initialise, load_case
+    from pantoexu.catenary.elasticity import elasticity
+
+    spans = elasticity(initialise(load_case(ROOT / "cases" / "curve_insertion" / "r6000.toml")))
+    assert spans[-1].s_m[-1] == pytest.approx(1210.0) and spans[-1].e_m_per_N[-1] == 0.0
+    assert 0.3 < spans[10].non_uniformity < 0.5

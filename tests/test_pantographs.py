@@ -52,7 +52,7 @@ def test_pantographs_table_reads_and_round_trips(short):
     ([0, 40, 30], "pantographs.2.offset_m", "increase along the train"),
     ([0, 0.5], "pantographs.1.offset_m", "overlap"),
     ([10, 40], "pantographs.0.offset_m", "leading pantograph's offset is 0"),
-    ([0, 230], "pantographs.1.offset_m", "past the passage's end"),
+    ([0, 230], "pantographs.1.offset_m", "the last one is then at -12 m"),
     ([0, 100], "pantographs.1.offset_m", "has not passed the window's end"),
 ])
 def test_bad_offsets_name_the_field(short, offsets, field, words):
@@ -101,27 +101,87 @@ def test_static_start_balances_the_support_reactions(train_40):
 # ------------------------------------------------------------------ causality
 
 def test_each_pantograph_feels_the_other_only_once_its_waves_arrive(short):
-    """A pantograph 110 m behind the leading one. The trailing one's force is that of a
-    pantograph alone (from its start) until the leading one's backward transverse waves
-    arrive, 110 m / (c + v) = 0.52 s, and differs by tens of N from then on. The leading
-    one would hear the trailing one's forward waves only after 110 m / (c - v) = 2.5 s,
-    after the run's end: its force stays within a quarter of that difference of one alone
-    (what remains are the model's fast couplings, the same in the co-simulation reference:
-    axial waves of the sagged wires, dispersive bending waves; notes/validation.md)."""
+    """A pantograph 110 m behind the leading one, more than a span: it enters the line at
+    2 m when it gets there (pantoexu.entering), 1.32 s into the run. Until then the leading
+    pantograph's force is a lone pantograph's from the same start, to round-off; after,
+    within a few N (the trailing one's forward waves would need 110 m / (c - v) = 2.5 s,
+    past the run's end; its static deflection is added whole only within a span of it, so
+    the leading one gets no jolt; what remains are the model's fast couplings). The
+    trailing one enters a wire the leading one has set moving: it differs from a lone
+    pantograph from its start by tens of N at once."""
     offset = 110.0
     st = initialise(with_pantograph_offsets(vary(short, {"run.window_m": [30.0, 100.0]}), [0, offset]))
     train = simulate(st, dynamic_spans=None)
-    alone = initialise(short)
-    lead = simulate(alone, start_m=train.s[0], end_m=train.s[-1], dynamic_spans=None)
-    trail = simulate(alone, start_m=train.followers[0].s[0], end_m=train.followers[0].s[-1], dynamic_spans=None)
+    lone = simulate(initialise(short), dynamic_spans=None)
     c, v = wave_speed_mps(short), train.speed_kmh / 3.6
-    arrive = offset / (c + v)
-    assert train.t[-1] < offset / (c - v)
-    d_trail = np.abs(train.followers[0].force - trail.force)
-    before, after = train.t < 0.9 * arrive, (train.t > 1.0 * arrive) & (train.t < 1.2 * arrive)
-    assert d_trail[before].max() < 2.0 and d_trail[after].max() > 20.0
-    d_lead = np.abs(train.force - lead.force)
-    assert d_lead[before].max() < 2.0 and d_lead.max() < 0.25 * d_trail[after].max()
+    trailing = train.followers[0].force
+    n = int(np.flatnonzero(np.isfinite(trailing))[0])  # its first step on the line
+    assert train.followers[0].s[n] == pytest.approx(short.catenary.start_s_m + 2.0, abs=v * train.dt_s)
+    assert train.t[-1] - train.t[n] < offset / (c - v)
+    d_lead = np.abs(train.force - lone.force)
+    d_trail = np.abs(trailing[n:] - lone.force[:len(trailing) - n])
+    assert d_lead[:n].max() < 1e-6 and d_lead[n:n + 20].max() < 0.01
+    assert d_trail[:20].max() > 20.0 and d_lead.max() < min(10.0, 0.05 * d_trail.max())
+
+
+@pytest.fixture(scope="module")
+def entering(short):
+    """Three pantographs at 0, 15 and 70 m on the 4-span line (spans 55 m): the first two
+    start together, the leading one at 17 m; the third enters the line at 2 m."""
+    return initialise(with_pantograph_offsets(vary(short, {"run.window_m": [60.0, 120.0]}), [0, 15, 70]))
+
+
+def test_a_long_train_enters_the_line_one_by_one(entering):
+    """The pantograph more than a span behind enters at the case's start when it gets
+    there; its record is NaN before; a window covering the whole line gives the whole
+    line's run (the phases' handovers are exact); its statistics are those of its record
+    on the line."""
+    passage = solver_inputs(entering)[1]
+    v = entering.case.run.speed_kmh / 3.6
+    assert passage.start_m == pytest.approx(17.0) and passage.entry_steps[:2] == (0, 0)
+    assert passage.entry_steps[2] == int(np.ceil((2.0 - (17.0 - 70.0)) / (v * passage.dt_s) - 1e-9))
+    whole = simulate(entering, dynamic_spans=None)
+    third = whole.followers[1]
+    on = np.isfinite(third.force)
+    assert not on[:passage.entry_steps[2] + 1].any() and on[passage.entry_steps[2] + 1:].all()
+    assert third.s[on][0] == pytest.approx(2.0, abs=v * passage.dt_s)
+    assert whole.info["entering"]["models"] == 2
+    win = simulate(entering, dynamic_spans=(10, 10))
+    for a, b in zip(whole.pantographs, win.pantographs):
+        assert np.nanmax(np.abs(a.force - b.force)) < 1e-6
+    stats = statistics(whole).pantographs[2]
+    assert np.isfinite(stats.contact_force_N.std) and stats.window_covered
+
+
+def test_one_model_refuses_a_train_that_enters_later(entering):
+    from pantoexu.monolithic import MonolithicModel
+
+    with pytest.raises(ValueError, match=r"pantographs \[2\] enter the line after the start"):
+        MonolithicModel(entering)
+
+
+def test_an_entering_train_writes_its_outputs(tmp_path):
+    """`pantoexu run` on a train whose last pantograph enters later: summary.json with each
+    pantograph's statistics, contact_force.csv with NaN before it is on the line."""
+    from conftest import edited_case
+    from pantoexu.cli import main
+
+    path = edited_case(tmp_path, [(r"^window_m = .*$", "window_m = [60.0, 120.0]")], base=SHORT)
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out), "--pantograph-offsets", "0", "70", "--dynamic-spans", "1", "1"]) == 0
+    d = json.loads((out / "summary.json").read_text())
+    assert len(d["pantographs"]) == 2 and all(np.isfinite(p["contact_force_N"]["std"]) for p in d["pantographs"])
+    lines = (out / "contact_force.csv").read_text().splitlines()
+    assert "nan" in lines[2].lower() and "nan" not in lines[-1].lower()
+
+
+@pytest.mark.slow
+def test_the_reference_agrees_on_an_entering_train(entering):
+    mono, ref = simulate(entering, dynamic_spans=None), simulate(entering, "cosim")
+    for a, b in zip(mono.pantographs, ref.pantographs):
+        on = np.isfinite(a.force)
+        assert np.array_equal(on, np.isfinite(b.force))
+        assert_solvers_agree(a, b)
 
 
 # ------------------------------------------------------------------ both solvers, window
@@ -186,8 +246,9 @@ def test_tune_leading_alone_keeps_the_others(train_40):
 def test_a_start_whose_transient_reaches_the_window_is_warned():
     """The straight case's window starts at 660 m and (c + v) / (c - v) = 4.76: a start
     after 139 m sends back waves that, reflected at the anchor, overtake the pantograph
-    inside the window (sigma 4.6 % lower from 202 m, notes/dynamics.md); the two-pantograph
-    case's leading one starts at 202 m."""
+    inside the window (sigma 4.6 % lower from 202 m, notes/dynamics.md). A train longer
+    than a span starts its leading pantograph at 2 m (the other enters the line later):
+    no warning; within a span, the leading one starts its offset further along."""
     from pantoexu import load_case
     from pantoexu.case import vary
 
@@ -195,8 +256,10 @@ def test_a_start_whose_transient_reaches_the_window_is_warned():
     assert not [w for w in vary(base, {"run.start_m": 138.0}).warnings if "transient" in w]
     late = [w for w in vary(base, {"run.start_m": 202.0}).warnings if "transient" in w]
     assert len(late) == 1 and "near 962 m" in late[0] and "before 139 m" in late[0] and "\n" not in late[0]
-    train = [w for w in load_case(CASES / "two_pantographs" / "straight_200m.toml").warnings if "transient" in w]
-    assert len(train) == 1 and "the leading pantograph starts at 202 m" in train[0]
+    train = load_case(CASES / "two_pantographs" / "straight_200m.toml")
+    assert not [w for w in train.warnings if "transient" in w]
+    late = [w for w in with_pantograph_offsets(vary(base, {"run.start_m": 100.0}), [0, 50]).warnings if "transient" in w]
+    assert len(late) == 1 and "the leading pantograph starts at 150 m" in late[0]
 
 
 @pytest.mark.slow
@@ -205,8 +268,10 @@ def test_the_mean_force_does_not_depend_on_where_a_run_starts():
     not at the start: the straight benchmark case from 2 m, from a mid-span (82.5 m, where
     the wire hangs 55 mm lower) and from 202 m gives the window's mean within 0.2 % (the
     start's own reference made it 157.6 / 149.8 / 151.0 N); and a train's two pantographs
-    200 m apart, the leading one starting at 202 m, the same mean within 1 % (151.1 against
-    157.8 N before)."""
+    200 m apart the same mean within 1 % (151.1 against 157.8 N with that reference, the
+    leading one starting at 202 m). Its leading pantograph, which starts at 2 m now (the
+    other enters the line there later), has the σ of one alone from 2 m within 2 %
+    (+0.8 %, the trailing one's waves; from 202 m it was 4.6 % low)."""
     from pantoexu import initialise, load_case, simulate, statistics
     from pantoexu.case import vary
 
@@ -218,3 +283,5 @@ def test_the_mean_force_does_not_depend_on_where_a_run_starts():
                                 dynamic_spans=(2, 3)))
     lead, trail = (p.contact_force_N.mean for p in train.pantographs)
     assert abs(lead / trail - 1) < 0.01, (lead, trail)
+    alone = statistics(simulate(initialise(base), dt_s=0.0014, dynamic_spans=(2, 3))).contact_force_N.std
+    assert abs(train.pantographs[0].contact_force_N.std / alone - 1) < 0.02

@@ -132,3 +132,8 @@ def test_the_start_independence_script_runs():
     found = _main(ROOT / "notes" / "scripts" / "start_independence.py")(["--quick"])
     (m2, s2), (m10, s10) = (found[("whole line", s, (55.0, 165.0))] for s in (2.0, 10.0))
     assert abs(m10 / m2 - 1) < 0.005 and abs(s10 / s2 - 1) < 0.02, (m2, s2, m10, s10)
+
+
+def test_the_step_profile_script_runs():
+    found = _main(ROOT / "notes" / "scripts" / "step_profile.py")(["--quick"])
+    assert found["model_ms"] > 0 and all(len(v) == 2 and min(v) > 0 for v in found["bare"].values())

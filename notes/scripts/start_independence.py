@@ -3,6 +3,7 @@ notes/dynamics.md (start independence).
 
     python notes/scripts/start_independence.py [--dt S] [--starts 2 82.5 202] [--window-only]
     python notes/scripts/start_independence.py --quick     # the short case from 2 and 10 m, for the tests
+    python notes/scripts/start_independence.py --train     # also the two-pantograph case's leading one
 
 Runs the straight benchmark case from each start, with the whole line dynamic and with
 the moving window (2, 3), and prints per analysis window (the case's 660-770 m, and
@@ -27,6 +28,7 @@ def main(argv=None) -> dict:
     p.add_argument("--starts", type=float, nargs="+", default=[2.0, 82.5, 202.0])
     p.add_argument("--window-only", action="store_true", help="only the moving window")
     p.add_argument("--quick", action="store_true")
+    p.add_argument("--train", action="store_true", help="also cases/two_pantographs/straight_200m.toml's pantographs")
     a = p.parse_args(argv)
     windows = WINDOWS
     base = load_case(ROOT / "cases" / "curve_insertion" / "straight.toml")
@@ -43,6 +45,13 @@ def main(argv=None) -> dict:
                 st = statistics(run, window_m=w).contact_force_N
                 found[(label, s, w)] = (st.mean, st.std)
             print(f"{label} from {s:g} m: {time.perf_counter() - t0:.0f} s", flush=True)
+        if a.train:  # the leading pantograph starts at 2 m, the trailing one enters the line there
+            run = simulate(initialise(load_case(ROOT / "cases" / "two_pantographs" / "straight_200m.toml")), dt_s=a.dt,
+                           dynamic_spans=spans)
+            for w in windows:
+                for k, name in enumerate(("train's leading", "train's trailing")):
+                    st = statistics(run, window_m=w).pantographs[k].contact_force_N
+                    found[(label, name, w)] = (st.mean, st.std)
     print("| model | window [m] | " + " | ".join(f"from {s:g} m: F_m, σ [N]" for s in a.starts) + " | σ spread |")
     print("|---|---|" + "---|" * (len(a.starts) + 1))
     for label, _ in models:
@@ -51,6 +60,15 @@ def main(argv=None) -> dict:
             sig = [c[1] for c in cells]
             print(f"| {label} | {w[0]:g}-{w[1]:g} | " + " | ".join(f"{m:.2f}, {sd:.2f}" for m, sd in cells)
                   + f" | {100 * (max(sig) / min(sig) - 1):.2f} % |")
+    if a.train:
+        print("| model | window [m] | pantograph | F_m, σ [N] | σ against one alone from 2 m |")
+        print("|---|---|---|---|---|")
+        for label, _ in models:
+            for w in windows:
+                for name in ("train's leading", "train's trailing"):
+                    m, sd = found[(label, name, w)]
+                    print(f"| {label} | {w[0]:g}-{w[1]:g} | {name} | {m:.2f}, {sd:.2f} | "
+                          f"{100 * (sd / found[(label, 2.0, w)][1] - 1):+.2f} % |")
     return found
 
 

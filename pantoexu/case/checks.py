@@ -67,7 +67,8 @@ def _check_start_transient(case: Case) -> tuple[str, ...]:
     latest = anchor + (first - anchor) / ratio
     out = []
     for k, p in enumerate(case.pantographs):
-        s = (start if start is not None else anchor + 2.0) + case.max_offset_m - p.offset_m
+        # where it starts: with the leading one, or entering the line where the case starts
+        s = (start if start is not None else anchor + 2.0) + max(case.together_offset_m() - p.offset_m, 0.0)
         if s > latest:
             who = ("the pantograph" if len(case.pantographs) == 1 else "the leading pantograph" if k == 0 else
                    f"pantograph {k} ({p.offset_m:g} m behind the leading one)")
@@ -92,11 +93,13 @@ def _check_motion_table(case: Case) -> tuple[str, ...]:
     return ()
 
 
-def check_start(case: Case, first_pole_m: float, last_pole_m: float) -> None:
+def check_start(case: Case, first_pole_m: float, last_pole_m: float, first_span_m: float | None = None) -> None:
     """run.start_m must put the pantograph on the wire: past the first pole, before the last.
-    With several pantographs the last one starts there and the leading one offset_m ahead,
-    which must still be on the wire; and the last one must pass the whole window before the
-    leading one reaches the passage's end (2 m before the last pole)."""
+    With several pantographs the last one within a span of the leading one starts there and
+    the leading one offset_m ahead, which must still be on the wire (the others enter the
+    line there later: pantoexu.entering; first_span_m: the layout's first span, default
+    the case's); and the last one must pass the whole window before the leading one
+    reaches the passage's end (2 m before the last pole)."""
     start = case.run.start_m
     if start is not None and not first_pole_m < start < last_pole_m - 2.0:
         raise CaseError(case.file, "run.start_m", start, f"the pantograph must start on the catenary, after its "
@@ -106,10 +109,12 @@ def check_start(case: Case, first_pole_m: float, last_pole_m: float) -> None:
     k, last = len(case.pantographs) - 1, case.max_offset_m
     start = start if start is not None else first_pole_m + 2.0
     end = last_pole_m - 2.0
-    if start + last >= end:
-        raise CaseError(case.file, f"pantographs.{k}.offset_m", last,
-                        f"the last pantograph starts at {start:g} m, so the leading one would start at "
-                        f"{start + last:g} m, past the passage's end at {end:g} m")
+    together = case.together_offset_m(first_span_m)
+    if start + together >= end:
+        j = max(i for i, p in enumerate(case.pantographs) if p.offset_m == together)
+        raise CaseError(case.file, f"pantographs.{j}.offset_m", together,
+                        f"pantograph {j} starts at {start:g} m, so the leading one would start at "
+                        f"{start + together:g} m, past the passage's end at {end:g} m")
     if case.run.window_m[1] > end - last:
         raise CaseError(case.file, f"pantographs.{k}.offset_m", last,
                         f"the run ends when the leading pantograph reaches {end:g} m; the last one is then at "

@@ -504,6 +504,16 @@ class Case:
         """How far the last pantograph runs behind the leading one [m] (0: one pantograph)."""
         return self.pantographs[-1].offset_m
 
+    def together_offset_m(self, first_span_m: float | None = None) -> float:
+        """The largest offset [m] of a pantograph that starts with the leading one: within
+        the line's first span first_span_m [m] (default: the case's first span; a layout
+        from design rules is not known here, and its trains are taken as entering) — a
+        longer train's others enter the line one by one where the case starts
+        (pantoexu.entering)."""
+        if first_span_m is None:
+            first_span_m = self.catenary.span_lengths_m[0] if self.catenary.span_lengths_m else 0.0
+        return max(p.offset_m for p in self.pantographs if p.offset_m <= first_span_m + 1e-9)
+
     def with_uplift(self, static_force_N) -> "Case":
         """The case with the static force static_force_N [N] on every pantograph, or, a
         sequence, on each in order."""

@@ -90,6 +90,9 @@ def _points(poles: np.ndarray, step_m: float) -> tuple[np.ndarray, np.ndarray]:
     return np.concatenate(s), np.concatenate(span)
 
 
+END_TOL_M = 0.05  # how far before or past a wire's end node the point may lie [m]
+
+
 def _unit_loads(state: StaticState, s: np.ndarray) -> sp.csc_matrix:
     """The nodal loads (n, P) of a unit upward force on the contact wire in running at each
     point s: where the lowest contact wire crosses the track's normal plane there."""
@@ -103,8 +106,10 @@ def _unit_loads(state: StaticState, s: np.ndarray) -> sp.csc_matrix:
         for wire in wires:
             d = (xyz[wire.nodes] - p[k]) @ A[k][:, 0]  # along the track from the point's normal plane
             cross = np.flatnonzero((d[:-1] <= 0.0) & (d[1:] >= 0.0) & (d[:-1] < d[1:]))
-            for e in cross:
-                xi = float(-d[e] / (d[e + 1] - d[e]))
+            # a wire's end node (at a line's last pole, on a curve) may lie a hair before the plane
+            ends = [(0, 0.0)] if 0.0 < d[0] <= END_TOL_M else []
+            ends += [(len(d) - 2, 1.0)] if -END_TOL_M <= d[-1] < 0.0 else []
+            for e, xi in [(int(e), float(-d[e] / (d[e + 1] - d[e]))) for e in cross] + ends:
                 r = (1 - xi) * xyz[wire.nodes[e]] + xi * xyz[wire.nodes[e + 1]]
                 if abs((r - p[k]) @ A[k][:, 1]) < 2.0 and (best is None or r[2] < best[0]):
                     best = (r[2], wire, int(e), xi)

@@ -30,6 +30,16 @@ from ..passage import QuasiStaticContact, quasi_static_contact, rigid_wire_start
 from .pantograph import PantographHandover
 
 
+@dataclasses.dataclass(frozen=True)
+class Entry:
+    """A pantograph entering the line at a handover (pantoexu.entering): its quasi-static
+    contact force [N] and head height above its base along zeta [m] (the state it starts
+    from, as a new run's pantograph does), in Handover.pantographs' place for it."""
+
+    force_N: float
+    z3_m: float
+
+
 @dataclasses.dataclass
 class Handover:
     """The state a model ends its passage in, for a next model to go on from (the moving
@@ -37,7 +47,8 @@ class Handover:
 
     u, v, a (n_dofs,): the catenary's displacement [m], velocity [m/s] and acceleration
     [m/s^2] in mesh numbering, global axes (DOFs a model did not have: static, at rest);
-    pantographs: each one's chain state and set-up; slack (D,), drop_applied: the slack
+    pantographs: each one's chain state and set-up (an Entry for one that enters the line
+    there: its elements and applied_force are then not used); slack (D,), drop_applied: the slack
     set and the loads it had; elements, applied_force: per pantograph and contact wire,
     the last element and force [N]; start_forces_N: the run's static start forces per
     pantograph; patch_reach: how far the step solve's influences reach [m] per kind of
@@ -94,7 +105,8 @@ class RunStart:
         if self.handover is not None:
             handover = self.handover
             return QuasiStaticContact(np.asarray(handover.start_forces_N, float), np.zeros(n), handover.u,
-                                      np.array([float(p.z0[-1]) for p in handover.pantographs]), ~handover.slack)
+                                      np.array([p.z3_m if isinstance(p, Entry) else float(p.z0[-1])
+                                                for p in handover.pantographs]), ~handover.slack)
         if self.contact is not None:
             return self.contact
         if self.rigid or self.head_load is not None:  # the static wire held rigid
@@ -131,8 +143,11 @@ class Start:
         return first, self.preload_force_N
 
     def of_pantograph(self, k: int) -> PantographHandover | None:
-        return self.handover.pantographs[k] if self.handover is not None else None
+        """Pantograph k's handed-over state (None: it starts from the contact, new or entering)."""
+        handed = self.handover.pantographs[k] if self.handover is not None else None
+        return None if isinstance(handed, Entry) else handed
 
     def of_contact(self, k: int) -> tuple[list, list] | None:
-        handover = self.handover
-        return (handover.elements[k], handover.applied_force[k]) if handover is not None else None
+        if self.of_pantograph(k) is None:
+            return None
+        return self.handover.elements[k], self.handover.applied_force[k]
