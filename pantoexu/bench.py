@@ -26,6 +26,10 @@ pantographs, measured alternately with the one-pantograph window: their rows' co
 ratio_to_one_pantograph is per simulated second (the same steps; the leading pantograph
 where the one-pantograph row's is, the others behind it).
 
+With --stitch the straight case is also measured stitched at every support (case
+"straight stitched": an 18 m, 3.5 kN stitch wire per steady arm), against its own limit
+and floor.
+
 With --strips 2 each whole-line row gets a second one, case "<case> 2 strips": the
 same pantograph with its head stage split into two collector strips 0.4 m apart
 (case.with_strip_pair), measured alternately with the one-strip row; its
@@ -38,7 +42,7 @@ minutes, notes/performance.md, which a ratio of medians taken minutes
 apart would carry).
 
     pantoexu bench [--spans 5 11 22 44] [--steps 300] [--json FILE] [--dynamic-spans B A] [--dt S] [--repeat N]
-                   [--pantographs 2 3] [--spacing M] [--strips 2]
+                   [--pantographs 2 3] [--spacing M] [--strips 2] [--stitch]
 """
 from __future__ import annotations
 
@@ -48,7 +52,7 @@ import sys
 import numpy as np
 
 from .benchmarks import BENCH_CASES
-from .case import Case, CaseError, Segment, load_case, with_pantograph_offsets, with_strip_pair
+from .case import Case, CaseError, Segment, Stitch, Wire, load_case, with_pantograph_offsets, with_strip_pair
 from .model import initialise
 from .monolithic import MonolithicModel
 from .reference_loops import floor_steps_per_s, limit_steps_per_s
@@ -103,18 +107,22 @@ def windowed_steps_per_s(state, spans: tuple[int, int], steps: int) -> tuple[flo
 
 def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None, dynamic_spans: tuple[int, int] | None = None,
           dt_s: float | None = None, repeat: int = 1, trains: tuple[int, ...] = (), spacing_m: float = 200.0,
-          strips: int = 1) -> list[dict]:
+          strips: int = 1, stitch: bool = False) -> list[dict]:
     """The rows of the benchmark (module docstring); dt_s [s] overrides the cases' time
     step; with repeat > 1 each row's steps/s are the medians of that many alternated
     measurements of the monolithic path and the limit. trains: with dynamic_spans, also
     the window with that many pantographs spacing_m [m] apart (counts > 1); strips 2:
-    also the whole line with a two-strip head."""
+    also the whole line with a two-strip head; stitch: also the straight case stitched at
+    every support (with_bench_stitch), against its own limit and floor."""
     out = out or sys.stdout
     rows = []
     print(f"{'case':10s} {'spans':>5s} {'dofs':>7s} {'dt_s':>8s} {'steps/s':>9s} {'RTF':>7s} "
           f"{'limit/s':>9s} {'ratio':>6s} {'floor/s':>9s} {'÷floor':>6s}", file=out, flush=True)
-    for name, curved in (("straight", False), ("r4000", True)):
+    lines = (("straight", False, False), ("r4000", True, False)) + ((("straight", False, True),) if stitch else ())
+    for name, curved, stitched in lines:
         base = load_case(CASES / f"{name}.toml")
+        if stitched:
+            base, name = with_bench_stitch(base), f"{name} stitched"
         if dt_s is not None:
             base = dataclasses.replace(base, run=dataclasses.replace(base.run, dt_s=float(dt_s)))
         for n in spans:
@@ -146,6 +154,13 @@ def bench(spans=(5, 11, 22, 44), steps: int = 300, out=None, dynamic_spans: tupl
 
 
 STRIP_SPACING_M = 0.4  # the bench's two-strip head: its strips' spacing along the track [m]
+
+
+def with_bench_stitch(case: Case) -> Case:
+    """The case stitched at every steady arm: 18 m stitch wires of bronze 35 mm^2 at 3.5 kN
+    (cases/stitched/line.toml's), each carrying the two droppers 4.5 m from its support."""
+    wire = Wire(tension_N=3500.0, mass_kg_per_m=0.312, EA_N=3.5e6, EI_Nm2=1.0, GJ_Nm2=1.0, radius_m=0.0038)
+    return dataclasses.replace(case, catenary=dataclasses.replace(case.catenary, stitch=Stitch(wire, 18.0)))
 
 
 def _strip_row(name, n, dofs, dt, twos, ones, out) -> dict:

@@ -289,7 +289,7 @@ def _cmd_bench(args) -> int:
         output_file(args.json, "--json")
     rows = bench(tuple(args.spans), args.steps, dynamic_spans=tuple(args.dynamic_spans) if args.dynamic_spans else None,
                  dt_s=args.dt, repeat=args.repeat, trains=tuple(k for k in args.pantographs if k > 1),
-                 spacing_m=args.spacing, strips=args.strips)
+                 spacing_m=args.spacing, strips=args.strips, stitch=args.stitch)
     if args.json:
         atomic_write_json(args.json, {"rows": rows})
     return 0
@@ -461,6 +461,8 @@ def _add_other(sub) -> None:
                    help="with --dynamic-spans, also trains of these many pantographs (e.g. 2 3)")
     b.add_argument("--spacing", type=_positive("--spacing"), default=200.0,
                    help="the trains' pantograph spacing [m] (default 200)")
+    b.add_argument("--stitch", action="store_true",
+                   help="also the straight case stitched at every support (its own limit and floor)")
     b.add_argument("--strips", type=int, choices=(1, 2), default=1,
                    help="2: also the whole line with a head of two strips 0.4 m apart (its cost against one strip's)")
     b.set_defaults(func=_cmd_bench)

@@ -14,9 +14,10 @@ from dataclasses import asdict
 import numpy as np
 
 from .case import Case, check_case, check_installation, check_start
-from .case.line_parts import check_irregularity, check_line_parts, check_missing_droppers
+from .case.line_parts import check_irregularity, check_line_parts, check_missing_droppers, check_stitch
 from .catenary.design_checks import arm_checks, checks_summary
 from .catenary.mesh import Mesh, build_mesh
+from .catenary.stitch import with_stitch_wires
 from .catenary.statics import StaticState
 from .catenary.statics import initialise as _initialise
 from .layout import Layout, build_layout
@@ -41,6 +42,10 @@ def geometry(case: Case) -> tuple[Track, Layout, Mesh]:
     check_line_parts(case, float(layout.pole_s_m[0]), float(layout.pole_s_m[-1]))
     check_irregularity(case, np.unique(np.concatenate([layout.pole_s_m, layout.dropper_s_m])))
     mesh = build_mesh(case, layout)
+    poles = layout.pole_s_m
+    nearest = np.abs(layout.dropper_s_m[:, None] - poles[None, :]).min(axis=1)
+    check_stitch(case, poles, {a.pole for a in mesh.arms}, nearest)
+    mesh = with_stitch_wires(case, layout, mesh)
     check_installation(case, len(mesh.dropper_layout), len(mesh.arms))
     check_missing_droppers(case, len(mesh.dropper_layout))
     return track, layout, mesh

@@ -7,7 +7,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .catenary.mesh import CW  # noqa: E402
+from .catenary.mesh import CW, SW  # noqa: E402
 from .catenary.statics import StaticState  # noqa: E402
 from .constants import ARM_ANGLE_MAX_DEG, ARM_LATERAL_MIN_N, FMAX_LIMIT_N, STD_LIMIT_FRACTION  # noqa: E402
 from .output import atomic_save_figure  # noqa: E402
@@ -43,12 +43,14 @@ def plot_statics(state: StaticState, path) -> None:
     """Plan view (CW lateral position against the strip), elevation, and per-pole support data."""
     fig, ax = plt.subplots(3, 1, figsize=(11, 9), sharex=True)
     half = state.case.pantograph.strip_length_m / 2
+    stitch = [c for c in state.mesh.chains if c.kind == SW]
     for chain in state.mesh.chains:
         s, lat, h = _track_coords(state, chain.nodes, state.u)
         if chain.kind == CW:
             ax[0].plot(s, lat * 1000, "C0", lw=1, label="contact wire" if chain.section == 0 else None)
-        ax[1].plot(s, h, "C0" if chain.kind == CW else "C1", lw=1,
-                   label=("contact wire" if chain.kind == CW else "messenger") if chain.section == 0 else None)
+        first = chain.section == 0 and (chain.kind != SW or chain is stitch[0])
+        ax[1].plot(s, h, ("C0", "C1", "C4")[chain.kind], lw=1,
+                   label=("contact wire", "messenger", "stitch wires")[chain.kind] if first else None)
     for sgn in (1, -1):
         ax[0].axhline(sgn * half * 1000, color="k", ls="--", lw=0.8, label="strip ends" if sgn > 0 else None)
     ax[0].set_ylabel("lateral position\n(left +) [mm]")

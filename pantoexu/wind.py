@@ -38,7 +38,7 @@ import scipy.sparse as sp
 
 from .case import Case
 from .catenary.assemble import node_dofs, scatter
-from .catenary.mesh import CW, Mesh
+from .catenary.mesh import CW, MW, SW, Mesh, wire_of
 from .options import TurbulenceOptions
 from .track import Track
 from .turbulence import turbulent_field
@@ -74,8 +74,8 @@ def _elements(case: Case, mesh: Mesh, track: Track):
     w, design = case.wind, case.catenary
     a, b = mesh.beam_nodes[:, 0], mesh.beam_nodes[:, 1]
     cw = mesh.beam_kind == CW
-    d = np.where(cw, 2 * design.contact_wire.radius_m, 2 * design.messenger_wire.radius_m)
-    cd = np.where(cw, w.cw_drag_coefficient, w.mw_drag_coefficient)
+    d = 2 * np.array([wire_of(case, kind).radius_m for kind in (CW, MW, SW)])[mesh.beam_kind]
+    cd = np.where(cw, w.cw_drag_coefficient, w.mw_drag_coefficient)  # a stitch wire: as the messenger
     if w.dropper_drag_coefficient > 0.0:
         dn = mesh.dropper_nodes
         a, b = np.concatenate([a, dn[:, 0]]), np.concatenate([b, dn[:, 1]])

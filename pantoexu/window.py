@@ -211,7 +211,10 @@ def run_phases(state, pantographs, passage, cuts, window_of, t_wall, uplift_N, p
                   f"{len(cuts) - 1} ({model.n_cat} DOFs), {b / (now - t_wall):6.0f} steps/s", file=sys.stderr)
     run = _joined(runs, cuts, passage.dt_s, max_dofs, time.perf_counter() - t_wall)
     run.info.update(phases=len(runs), setup_s=setup_s)
-    return run
+    # times and positions from the passage itself, as one model's (not the pieces' sums)
+    t = np.arange(len(run.t)) * passage.dt_s
+    return dataclasses.replace(run, t=t, s=passage.s_at(t), followers=tuple(
+        dataclasses.replace(f, t=t, s=passage.s_at(t) - f.offset_m) for f in run.followers))
 
 
 def _cuts(poles: np.ndarray, passage) -> list[int]:

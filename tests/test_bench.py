@@ -142,6 +142,16 @@ def test_bench_strip_rows(tmp_path):
     assert all(r["ratio_to_one_strip"] > 0 and r["dofs"] == rows[0]["dofs"] + 3 for r in rows[1:2])
 
 
+def test_bench_stitched_rows(tmp_path):
+    """With --stitch the straight case is measured stitched too, against its own limit and
+    floor (more DOFs: the stitch wires' nodes)."""
+    out = tmp_path / "bench.json"
+    assert main(["bench", "--spans", "4", "--steps", "15", "--stitch", "--json", str(out)]) == 0
+    rows = json.loads(out.read_text())["rows"]
+    assert [r["case"] for r in rows] == ["straight", "r4000", "straight stitched"]
+    assert rows[2]["dofs"] > rows[0]["dofs"] and rows[2]["ratio"] > 0 and rows[2]["ratio_to_floor"] > 0
+
+
 def test_the_floor_loop_integrates_as_the_limit_loop():
     """The floor (band Cholesky along the line, the step compiled) and the limit (splu)
     integrate the same catenary: the same displacement after 200 steps to 1e-9 relative

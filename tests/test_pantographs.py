@@ -143,8 +143,9 @@ def test_a_long_train_enters_the_line_one_by_one(entering):
     whole = simulate(entering, dynamic_spans=None)
     third = whole.followers[1]
     on = np.isfinite(third.force)
+    # its record starts with the first step it takes on the line (as the reference's)
     assert not on[:passage.entry_steps[2] + 1].any() and on[passage.entry_steps[2] + 1:].all()
-    assert third.s[on][0] == pytest.approx(2.0, abs=v * passage.dt_s)
+    assert 2.0 < third.s[on][0] <= 2.0 + 2 * v * passage.dt_s
     assert whole.info["entering"]["models"] == 2
     win = simulate(entering, dynamic_spans=(10, 10))
     for a, b in zip(whole.pantographs, win.pantographs):

@@ -3,6 +3,7 @@ that they cannot rot: each on a short case, its result checked for what it measu
 import importlib.util
 import sys
 
+import numpy as np
 import pytest
 
 from conftest import ROOT
@@ -137,3 +138,14 @@ def test_the_start_independence_script_runs():
 def test_the_step_profile_script_runs():
     found = _main(ROOT / "notes" / "scripts" / "step_profile.py")(["--quick"])
     assert found["model_ms"] > 0 and all(len(v) == 2 and min(v) > 0 for v in found["bare"].values())
+
+
+def test_the_stitched_study_runs(tmp_path):
+    """The quick study: the stitch wire raises the support's elasticity and lowers the
+    non-uniformity of the test line; both lines run."""
+    found = _main(ROOT / "cases" / "stitched" / "study.py")(["--quick", "--out", str(tmp_path)])
+    el = found["elasticity"]
+    assert el["stitched"]["support"] > 1.3 * el["simple"]["support"]
+    assert el["stitched"]["non_uniformity"] < 0.5 * el["simple"]["non_uniformity"]
+    assert {r["line"] for r in found["runs"]} == {"stitched", "simple"}
+    assert all(np.isfinite(r["uplift_mm"]) for r in found["runs"])

@@ -1,6 +1,7 @@
 """Reading what a line carries (method.md 13): [[catenary.point_masses]],
-[catenary.defects], [[catenary.wear]] and [catenary.irregularity]. Their positions are
-checked against the line built from the case (check_line_parts)."""
+[catenary.defects], [[catenary.wear]], [catenary.irregularity] and the stitch wires,
+[catenary.stitch]. Their positions are checked against the line built from the case
+(check_line_parts, check_irregularity, check_stitch)."""
 from __future__ import annotations
 
 import numpy as np
@@ -8,7 +9,7 @@ import numpy as np
 from ..spectral import harmonics, sample
 from .fields import Reader
 from .schema import (MAX_INSTALLATION_ERROR_MM, MIN_REMAINING_AREA, CaseError, Case, HeightProfile, HeightPSD,
-                     PointMass, Wear)
+                     PointMass, Stitch, Wear, Wire)
 
 
 def read_point_masses(r: Reader) -> tuple[PointMass, ...]:
@@ -141,3 +142,47 @@ def check_irregularity(case: Case, support_s_m: np.ndarray) -> None:
         raise CaseError(case.file, "catenary.irregularity.psd_mm2_m", list(prof.psd_mm2_m),
                         f"a profile within +-{MAX_INSTALLATION_ERROR_MM:g} mm on the line; this one reaches "
                         f"{worst:.1f} mm at s = {float(support_s_m[np.argmax(np.abs(h))]):.1f} m")
+
+
+def read_stitch(r: Reader) -> Stitch | None:
+    """[catenary.stitch]: the stitch wire's length, tension, mass, stiffness and the
+    supports that carry one (default: every steady arm's)."""
+    if not r.has("stitch"):
+        return None
+    t = r.sub("stitch")
+    wire = Wire(
+        tension_N=t.number("tension_N", min=500.0, max=1e4, why="stitch wires are tensioned to 1.5-4 kN"),
+        mass_kg_per_m=t.number("mass_kg_per_m", min=0.05, max=2.0, why="16-70 mm^2 bronze: 0.15-0.65 kg/m"),
+        EA_N=t.number("EA_N", min=1e5, max=5e7, why="16-70 mm^2 bronze: 1.5e6-8e6 N"),
+        EI_Nm2=t.number("EI_Nm2", 1.0, min=1e-3, max=1e3, why="a stranded stitch wire bends easily: 0.1-10 N m^2"),
+        GJ_Nm2=t.number("GJ_Nm2", 1.0, min=1e-3, max=1e3, why="a stranded wire's torsional stiffness is small"),
+        radius_m=t.number("radius_m", 0.004, min=0.002, max=0.02, why="stitch wire radii are 3-6 mm"),
+    )
+    length = t.number("length_m", min=4.0, max=40.0, why="stitch wires are 12-22 m long")
+    poles = t.numbers("poles", None, min_length=1)
+    if poles is not None and any(int(p) != p or p < 1 for p in poles):
+        raise t.fail("poles", list(poles), "pole numbers (whole numbers >= 1: the supports with a steady arm)")
+    t.finish()
+    return Stitch(wire, length, tuple(sorted({int(p) for p in poles})) if poles is not None else None)
+
+
+def check_stitch(case: Case, pole_s_m: np.ndarray, arm_poles: set[int], dropper_offsets_m: np.ndarray) -> None:
+    """A stitch wire must fit between its support's neighbours, carry a dropper on each
+    side and hang from supports with a steady arm; dropper_offsets_m: each dropper's
+    distance from its nearest pole [m] (any side)."""
+    st = case.catenary.stitch
+    if st is None:
+        return
+    shortest = float(np.min(np.diff(pole_s_m)))
+    if st.length_m >= shortest:
+        raise CaseError(case.file, "catenary.stitch.length_m", st.length_m,
+                        f"shorter than the shortest span, {shortest:g} m (half of it either side of its support)")
+    nearest = float(np.min(dropper_offsets_m))
+    if st.length_m / 2 <= nearest:
+        raise CaseError(case.file, "catenary.stitch.length_m", st.length_m,
+                        f"more than twice the distance from a support to its nearest dropper, 2 x {nearest:g} m: "
+                        f"a shorter stitch wire carries no dropper")
+    bad = [p for p in (st.poles or ()) if p not in arm_poles]
+    if bad:
+        raise CaseError(case.file, "catenary.stitch.poles", list(st.poles),
+                        f"poles with a steady arm ({min(arm_poles)}..{max(arm_poles)}); {bad[0]} has none")

@@ -274,6 +274,18 @@ class HeightPSD:
 
 
 @dataclass(frozen=True)
+class Stitch:
+    """Stitch wires (Y-wires, method.md 13): at each support of `poles` (None: every pole
+    with a steady arm) a wire of length_m [m] clamped to the messenger length_m / 2 either
+    side of the support, tensioned to wire.tension_N, from which the span's droppers within
+    it hang (the positions of its droppers are the span's: catenary.droppers.positions_m)."""
+
+    wire: Wire
+    length_m: float
+    poles: tuple[int, ...] | None = None
+
+
+@dataclass(frozen=True)
 class CatenarySpec:
     contact_wire: Wire
     messenger_wire: Wire
@@ -299,6 +311,7 @@ class CatenarySpec:
     missing_droppers: tuple[int, ...] = ()
     wear: tuple[Wear, ...] = ()
     irregularity: HeightProfile | HeightPSD | None = None
+    stitch: Stitch | None = None  # a stitched catenary's stitch wires (None: a simple one)
 
 
 @dataclass(frozen=True)

@@ -71,6 +71,9 @@ def case_data(case: Case) -> dict:
         c["wear"] = [asdict(w) for w in design.wear]
     if design.irregularity is not None:
         c["irregularity"] = _lists(asdict(design.irregularity))
+    if design.stitch is not None:
+        st = design.stitch
+        c["stitch"] = asdict(st.wire) | {"length_m": st.length_m} | ({"poles": list(st.poles)} if st.poles else {})
     r = {"speed_kmh": run.speed_kmh, "dt_s": run.dt_s, "window_m": list(run.window_m), "filter_hz": run.filter_hz,
          "uplift_allowance_m": run.uplift_allowance_m, "windows": {n: list(w) for n, w in run.windows},
          "allow_speed_above_wave_speed": run.allow_speed_above_wave_speed}

@@ -16,7 +16,7 @@ from ..constants import G
 from ..laws import dropper as dropper_law
 from .beam import bar_matrices, beam_local, local_axes, rotate
 from .line_parts import point_mass_nodes, with_line_parts
-from .mesh import CW, Mesh, wire_of
+from .mesh import CW, MW, SW, Mesh, wire_of
 
 
 
@@ -45,7 +45,7 @@ class WireMatrices:
 def beam_properties(case: Case, mesh: Mesh):
     """Per-beam section data (E,): EA, EI, GJ, rho_A, rho_Ip, r2, tension."""
     cols = []
-    for kind in (CW, CW + 1):
+    for kind in (CW, MW, SW):
         w = wire_of(case, kind)
         r2 = w.radius_m**2 / 2  # I_p / A of a solid round wire
         cols.append((w.EA_N, w.EI_Nm2, w.GJ_Nm2, w.mass_kg_per_m, w.mass_kg_per_m * r2, r2, w.tension_N))
@@ -77,6 +77,12 @@ def assemble_wires(case: Case, mesh: Mesh) -> WireMatrices:
         np.add.at(lump, 6 * mesh.lumped_nodes + j, mesh.lumped_kg)
         np.add.at(lump, 6 * carried + j, carried_kg)
     M = (M + sp.diags(lump)).tocsr()
+    if len(mesh.links):  # ties between coincident nodes: k (u_a - u_b)^2 / 2
+        a, b = mesh.links[:, 0], mesh.links[:, 1]
+        k = mesh.link_stiffness
+        K = (K + sp.coo_matrix((np.concatenate([k, k, -k, -k]), (np.concatenate([a, b, a, b]),
+                                                                  np.concatenate([a, b, b, a]))),
+                               shape=(n, n)).tocsr()).tocsr()
     g = np.zeros(n)
     g[2::6] = -G
     f_tension = np.zeros(n)

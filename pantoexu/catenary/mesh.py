@@ -12,14 +12,14 @@ beam elements between consecutive key points.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..case import Case, Wire
 from ..layout import Layout
 
-CW, MW = 0, 1
+CW, MW, SW = 0, 1, 2  # contact wire, messenger, stitch wire (catenary.stitch)
 
 
 @dataclass(frozen=True)
@@ -27,7 +27,7 @@ class WireChain:
     """One wire of one section: its nodes in order along the line."""
 
     section: int
-    kind: int  # CW or MW
+    kind: int  # CW, MW or SW
     nodes: np.ndarray  # (n,) node indices in travel order
     key_nodes: np.ndarray  # (k,) node indices of supports and dropper points, in order
     first_pole: int
@@ -47,8 +47,8 @@ class Mesh:
     xyz: np.ndarray  # (N, 3) reference node positions [m]
     node_s_m: np.ndarray  # (N,) track arc length of each node (interpolated between key points)
     beam_nodes: np.ndarray  # (B, 2)
-    beam_kind: np.ndarray  # (B,) CW or MW
-    dropper_nodes: np.ndarray  # (D, 2) [CW node, MW node]
+    beam_kind: np.ndarray  # (B,) CW, MW or SW
+    dropper_nodes: np.ndarray  # (D, 2) [CW node, the MW (or stitch wire) node it hangs from]
     dropper_layout: np.ndarray  # (D,) index into the layout's droppers
     lumped_nodes: np.ndarray  # (L,) clamp masses
     lumped_kg: np.ndarray  # (L,)
@@ -56,6 +56,10 @@ class Mesh:
     arms: tuple[SteadyArmSite, ...]
     anchors: np.ndarray  # (A,) nodes pinned at the section ends
     anchor_torsion_dof: np.ndarray  # (A,) the rotation DOF (0..2) fixed to stop the twist mode
+    # stiff ties between DOFs of coincident nodes (a stitch wire's pinned clamps on the
+    # messenger, catenary.stitch): DOF pairs (P, 2) and their stiffness (P,) [N/m, N m/rad]
+    links: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), int))
+    link_stiffness: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     @property
     def n_nodes(self) -> int:
@@ -69,7 +73,7 @@ class Mesh:
         return [c for c in self.chains if c.kind == CW]
 
 
-def _polyline(key: np.ndarray, n_sub: int) -> np.ndarray:
+def polyline(key: np.ndarray, n_sub: int) -> np.ndarray:
     """Points subdividing each interval of `key` (k, d) into n_sub equal parts."""
     f = np.arange(n_sub) / n_sub
     pts = key[:-1, None, :] + f[None, :, None] * (key[1:] - key[:-1])[:, None, :]
@@ -95,10 +99,10 @@ def build_mesh(case: Case, layout: Layout) -> Mesh:
                 key_s += [layout.pole_s_m[k:k + 1], layout.dropper_s_m[span_drops[i]]]
             key.append(sup[-1:])
             key_s.append(layout.pole_s_m[sec.last_pole:sec.last_pole + 1])
-            pts = _polyline(np.vstack(key), n_sub)
+            pts = polyline(np.vstack(key), n_sub)
             idx = n + np.arange(len(pts))
             xyz.append(pts)
-            node_s.append(_polyline(np.concatenate(key_s)[:, None], n_sub)[:, 0])
+            node_s.append(polyline(np.concatenate(key_s)[:, None], n_sub)[:, 0])
             beams.append(np.stack([idx[:-1], idx[1:]], axis=1))
             kinds.append(np.full(len(pts) - 1, kind))
             key_idx = idx[::n_sub]
@@ -139,4 +143,8 @@ def build_mesh(case: Case, layout: Layout) -> Mesh:
 
 
 def wire_of(case: Case, kind: int) -> Wire:
-    return case.catenary.contact_wire if kind == CW else case.catenary.messenger_wire
+    """The section data of a wire kind (a stitch wire's: the messenger's where the case has none)."""
+    cat = case.catenary
+    if kind == SW and cat.stitch is not None:
+        return cat.stitch.wire
+    return cat.contact_wire if kind == CW else cat.messenger_wire

@@ -1,0 +1,88 @@
+"""Stitch wires (Y-wires) of a stitched catenary, in the mesh (method.md 13; the case's
+[catenary.stitch]).
+
+At each stitched support a stitch wire runs from a clamp on the messenger length_m / 2
+before the support to one length_m / 2 after it, each clamp at the messenger's node
+nearest that place (the wire's length is the clamps' distance, within an element of the
+case's). A clamp is a pin: the stitch wire's end node sits on the messenger's and is tied
+to it in the three translations and in the twist about the wire (LINK_N_PER_M,
+LINK_NM_PER_RAD), its bending free (clamped in rotation to the messenger's slope, it
+sagged 10 % less near its ends). Its points at the span's droppers within it lie on the
+chord between the clamps (below the messenger, whose sag rises to the support) and above
+the contact wire's (the droppers vertical, as the messenger's: the model's dropper loads
+are vertical), and those droppers hang from it instead of from the messenger, their
+clamps' masses with them. Its beams are a third wire kind, SW, with the stitch wire's
+section data and tension: its pre-stress pulls the two clamps towards each other (the
+messenger carries it), its geometric stiffness is T_sw K_G. So the statics (the dropper
+lengths for the design shape: the stitch droppers' too), both solvers and the window
+take it as they take the other wires.
+
+Not modelled: the stitch clamps' own masses (0.2-0.5 kg each), the messenger's tension
+between the clamps falling by T_sw (its K_G keeps T_mw).
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from ..case import Case
+from ..layout import Layout
+from .mesh import MW, SW, Mesh, WireChain, polyline
+
+
+LINK_N_PER_M = 1e8  # a clamp's translational tie: 0.035 mm under a 3.5 kN stitch wire's pull
+LINK_NM_PER_RAD = 1e3  # its tie in twist, only to hold the stitch wire's free twist
+
+
+def with_stitch_wires(case: Case, layout: Layout, mesh: Mesh) -> Mesh:
+    """The mesh with the case's stitch wires added (module docstring); unchanged without."""
+    stitch = case.catenary.stitch
+    if stitch is None:
+        return mesh
+    n_sub = case.catenary.elements_between_droppers
+    poles = set(stitch.poles) if stitch.poles is not None else {a.pole for a in mesh.arms}
+    drop_s = layout.dropper_s_m[mesh.dropper_layout]
+    d_nodes, lumped = mesh.dropper_nodes.copy(), mesh.lumped_nodes.copy()
+    xyz, node_s, beams, chains = [mesh.xyz], [mesh.node_s_m], [mesh.beam_nodes], list(mesh.chains)
+    n = mesh.n_nodes
+    links, link_k = [], []
+    for arm in (a for a in mesh.arms if a.pole in poles):
+        mw = next(c for c in mesh.chains if c.kind == MW and c.section == arm.section)
+        ns = mesh.node_s_m[mw.nodes]
+        s_p = layout.pole_s_m[arm.pole]
+        left = int(mw.nodes[np.argmin(np.abs(ns - (s_p - stitch.length_m / 2)))])
+        right = int(mw.nodes[np.argmin(np.abs(ns - (s_p + stitch.length_m / 2)))])
+        s_l, s_r = mesh.node_s_m[left], mesh.node_s_m[right]
+        carried = np.flatnonzero(np.isin(d_nodes[:, 1], mw.nodes) & (drop_s > s_l) & (drop_s < s_r))
+        carried = carried[np.argsort(drop_s[carried])]
+        f = (drop_s[carried] - s_l) / (s_r - s_l)
+        on_chord = mesh.xyz[left] + f[:, None] * (mesh.xyz[right] - mesh.xyz[left])
+        on_chord[:, :2] = mesh.xyz[d_nodes[carried, 0], :2]  # above the contact wire: vertical droppers
+        key = np.vstack([mesh.xyz[left], on_chord, mesh.xyz[right]])
+        pts = polyline(key, n_sub)
+        idx = n + np.arange(len(pts))  # its own end nodes, pinned to the messenger's
+        n += len(pts)
+        xyz.append(pts)
+        node_s.append(polyline(np.concatenate([[s_l], drop_s[carried], [s_r]])[:, None], n_sub)[:, 0])
+        twist = int(np.argmax(np.abs(mesh.xyz[right] - mesh.xyz[left])))  # the global axis nearest the wire's
+        for clamp, end in ((left, idx[0]), (right, idx[-1])):
+            links += [(6 * clamp + j, 6 * end + j) for j in range(3)] + [(6 * clamp + 3 + twist, 6 * end + 3 + twist)]
+            link_k += [LINK_N_PER_M] * 3 + [LINK_NM_PER_RAD]
+        beams.append(np.stack([idx[:-1], idx[1:]], axis=1))
+        key_idx = idx[::n_sub]
+        for d, node in zip(carried, key_idx[1:-1]):
+            lumped[lumped == d_nodes[d, 1]] = node  # the dropper's messenger clamp goes with it
+            d_nodes[d, 1] = node
+        chains.append(WireChain(arm.section, SW, idx, key_idx, arm.pole, arm.pole))
+    added = np.vstack(beams[1:]) if len(beams) > 1 else np.zeros((0, 2), int)
+    return replace(mesh, xyz=np.vstack(xyz), node_s_m=np.concatenate(node_s), beam_nodes=np.vstack(beams),
+                   beam_kind=np.concatenate([mesh.beam_kind, np.full(len(added), SW)]), dropper_nodes=d_nodes,
+                   lumped_nodes=lumped, chains=tuple(chains),
+                   links=np.concatenate([mesh.links, np.array(links, int).reshape(-1, 2)]),
+                   link_stiffness=np.concatenate([mesh.link_stiffness, np.array(link_k, float)]))
+
+
+def stitch_chains(mesh: Mesh) -> list[WireChain]:
+    """The mesh's stitch wires, in the order they were added (by section, then pole)."""
+    return [c for c in mesh.chains if c.kind == SW]

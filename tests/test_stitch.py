@@ -1,0 +1,135 @@
+"""Stitch wires (catenary.stitch): the stitch wire as a string against its closed form, the
+design shape held, the elasticity at the support, the case's fields, both solvers."""
+import dataclasses
+
+import numpy as np
+import pytest
+
+from conftest import CASES, ROOT, assert_solvers_agree
+
+SHORT = ROOT / "tests" / "data" / "short_straight.toml"
+STITCH = dict(tension_N=3500.0, mass_kg_per_m=0.31, EA_N=3.5e6, EI_Nm2=1.0, GJ_Nm2=1.0, radius_m=0.0038)
+
+
+def stitched(length_m: float = 18.0, poles=None, **catenary):
+    from pantoexu.case import Stitch, Wire, check_case, load_case
+
+    case = load_case(SHORT)
+    cat = dataclasses.replace(case.catenary, stitch=Stitch(Wire(**STITCH), length_m, poles), **catenary)
+    return check_case(dataclasses.replace(case, catenary=cat))
+
+
+@pytest.fixture(scope="module")
+def states():
+    from pantoexu import initialise, load_case
+
+    return initialise(stitched()), initialise(load_case(SHORT))
+
+
+def test_the_stitch_wire_is_a_string_between_its_clamps(states):
+    """Its nodes' sag below the chord between its (displaced) clamps against the string's,
+    sum_i P_i G(x, a_i) + w x (L - x) / (2 T), with the carried droppers' forces P_i (their
+    axial force, half their weight and their clamps) and its own weight w: 263.1 against
+    262.9 mm at the largest (within 0.5 %), every node within 1 % of that (2.5 mm at most:
+    the beams' C1 slope smooths the kink under a dropper)."""
+    from pantoexu.catenary.stitch import stitch_chains
+    from pantoexu.constants import G
+
+    state, _ = states
+    mesh, cat = state.mesh, state.case.catenary
+    T, w = cat.stitch.wire.tension_N, cat.stitch.wire.mass_kg_per_m * G
+    N = state.droppers.axial_force(state.u, state.l0_m)
+    pos = mesh.xyz + state.u.reshape(-1, 6)[:, :3]
+    chains = stitch_chains(mesh)
+    assert [c.first_pole for c in chains] == [1, 2, 3]  # every steady arm's support
+    for chain in chains:
+        ends = chain.nodes[[0, -1]]
+        x0, L = mesh.node_s_m[ends[0]], float(np.diff(mesh.node_s_m[ends])[0])
+        assert L == pytest.approx(18.0, abs=1.0)
+        loads = []
+        for d in np.flatnonzero(np.isin(mesh.dropper_nodes[:, 1], chain.nodes)):
+            cw, sw = mesh.dropper_nodes[d]
+            e = (pos[sw] - pos[cw]) / np.linalg.norm(pos[sw] - pos[cw])
+            length = np.linalg.norm(mesh.xyz[sw] - mesh.xyz[cw])
+            loads.append((mesh.node_s_m[sw] - x0, N[d] * e[2] + (cat.droppers.mass_kg_per_m * length / 2
+                                                                   + cat.droppers.mw_clamp_kg) * G))
+        assert len(loads) == 2
+        x = mesh.node_s_m[chain.nodes[1:-1]] - x0
+        closed = sum(P * np.where(x <= a, x * (L - a), a * (L - x)) / (L * T) for a, P in loads) + w * x * (L - x) / (2 * T)
+        chord = pos[ends[0], 2] + (pos[ends[1], 2] - pos[ends[0], 2]) * x / L
+        sag = chord - pos[chain.nodes[1:-1], 2]
+        assert sag.max() == pytest.approx(closed.max(), rel=5e-3)
+        assert np.abs(sag - closed).max() < 0.01 * closed.max()
+
+
+def test_the_design_shape_is_held_with_the_stitch_wire(states):
+    """The dropper lengths found with the stitch wire's droppers put the contact wire on its
+    design points: within 1 mm at every dropper and support (measured 0.016 mm, as without)."""
+    state, plain = states
+    assert state.cw_deviation_m < 1e-3 and plain.cw_deviation_m < 1e-3
+    assert state.taut.all()
+
+
+def test_the_stitch_wire_softens_the_support(states):
+    """At the steady arms the stitch wire's droppers hang from a wire of 3.5 kN, not from the
+    messenger at its support: the elasticity there rises, mid-span's hardly moves, and the
+    non-uniformity of the inner spans falls."""
+    from pantoexu.catenary.elasticity import elasticity
+
+    (s1, s0) = (elasticity(st)[1] for st in states)
+    assert s1.e_m_per_N[0] > 1.3 * s0.e_m_per_N[0]
+    mid = len(s1.s_m) // 2
+    assert s1.e_m_per_N[mid] == pytest.approx(s0.e_m_per_N[mid], rel=0.1)
+    assert s1.non_uniformity < 0.8 * s0.non_uniformity
+
+
+def test_a_stitched_case_file_round_trips():
+    from pantoexu.case import case_data, load_case, parse_case
+
+    case = load_case(CASES / "stitched" / "line.toml")
+    assert case.catenary.stitch.length_m == 18.0 and case.catenary.stitch.poles is None
+    assert parse_case(case_data(case), case.file) == case
+    only = stitched(poles=(1, 3))
+    assert parse_case(case_data(only), only.file) == only
+
+
+@pytest.mark.parametrize("edit, field, says", [
+    ("length_m = 60.0", "catenary.stitch.length_m", "must be <= 40"),
+    ("length_m = 8.0", "catenary.stitch.length_m", "carries no dropper"),
+    ("tension_N = 20000.0", "catenary.stitch.tension_N", "must be <= 10000"),
+    ("poles = [4]", "catenary.stitch.poles", "4 has none"),
+    ("poles = [1.5]", "catenary.stitch.poles", "whole numbers"),
+])
+def test_bad_stitch_wires_are_one_line_exit_2(tmp_path, capsys, edit, field, says):
+    from conftest import edited_case
+    from pantoexu.cli import main
+
+    fields = {"length_m": "18.0", **{k: repr(v) for k, v in STITCH.items()}}
+    key = edit.split(" = ")[0]
+    body = "\n".join(f"{k} = {v}" for k, v in fields.items() if k != key) + "\n" + edit + "\n"
+    path = edited_case(tmp_path, [(r"^\[catenary.contact_wire\]", "[catenary.stitch]\n" + body + "\n[catenary.contact_wire]")],
+                       base=SHORT)
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and f"'{field}'" in err and says in err, err
+
+
+def test_a_stitch_wire_longer_than_a_span_is_refused():
+    from pantoexu.case import CaseError
+    from pantoexu.case.line_parts import check_stitch
+
+    case = stitched(35.0)
+    with pytest.raises(CaseError, match="shorter than the shortest span, 30 m") as e:
+        check_stitch(case, np.array([0.0, 30.0, 60.0, 90.0]), {1, 2}, np.array([4.5]))
+    assert e.value.field == "catenary.stitch.length_m"
+
+
+@pytest.mark.slow
+def test_both_solvers_agree_on_a_stitched_line_with_a_point_mass():
+    """The short line stitched at its three supports, a 25 kg insulator on the contact wire:
+    the monolithic model and the co-simulation reference within the usual tolerances."""
+    from pantoexu import initialise, simulate
+    from pantoexu.case import PointMass
+
+    state = initialise(stitched(point_masses=(PointMass(96.0, "contact", 25.0, 2.0, 3e4),)))
+    assert_solvers_agree(simulate(state, "exudyn", dynamic_spans=None), simulate(state, "cosim"))
