@@ -1,6 +1,6 @@
 """Reading what a line carries (method.md 13): [[catenary.point_masses]],
-[catenary.defects], [[catenary.wear]], [catenary.irregularity] and the stitch wires,
-[catenary.stitch]. Their positions are checked against the line built from the case
+[catenary.defects], [[catenary.wear]], [catenary.irregularity], the stitch wires,
+[catenary.stitch], and the tensioning devices at the sections' ends, [catenary.tensioning]. Their positions are checked against the line built from the case
 (check_line_parts, check_irregularity, check_stitch)."""
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import numpy as np
 from ..spectral import harmonics, sample
 from .fields import Reader
 from .schema import (MAX_INSTALLATION_ERROR_MM, MIN_REMAINING_AREA, CaseError, Case, HeightProfile, HeightPSD,
-                     PointMass, Stitch, Wear, Wire)
+                     PointMass, Stitch, Tensioning, Wear, Wire)
 
 
 def read_point_masses(r: Reader) -> tuple[PointMass, ...]:
@@ -186,3 +186,24 @@ def check_stitch(case: Case, pole_s_m: np.ndarray, arm_poles: set[int], dropper_
     if bad:
         raise CaseError(case.file, "catenary.stitch.poles", list(st.poles),
                         f"poles with a steady arm ({min(arm_poles)}..{max(arm_poles)}); {bad[0]} has none")
+
+
+def read_tensioning(r: Reader) -> Tensioning | None:
+    """[catenary.tensioning]: balance weights (pulley_ratio) or spring tensioners (each
+    wire's stiffness) at the sections' ends."""
+    if not r.has("tensioning"):
+        return None
+    t = r.sub("tensioning")
+    device = t.text("device", choices=("weight", "spring"))
+    ends = t.text("ends", "both", choices=("both", "first", "last"))
+    ratio = t.number("pulley_ratio", 3.0, min=1.0, max=5.0, why="balance-weight pulleys are 1:1 to 1:5")
+    springs = {}
+    for key in ("contact_wire_N_per_m", "messenger_wire_N_per_m"):
+        springs[key] = t.number(key, None, min=100.0, max=1e6, why="spring tensioners: 1-100 kN/m along the wire")
+        if device == "spring" and springs[key] is None:
+            raise t.fail(key, None, "a spring tensioner's stiffness along the wire [N/m] (device = \"spring\")")
+        if device == "weight" and springs[key] is not None:
+            raise t.fail(key, springs[key], "no stiffness with balance weights (device = \"weight\"); "
+                                            "their mass follows from the tension and the pulley ratio")
+    t.finish()
+    return Tensioning(device, ends, ratio, springs["contact_wire_N_per_m"], springs["messenger_wire_N_per_m"])

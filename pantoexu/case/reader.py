@@ -14,7 +14,8 @@ from ..rules import rule_names
 from .checks import check_consistency
 from .fields import Reader
 from .files import read_toml
-from .line_parts import read_irregularity, read_missing_droppers, read_point_masses, read_stitch, read_wear
+from .line_parts import (read_irregularity, read_missing_droppers, read_point_masses, read_stitch, read_tensioning,
+                         read_wear)
 from .pantograph import include_pantographs, read_pantographs
 from .schema import (DIRECTIONS, MAX_INSTALLATION_ERROR_MM, MAX_REGISTRATION_MASS_KG, MAX_SPAN_M, MAX_SUPPORT_DAMPING,
                      MAX_SUPPORT_STIFFNESS, MIN_DT_S, MIN_SPAN_M, MIN_STAGGER_MM, MIN_SUPPORT_STIFFNESS, RIGID,
@@ -261,6 +262,7 @@ def _read_catenary(r: Reader, n_line_m: float) -> CatenarySpec:
         wear=read_wear(r),
         irregularity=read_irregularity(r),
         stitch=read_stitch(r),
+        tensioning=read_tensioning(r),
     )
     r.finish()
     if spans is not None and spec.start_s_m + sum(spans) > n_line_m + 1e-6:

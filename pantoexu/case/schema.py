@@ -286,6 +286,23 @@ class Stitch:
 
 
 @dataclass(frozen=True)
+class Tensioning:
+    """How each tension section keeps its wires at their tension at its ends (method.md 13;
+    None in CatenarySpec: fixed anchors): `device` "weight", a balance weight through a
+    pulley of pulley_ratio r per wire (the weight r m g = the wire's tension, so its mass
+    m = T / (r g); the inertia the wire sees along itself r^2 m), or "spring", a spring
+    tensioner preloaded to the tension, of stiffness contact_wire_N_per_m and
+    messenger_wire_N_per_m along the wire [N/m]; at the sections' `ends` "both", "first"
+    or "last" (the other end anchored fixed)."""
+
+    device: str
+    ends: str = "both"
+    pulley_ratio: float = 3.0
+    contact_wire_N_per_m: float | None = None
+    messenger_wire_N_per_m: float | None = None
+
+
+@dataclass(frozen=True)
 class CatenarySpec:
     contact_wire: Wire
     messenger_wire: Wire
@@ -312,6 +329,7 @@ class CatenarySpec:
     wear: tuple[Wear, ...] = ()
     irregularity: HeightProfile | HeightPSD | None = None
     stitch: Stitch | None = None  # a stitched catenary's stitch wires (None: a simple one)
+    tensioning: Tensioning | None = None  # balance weights or spring tensioners (None: fixed anchors)
 
 
 @dataclass(frozen=True)

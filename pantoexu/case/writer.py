@@ -61,19 +61,7 @@ def case_data(case: Case) -> dict:
                                for st in design.staggers[1:]]
     c["sections"] = [{"first_pole": sec.first_pole, "last_pole": sec.last_pole,
                       "supports": [asdict(o) for o in sec.supports]} for sec in design.sections]
-    if design.installation != Installation():
-        c["installation"] = _lists(asdict(design.installation))
-    if design.point_masses:
-        c["point_masses"] = [{k: v for k, v in asdict(p).items() if v is not None} for p in design.point_masses]
-    if design.missing_droppers:
-        c["defects"] = {"missing_droppers": list(design.missing_droppers)}
-    if design.wear:
-        c["wear"] = [asdict(w) for w in design.wear]
-    if design.irregularity is not None:
-        c["irregularity"] = _lists(asdict(design.irregularity))
-    if design.stitch is not None:
-        st = design.stitch
-        c["stitch"] = asdict(st.wire) | {"length_m": st.length_m} | ({"poles": list(st.poles)} if st.poles else {})
+    c.update(_line_parts_data(design))
     r = {"speed_kmh": run.speed_kmh, "dt_s": run.dt_s, "window_m": list(run.window_m), "filter_hz": run.filter_hz,
          "uplift_allowance_m": run.uplift_allowance_m, "windows": {n: list(w) for n, w in run.windows},
          "allow_speed_above_wave_speed": run.allow_speed_above_wave_speed}
@@ -94,6 +82,28 @@ def case_data(case: Case) -> dict:
     if case.base_excitation.active:
         d["base_excitation"] = _base_excitation_data(case.base_excitation)
     return d
+
+
+def _line_parts_data(design) -> dict:
+    """The catenary's optional tables: as built, what the line carries, its stitch wires
+    and tensioning devices (only those the case has)."""
+    c = {}
+    if design.installation != Installation():
+        c["installation"] = _lists(asdict(design.installation))
+    if design.point_masses:
+        c["point_masses"] = [{k: v for k, v in asdict(p).items() if v is not None} for p in design.point_masses]
+    if design.missing_droppers:
+        c["defects"] = {"missing_droppers": list(design.missing_droppers)}
+    if design.wear:
+        c["wear"] = [asdict(w) for w in design.wear]
+    if design.irregularity is not None:
+        c["irregularity"] = _lists(asdict(design.irregularity))
+    if design.tensioning is not None:
+        c["tensioning"] = {k: v for k, v in asdict(design.tensioning).items() if v is not None}
+    if design.stitch is not None:
+        st = design.stitch
+        c["stitch"] = asdict(st.wire) | {"length_m": st.length_m} | ({"poles": list(st.poles)} if st.poles else {})
+    return c
 
 
 def _base_excitation_data(exc: BaseExcitation) -> dict:

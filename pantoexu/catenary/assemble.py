@@ -17,6 +17,7 @@ from ..laws import dropper as dropper_law
 from .beam import bar_matrices, beam_local, local_axes, rotate
 from .line_parts import point_mass_nodes, with_line_parts
 from .mesh import CW, MW, SW, Mesh, wire_of
+from .tensioning import device_matrices, tensioned_anchors
 
 
 
@@ -55,7 +56,8 @@ def beam_properties(case: Case, mesh: Mesh):
 
 def assemble_wires(case: Case, mesh: Mesh) -> WireMatrices:
     """Wire beams (stress-stiffened; worn stretches, insulators: catenary.line_parts), clamp
-    masses, dropper masses and the point masses the wires carry; gravity and pre-stress."""
+    masses, dropper masses and the point masses the wires carry, the stitch wires' ties to
+    the messenger, the tensioning devices (catenary.tensioning); gravity and pre-stress."""
     n = mesh.n_dofs
     p1, p2 = mesh.xyz[mesh.beam_nodes[:, 0]], mesh.xyz[mesh.beam_nodes[:, 1]]
     R, L = local_axes(p1, p2)
@@ -85,12 +87,20 @@ def assemble_wires(case: Case, mesh: Mesh) -> WireMatrices:
                                shape=(n, n)).tocsr()).tocsr()
     g = np.zeros(n)
     g[2::6] = -G
+    f_gravity = M @ g
+    # balance weights, spring tensioners (catenary.tensioning): a weight's gravity is its
+    # pull, the tension, not a load through its inertia
+    K_dev, M_dev = device_matrices(case, mesh)
+    K, M = (K + K_dev).tocsr(), (M + M_dev).tocsr()
     f_tension = np.zeros(n)
     u = R[:, 0, :]  # unit axes
     for j in range(3):
         np.add.at(f_tension, 6 * mesh.beam_nodes[:, 0] + j, T * u[:, j])
         np.add.at(f_tension, 6 * mesh.beam_nodes[:, 1] + j, -T * u[:, j])
-    return WireMatrices(M, K, M @ g, f_tension)
+    # a device's pull balances the tension's load on its anchor
+    tensioned = tensioned_anchors(case, mesh)[0]
+    f_tension[(6 * tensioned[:, None] + np.arange(3)).ravel()] = 0.0
+    return WireMatrices(M, K, f_gravity, f_tension)
 
 
 @dataclass(frozen=True)

@@ -31,6 +31,7 @@ from ..track import Track
 from .assemble import (Droppers, HingeSupports, assemble_wires, droppers, ground_bars, ground_springs,
                        node_dofs, prune)
 from .line_parts import as_built, dropper_EA
+from .tensioning import tensioned_anchors
 from .mesh import Mesh
 from .registration import support_of
 
@@ -96,9 +97,12 @@ class StaticState:
         return tuple(tuple(a) for a in out)
 
 
-def fixed_dofs(mesh: Mesh, pinned_supports: bool) -> np.ndarray:
+def fixed_dofs(mesh: Mesh, pinned_supports: bool, tensioned: np.ndarray = np.zeros(0, int)) -> np.ndarray:
+    """The DOFs held: the anchors' translations (but those of the `tensioned` anchors,
+    catenary.tensioning) and their twist; with pinned_supports the supports' translations."""
     fixed = np.zeros(mesh.n_dofs, bool)
-    fixed[node_dofs(mesh.anchors, range(3)).ravel()] = True
+    held = np.setdiff1d(mesh.anchors, tensioned)
+    fixed[(6 * held[:, None] + np.arange(3)).ravel()] = True
     fixed[6 * mesh.anchors + 3 + mesh.anchor_torsion_dof] = True
     if pinned_supports:
         sites = np.array([[a.cw_node, a.mw_node] for a in mesh.arms], int).reshape(-1)
@@ -234,7 +238,7 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh,
     np.add.at(f, 6 * arm_nodes + 2, -0.5 * design.steady_arm.mass_kg * G)
 
     inst, rise = as_built(case, layout, mesh)
-    l0, sol, R_cw, R_mw = _designed(wm, f, drop, mesh, inst, arm_nodes, mw_nodes, rise)
+    l0, sol, R_cw, R_mw = _designed(wm, f, drop, mesh, inst, arm_nodes, mw_nodes, rise, tensioned_anchors(case, mesh)[0])
     # installed as designed, then the missing droppers broke: no force, no stiffness
     drop = replace(drop, EA_N=dropper_EA(case, len(l0)))
 
@@ -252,7 +256,7 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh,
     f_rel += _support_offsets(inst, track, layout, mesh, K_arm, K_ms)
     K_rel = (wm.K + K_arm + K_ms).tocsr()
     M = (wm.M + M_arm).tocsr()
-    fixed = fixed_dofs(mesh, pinned_supports=False)
+    fixed = fixed_dofs(mesh, pinned_supports=False, tensioned=tensioned_anchors(case, mesh)[0])
     rel = solve_static(K_rel, f_rel, fixed, drop, l0, sol.taut)
     still, R_poles = rel, R_cw
     f_wind = wind_loads(case, mesh, track)
@@ -277,11 +281,12 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh,
                        turbulent_drag(case, mesh, f_wind, _line_time_s(case, mesh), turbulence))
 
 
-def _designed(wm, f, drop, mesh, inst, arm_nodes, mw_nodes, rise_m):
+def _designed(wm, f, drop, mesh, inst, arm_nodes, mw_nodes, rise_m, tensioned):
     """The dropper lengths for the design shape (pinned supports) raised by rise_m [m] at
     each dropper (the height irregularity), cut as built (the installation's errors), and
-    the supports' reactions on the wires there: l0, the solution, the reactions at the steady arms' and messenger supports' nodes (A, 3)."""
-    pinned = fixed_dofs(mesh, pinned_supports=True)
+    the supports' reactions on the wires there (tensioned: the anchors a device holds):
+    l0, the solution, the reactions at the steady arms' and messenger supports' nodes (A, 3)."""
+    pinned = fixed_dofs(mesh, pinned_supports=True, tensioned=tensioned)
     l0, sol = find_dropper_lengths(wm.K, f, pinned, drop, mesh, rise_m if rise_m.any() else None)
     if inst.dropper_length_errors_mm:  # cut as built: the design's lengths plus the errors
         l0 = l0 + 1e-3 * np.asarray(inst.dropper_length_errors_mm)

@@ -1,0 +1,72 @@
+"""The tensioning devices at a tension section's ends (method.md 13; the case's
+[catenary.tensioning]): balance weights through pulleys, or spring tensioners, per wire.
+
+Without them every wire is anchored fixed at its section's ends (the mesh's anchors:
+translations held). A tensioned anchor instead moves along the wire's end direction a
+(pointing out of the line) and is held across it by stiff springs (TRANSVERSE_N_PER_M):
+
+- a balance weight of mass m = T / (r g) through a pulley of ratio r pulls the wire with
+  r m g = T whatever the anchor's position, and the wire sees its inertia r^2 m along a;
+- a spring tensioner, preloaded to T, adds its stiffness k along a.
+
+Either way the device's pull balances the wire's pre-stress at the anchor, so the
+anchor's load from the tension (assemble.WireMatrices.f_tension) is dropped there: the
+statics keep the end element's axial force at exactly T. Not built: the anchoring span's
+geometry (the wires leaving the last support to rise to an anchor on a mast: here they
+end at the section's end pole, as the fixed anchors do), a midpoint anchor (the model's
+messenger supports are springs in every direction, so they already hold the wires along
+the track), the pulley's friction.
+"""
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..case import Case
+from ..constants import G
+from .mesh import CW, MW, Mesh, wire_of
+
+TRANSVERSE_N_PER_M = 1e8  # a tensioned anchor's hold across its wire
+
+
+def tensioned_anchors(case: Case, mesh: Mesh) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The anchors with a device: their nodes (k,), the wire's end direction out of the
+    line (k, 3) and the wire kind (k,) (CW or MW)."""
+    t = case.catenary.tensioning
+    if t is None:
+        return np.zeros(0, int), np.zeros((0, 3)), np.zeros(0, int)
+    nodes, axes, kinds = [], [], []
+    for chain in (c for c in mesh.chains if c.kind in (CW, MW)):
+        ends = {"both": (0, -1), "first": (0,), "last": (-1,)}[t.ends]
+        for end in ends:
+            a, b = chain.nodes[end], chain.nodes[1 if end == 0 else -2]
+            axis = mesh.xyz[a] - mesh.xyz[b]
+            nodes.append(int(a))
+            axes.append(axis / np.linalg.norm(axis))
+            kinds.append(chain.kind)
+    return np.array(nodes, int), np.array(axes), np.array(kinds, int)
+
+
+def device_matrices(case: Case, mesh: Mesh) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+    """The devices' stiffness and mass (n_dofs, n_dofs) on the tensioned anchors'
+    translations: TRANSVERSE_N_PER_M (I - a a^T) plus, for a spring tensioner, k a a^T;
+    a balance weight's inertia r^2 m a a^T (m = T / (r g))."""
+    t = case.catenary.tensioning
+    n = mesh.n_dofs
+    nodes, axes, kinds = tensioned_anchors(case, mesh)
+    if not len(nodes):
+        return sp.csr_matrix((n, n)), sp.csr_matrix((n, n))
+    outer = np.einsum("ki,kj->kij", axes, axes)
+    across = TRANSVERSE_N_PER_M * (np.eye(3) - outer)
+    tension = np.array([wire_of(case, k).tension_N for k in kinds])
+    if t.device == "spring":
+        k_along = np.where(kinds == CW, t.contact_wire_N_per_m, t.messenger_wire_N_per_m)
+        K_blocks, M_blocks = across + k_along[:, None, None] * outer, np.zeros_like(outer)
+    else:
+        weight_kg = tension / (t.pulley_ratio * G)
+        K_blocks, M_blocks = across, (t.pulley_ratio ** 2 * weight_kg)[:, None, None] * outer
+    dofs = 6 * nodes[:, None] + np.arange(3)
+    rows = np.repeat(dofs, 3, axis=1).ravel()
+    cols = np.tile(dofs, (1, 3)).ravel()
+    return (sp.coo_matrix((K_blocks.ravel(), (rows, cols)), shape=(n, n)).tocsr(),
+            sp.coo_matrix((M_blocks.ravel(), (rows, cols)), shape=(n, n)).tocsr())
