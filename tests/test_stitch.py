@@ -125,11 +125,13 @@ def test_a_stitch_wire_longer_than_a_span_is_refused():
 
 
 @pytest.mark.slow
-def test_both_solvers_agree_on_a_stitched_line_with_a_point_mass():
-    """The short line stitched at its three supports, a 25 kg insulator on the contact wire:
-    the monolithic model and the co-simulation reference within the usual tolerances."""
+def test_both_solvers_agree_on_a_stitched_line_with_a_point_mass_and_weights():
+    """The short line stitched at its three supports, a 25 kg insulator on the contact wire,
+    balance weights at both ends: the monolithic model and the co-simulation reference
+    within the usual tolerances."""
     from pantoexu import initialise, simulate
-    from pantoexu.case import PointMass
+    from pantoexu.case import PointMass, Tensioning
 
-    state = initialise(stitched(point_masses=(PointMass(96.0, "contact", 25.0, 2.0, 3e4),)))
+    state = initialise(stitched(point_masses=(PointMass(96.0, "contact", 25.0, 2.0, 3e4),),
+                                tensioning=Tensioning("weight")))
     assert_solvers_agree(simulate(state, "exudyn", dynamic_spans=None), simulate(state, "cosim"))
