@@ -17,8 +17,8 @@ the wire's static deflection under it, the droppers it slackens) is added to tha
 (`entered`, passage.entering_contact): the wire's displacement gets that deflection, the
 pantograph starts pressed on the wire where it is then (its head raised by the wire's
 dynamic displacement at the contact point), at the track's speed, as a run's pantograph
-starts. Until it enters, a pantograph's
-record is NaN (its positions run on behind the line's start).
+starts. Until it enters, a pantograph's record is NaN (its positions run on behind the
+line's start); it starts with its first step on the line, in both solvers.
 """
 from __future__ import annotations
 
