@@ -8,6 +8,7 @@ import hashlib
 import json
 import time
 from dataclasses import asdict, dataclass, field
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -39,12 +40,25 @@ class RunOptions:
 
 def job_identity(job: SweepJob, options: RunOptions) -> str:
     """The hash that says two jobs are the same run: the case as run (its TOML document),
-    the run options and pantoexu's version."""
+    the run options, pantoexu's version and its code (code_fingerprint: a sweep resumed
+    after the code changed runs its jobs again instead of keeping another code's results)."""
     from . import __version__
 
-    text = json.dumps({"case": job.data, "options": asdict(options), "version": __version__},
-                      sort_keys=True, default=str)
+    text = json.dumps({"case": job.data, "options": asdict(options), "version": __version__,
+                       "code": code_fingerprint()}, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()
+
+
+@lru_cache(maxsize=1)
+def code_fingerprint() -> str:
+    """The SHA-256 of the installed package's source and data files (*.py, *.toml), in
+    path order: what a result was computed with."""
+    root = Path(__file__).resolve().parent
+    h = hashlib.sha256()
+    for path in sorted(p for p in root.rglob("*") if p.suffix in (".py", ".toml") and "__pycache__" not in p.parts):
+        h.update(str(path.relative_to(root)).encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()
 
 
 def run_job(job: SweepJob, out: str, options: RunOptions) -> dict:

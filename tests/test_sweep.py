@@ -168,6 +168,18 @@ def _short_jobs(speeds=(250, 300)):
 WINDOW = RunOptions(dynamic_spans=(1, 1))
 
 
+def test_a_job_run_by_other_code_is_another_job(monkeypatch):
+    """The job's identity carries the package's code fingerprint: a sweep resumed after
+    pantoexu's code changed runs its jobs again (a two-pantograph study once kept results
+    of the code before trains entered the line one by one)."""
+    from pantoexu import job
+
+    first = job.job_identity(_short_jobs()[0], WINDOW)
+    assert job.job_identity(_short_jobs()[0], WINDOW) == first and len(job.code_fingerprint()) == 64
+    monkeypatch.setattr(job, "code_fingerprint", lambda: "another code")
+    assert job.job_identity(_short_jobs()[0], WINDOW) != first
+
+
 @pytest.mark.slow
 def test_a_finished_job_is_not_run_again_and_a_changed_one_is(tmp_path):
     """The same sweep again runs nothing (rows "resumed"); a changed case (another
