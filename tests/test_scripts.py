@@ -149,3 +149,8 @@ def test_the_stitched_study_runs(tmp_path):
     assert el["stitched"]["non_uniformity"] < 0.5 * el["simple"]["non_uniformity"]
     assert {r["line"] for r in found["runs"]} == {"stitched", "simple"}
     assert all(np.isfinite(r["uplift_mm"]) for r in found["runs"])
+
+
+def test_the_line_parts_cost_script_runs():
+    found = _main(ROOT / "notes" / "scripts" / "line_parts_cost.py")(["--quick"])
+    assert found["ratio"] > 0 and all(len(v) == 1 for v in found["rates"].values())
