@@ -209,12 +209,9 @@ def run_phases(state, pantographs, passage, cuts, window_of, t_wall, uplift_N, p
             shown = now
             print(f"  t = {b * passage.dt_s:6.3f} / {passage.duration_s:.3f} s, s = {s_b:7.1f} m, model {j + 1}/"
                   f"{len(cuts) - 1} ({model.n_cat} DOFs), {b / (now - t_wall):6.0f} steps/s", file=sys.stderr)
-    run = _joined(runs, cuts, passage.dt_s, max_dofs, time.perf_counter() - t_wall)
+    run = _joined(runs, cuts, passage, max_dofs, time.perf_counter() - t_wall)
     run.info.update(phases=len(runs), setup_s=setup_s)
-    # times and positions from the passage itself, as one model's (not the pieces' sums)
-    t = np.arange(len(run.t)) * passage.dt_s
-    return dataclasses.replace(run, t=t, s=passage.s_at(t), followers=tuple(
-        dataclasses.replace(f, t=t, s=passage.s_at(t) - f.offset_m) for f in run.followers))
+    return run
 
 
 def _cuts(poles: np.ndarray, passage) -> list[int]:
@@ -228,31 +225,33 @@ def _cuts(poles: np.ndarray, passage) -> list[int]:
     return sorted({0, passage.n_steps} | {m for m in moves if 0 < m < passage.n_steps})
 
 
-def _joined(runs: list[Run], cuts: list[int], dt: float, dofs: int, wall: float) -> Run:
-    """One Run from the models' runs (each starts where the last ended: drop its first sample)."""
-    parts = [runs[0]] + [dataclasses.replace(r, t=r.t + a * dt) for r, a in zip(runs[1:], cuts[1:-1])]
+def _joined(runs: list[Run], cuts: list[int], passage, dofs: int, wall: float) -> Run:
+    """One Run from the models' runs (each starts where the last ended: drop its first
+    sample), its times and positions the passage's own (as one model's), each model's
+    snapshots at the passage's times."""
 
     def joined(name, k=None):
-        arrays = [getattr(r if k is None else r.followers[k], name) for r in parts]
+        arrays = [getattr(r if k is None else r.followers[k], name) for r in runs]
         return np.concatenate([arrays[0]] + [x[1:] for x in arrays[1:]])
 
     def strips(k=None):
         return joined("strip_force", k) if (runs[0] if k is None else runs[0].followers[k]).strip_force is not None \
             else None
 
-    t, arm_dz = joined("t"), joined("arm_dz")
-    followers = tuple(dataclasses.replace(f, dofs=dofs, t=t, s=joined("s", k), force=joined("force", k),
+    t, arm_dz = np.arange(cuts[-1] + 1) * passage.dt_s, joined("arm_dz")
+    followers = tuple(dataclasses.replace(f, dofs=dofs, t=t, s=passage.s_at(t) - f.offset_m, force=joined("force", k),
                                           lateral=joined("lateral", k), arm_dz=arm_dz, wire_force=joined("wire_force", k),
                                           strip_force=strips(k), wall_time_s=wall)
                       for k, f in enumerate(runs[0].followers))
-
+    snapshots = [dataclasses.replace(r.snapshots, t=r.snapshots.t + a * passage.dt_s) if r.snapshots is not None else None
+                 for r, a in zip(runs, cuts[:-1])]
     info = dict(runs[0].info)
     sensors = _joined_sensors([r.sensors for r in runs])
     info["max_slack_droppers"] = max(r.info["max_slack_droppers"] for r in runs)
-    return dataclasses.replace(runs[0], dofs=dofs, t=t, s=joined("s"), force=joined("force"), lateral=joined("lateral"),
-                               arm_dz=arm_dz, wire_force=joined("wire_force"), strip_force=strips(), wall_time_s=wall,
-                               info=info, snapshots=_joined_snapshots([p.snapshots for p in parts]),
-                               followers=followers, sensors=sensors)
+    return dataclasses.replace(runs[0], dofs=dofs, t=t, s=passage.s_at(t), force=joined("force"),
+                               lateral=joined("lateral"), arm_dz=arm_dz, wire_force=joined("wire_force"),
+                               strip_force=strips(), wall_time_s=wall, info=info,
+                               snapshots=_joined_snapshots(snapshots), followers=followers, sensors=sensors)
 
 
 def _joined_snapshots(pieces) -> Snapshots | None:

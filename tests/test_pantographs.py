@@ -140,7 +140,10 @@ def test_a_long_train_enters_the_line_one_by_one(entering):
     v = entering.case.run.speed_kmh / 3.6
     assert passage.start_m == pytest.approx(17.0) and passage.entry_steps[:2] == (0, 0)
     assert passage.entry_steps[2] == int(np.ceil((2.0 - (17.0 - 70.0)) / (v * passage.dt_s) - 1e-9))
-    whole = simulate(entering, dynamic_spans=None)
+    whole = simulate(entering, dynamic_spans=None, snapshot_every_s=0.2)
+    snaps = whole.snapshots  # the phases' snapshots at the passage's times
+    assert np.all(np.diff(snaps.t) > 0) and snaps.t[-1] > passage.entry_steps[2] * passage.dt_s
+    assert np.allclose(snaps.s_m, passage.s_at(snaps.t))
     third = whole.followers[1]
     on = np.isfinite(third.force)
     # its record starts with the first step it takes on the line (as the reference's)
