@@ -42,7 +42,7 @@ def filtered_force(run: Run) -> np.ndarray:
     if len(on) == len(run.force):
         return sosfiltfilt(sos, run.force)
     out = np.full(len(run.force), np.nan)
-    if len(on) > 30:
+    if len(on) > 30:  # sosfiltfilt pads by ~15 samples each side
         out[on[0]:] = sosfiltfilt(sos, run.force[on[0]:])
     return out
 

@@ -17,7 +17,7 @@ from ..laws import dropper as dropper_law
 from .beam import bar_matrices, beam_local, local_axes, rotate
 from .line_parts import point_mass_nodes, with_line_parts
 from .mesh import CW, MW, SW, Mesh, wire_of
-from .tensioning import device_matrices, tensioned_anchors
+from .tensioning import device_blocks
 
 
 
@@ -32,7 +32,9 @@ def scatter(mats: np.ndarray, dofs: np.ndarray, n: int) -> sp.csr_matrix:
 def node_dofs(nodes: np.ndarray, comps=range(6)) -> np.ndarray:
     """(E, k) node indices -> (E, k * len(comps)) DOF indices."""
     comps = np.asarray(list(comps))
-    return (6 * np.asarray(nodes)[..., None] + comps).reshape(len(nodes), -1)
+    nodes = np.asarray(nodes, int)
+    per_row = int(np.prod(nodes.shape[1:], dtype=int)) * len(comps)  # explicit: no -1 for an empty list
+    return (6 * nodes[..., None] + comps).reshape(len(nodes), per_row)
 
 
 @dataclass(frozen=True)
@@ -80,26 +82,22 @@ def assemble_wires(case: Case, mesh: Mesh) -> WireMatrices:
         np.add.at(lump, 6 * carried + j, carried_kg)
     M = (M + sp.diags(lump)).tocsr()
     if len(mesh.links):  # ties between coincident nodes: k (u_a - u_b)^2 / 2
-        a, b = mesh.links[:, 0], mesh.links[:, 1]
-        k = mesh.link_stiffness
-        K = (K + sp.coo_matrix((np.concatenate([k, k, -k, -k]), (np.concatenate([a, b, a, b]),
-                                                                  np.concatenate([a, b, b, a]))),
-                               shape=(n, n)).tocsr()).tocsr()
+        K = K + scatter(mesh.link_stiffness[:, None, None] * np.array([[1.0, -1.0], [-1.0, 1.0]]), mesh.links, n)
     g = np.zeros(n)
     g[2::6] = -G
     f_gravity = M @ g
     # balance weights, spring tensioners (catenary.tensioning): a weight's gravity is its
     # pull, the tension, not a load through its inertia
-    K_dev, M_dev = device_matrices(case, mesh)
-    K, M = (K + K_dev).tocsr(), (M + M_dev).tocsr()
+    anchors, K_dev, M_dev = device_blocks(case, mesh)
+    if len(anchors):
+        dofs = node_dofs(anchors, range(3))
+        K, M = (K + scatter(K_dev, dofs, n)).tocsr(), (M + scatter(M_dev, dofs, n)).tocsr()
     f_tension = np.zeros(n)
     u = R[:, 0, :]  # unit axes
     for j in range(3):
         np.add.at(f_tension, 6 * mesh.beam_nodes[:, 0] + j, T * u[:, j])
         np.add.at(f_tension, 6 * mesh.beam_nodes[:, 1] + j, -T * u[:, j])
-    # a device's pull balances the tension's load on its anchor
-    tensioned = tensioned_anchors(case, mesh)[0]
-    f_tension[(6 * tensioned[:, None] + np.arange(3)).ravel()] = 0.0
+    f_tension[node_dofs(anchors, range(3)).ravel()] = 0.0  # a device's pull balances the tension's load
     return WireMatrices(M, K, f_gravity, f_tension)
 
 

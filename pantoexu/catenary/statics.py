@@ -101,8 +101,7 @@ def fixed_dofs(mesh: Mesh, pinned_supports: bool, tensioned: np.ndarray = np.zer
     """The DOFs held: the anchors' translations (but those of the `tensioned` anchors,
     catenary.tensioning) and their twist; with pinned_supports the supports' translations."""
     fixed = np.zeros(mesh.n_dofs, bool)
-    held = np.setdiff1d(mesh.anchors, tensioned)
-    fixed[(6 * held[:, None] + np.arange(3)).ravel()] = True
+    fixed[node_dofs(np.setdiff1d(mesh.anchors, tensioned), range(3)).ravel()] = True
     fixed[6 * mesh.anchors + 3 + mesh.anchor_torsion_dof] = True
     if pinned_supports:
         sites = np.array([[a.cw_node, a.mw_node] for a in mesh.arms], int).reshape(-1)
@@ -238,7 +237,8 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh,
     np.add.at(f, 6 * arm_nodes + 2, -0.5 * design.steady_arm.mass_kg * G)
 
     inst, rise = as_built(case, layout, mesh)
-    l0, sol, R_cw, R_mw = _designed(wm, f, drop, mesh, inst, arm_nodes, mw_nodes, rise, tensioned_anchors(case, mesh)[0])
+    tensioned = tensioned_anchors(case, mesh)[0]
+    l0, sol, R_cw, R_mw = _designed(wm, f, drop, mesh, inst, arm_nodes, mw_nodes, rise, tensioned)
     # installed as designed, then the missing droppers broke: no force, no stiffness
     drop = replace(drop, EA_N=dropper_EA(case, len(l0)))
 
@@ -256,7 +256,7 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh,
     f_rel += _support_offsets(inst, track, layout, mesh, K_arm, K_ms)
     K_rel = (wm.K + K_arm + K_ms).tocsr()
     M = (wm.M + M_arm).tocsr()
-    fixed = fixed_dofs(mesh, pinned_supports=False, tensioned=tensioned_anchors(case, mesh)[0])
+    fixed = fixed_dofs(mesh, pinned_supports=False, tensioned=tensioned)
     rel = solve_static(K_rel, f_rel, fixed, drop, l0, sol.taut)
     still, R_poles = rel, R_cw
     f_wind = wind_loads(case, mesh, track)

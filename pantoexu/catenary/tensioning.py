@@ -20,7 +20,6 @@ the track), the pulley's friction.
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
 
 from ..case import Case
 from ..constants import G
@@ -47,26 +46,19 @@ def tensioned_anchors(case: Case, mesh: Mesh) -> tuple[np.ndarray, np.ndarray, n
     return np.array(nodes, int), np.array(axes), np.array(kinds, int)
 
 
-def device_matrices(case: Case, mesh: Mesh) -> tuple[sp.csr_matrix, sp.csr_matrix]:
-    """The devices' stiffness and mass (n_dofs, n_dofs) on the tensioned anchors'
+def device_blocks(case: Case, mesh: Mesh) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The tensioned anchors (k,) and the devices' stiffness and mass (k, 3, 3) on their
     translations: TRANSVERSE_N_PER_M (I - a a^T) plus, for a spring tensioner, k a a^T;
     a balance weight's inertia r^2 m a a^T (m = T / (r g))."""
     t = case.catenary.tensioning
-    n = mesh.n_dofs
     nodes, axes, kinds = tensioned_anchors(case, mesh)
-    if not len(nodes):
-        return sp.csr_matrix((n, n)), sp.csr_matrix((n, n))
     outer = np.einsum("ki,kj->kij", axes, axes)
     across = TRANSVERSE_N_PER_M * (np.eye(3) - outer)
-    tension = np.array([wire_of(case, k).tension_N for k in kinds])
+    if not len(nodes):
+        return nodes, across, outer
     if t.device == "spring":
         k_along = np.where(kinds == CW, t.contact_wire_N_per_m, t.messenger_wire_N_per_m)
-        K_blocks, M_blocks = across + k_along[:, None, None] * outer, np.zeros_like(outer)
-    else:
-        weight_kg = tension / (t.pulley_ratio * G)
-        K_blocks, M_blocks = across, (t.pulley_ratio ** 2 * weight_kg)[:, None, None] * outer
-    dofs = 6 * nodes[:, None] + np.arange(3)
-    rows = np.repeat(dofs, 3, axis=1).ravel()
-    cols = np.tile(dofs, (1, 3)).ravel()
-    return (sp.coo_matrix((K_blocks.ravel(), (rows, cols)), shape=(n, n)).tocsr(),
-            sp.coo_matrix((M_blocks.ravel(), (rows, cols)), shape=(n, n)).tocsr())
+        return nodes, across + k_along[:, None, None] * outer, np.zeros_like(outer)
+    tension = np.array([wire_of(case, k).tension_N for k in kinds])
+    weight_kg = tension / (t.pulley_ratio * G)
+    return nodes, across, (t.pulley_ratio ** 2 * weight_kg)[:, None, None] * outer
