@@ -46,6 +46,18 @@ def edited_case(tmp_path: Path, replacements: list[tuple[str, str]], base: Path 
     return p
 
 
+def assert_check_refuses(tmp_path: Path, capsys, tables: str, field: str, says: str, base: Path) -> None:
+    """`pantoexu check` on `base` with `tables` (TOML text) inserted before its
+    [catenary.contact_wire] exits 2 with one line naming `field` and saying `says`."""
+    from pantoexu.cli import main
+
+    path = edited_case(tmp_path, [(r"^\[catenary.contact_wire\]", tables.strip("\n") + "\n\n[catenary.contact_wire]")],
+                       base=base)
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and f"'{field}'" in err and says in err, err
+
+
 def horn_case(tmp_path: Path, name: str = "horn.toml") -> Path:
     """A valid case whose run dewires: the short overlap with the out-of-running wire only
     20 mm up where it runs beyond the strip's end (allowed: above the uplift allowance,

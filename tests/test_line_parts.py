@@ -166,14 +166,9 @@ def test_a_random_height_profile_is_the_wire_height(plain):
      "catenary.irregularity.psd_mm2_m", "not both"),
 ])
 def test_bad_height_profiles_are_one_line_exit_2(tmp_path, capsys, edit, field, says):
-    from conftest import edited_case
-    from pantoexu.cli import main
+    from conftest import assert_check_refuses
 
-    path = edited_case(tmp_path, [(r"^\[catenary.contact_wire\]", "[catenary.irregularity]\n" + edit
-                                   + "\n[catenary.contact_wire]")], base=SHORT)
-    assert main(["check", str(path)]) == 2
-    err = capsys.readouterr().err.strip()
-    assert "\n" not in err and f"'{field}'" in err and says in err, err
+    assert_check_refuses(tmp_path, capsys, "[catenary.irregularity]\n" + edit, field, says, SHORT)
 
 
 @pytest.mark.parametrize("edit, field, says", [
@@ -188,14 +183,9 @@ def test_bad_height_profiles_are_one_line_exit_2(tmp_path, capsys, edit, field, 
      "ends after it starts"),
 ])
 def test_bad_line_parts_are_one_line_exit_2(tmp_path, capsys, edit, field, says):
-    from conftest import edited_case
-    from pantoexu.cli import main
+    from conftest import assert_check_refuses
 
-    path = edited_case(tmp_path, [(r"^\[catenary.contact_wire\]", edit.lstrip("\n") + "\n[catenary.contact_wire]")],
-                       base=SHORT)
-    assert main(["check", str(path)]) == 2
-    err = capsys.readouterr().err.strip()
-    assert "\n" not in err and f"'{field}'" in err and says in err, err
+    assert_check_refuses(tmp_path, capsys, edit, field, says, SHORT)
 
 
 @pytest.mark.slow

@@ -101,17 +101,12 @@ def test_a_stitched_case_file_round_trips():
     ("poles = [1.5]", "catenary.stitch.poles", "whole numbers"),
 ])
 def test_bad_stitch_wires_are_one_line_exit_2(tmp_path, capsys, edit, field, says):
-    from conftest import edited_case
-    from pantoexu.cli import main
+    from conftest import assert_check_refuses
 
     fields = {"length_m": "18.0", **{k: repr(v) for k, v in STITCH.items()}}
     key = edit.split(" = ")[0]
-    body = "\n".join(f"{k} = {v}" for k, v in fields.items() if k != key) + "\n" + edit + "\n"
-    path = edited_case(tmp_path, [(r"^\[catenary.contact_wire\]", "[catenary.stitch]\n" + body + "\n[catenary.contact_wire]")],
-                       base=SHORT)
-    assert main(["check", str(path)]) == 2
-    err = capsys.readouterr().err.strip()
-    assert "\n" not in err and f"'{field}'" in err and says in err, err
+    body = "\n".join(f"{k} = {v}" for k, v in fields.items() if k != key) + "\n" + edit
+    assert_check_refuses(tmp_path, capsys, "[catenary.stitch]\n" + body, field, says, SHORT)
 
 
 def test_a_stitch_wire_longer_than_a_span_is_refused():

@@ -104,14 +104,9 @@ def test_a_tensioned_case_file_round_trips():
     ('device = "counterweight"', "catenary.tensioning.device", "allowed: weight, spring"),
 ])
 def test_bad_tensioning_is_one_line_exit_2(tmp_path, capsys, edit, field, says):
-    from conftest import edited_case
-    from pantoexu.cli import main
+    from conftest import assert_check_refuses
 
-    path = edited_case(tmp_path, [(r"^\[catenary.contact_wire\]", "[catenary.tensioning]\n" + edit
-                                   + "\n\n[catenary.contact_wire]")], base=SHORT)
-    assert main(["check", str(path)]) == 2
-    err = capsys.readouterr().err.strip()
-    assert "\n" not in err and f"'{field}'" in err and says in err, err
+    assert_check_refuses(tmp_path, capsys, "[catenary.tensioning]\n" + edit, field, says, SHORT)
 
 
 @pytest.mark.slow
