@@ -63,6 +63,10 @@ def _cmd_check(args) -> int:
     print(f"  poles      {d['poles']}  spans {d['spans']}  sections {len(d['sections'])} "
           + " ".join(f"[{s['first_pole']}-{s['last_pole']}]" for s in d["sections"]))
     print(f"  droppers   {d['droppers']}  steady arms {d['steady_arms']}")
+    if any(d["anchored_ends"]):
+        ends = "spans at both ends" if all(d["anchored_ends"]) else \
+            f"span at the {'first' if d['anchored_ends'][0] else 'last'} end"
+        print(f"  running    poles {d['running_poles'][0]}-{d['running_poles'][1]} (anchoring {ends})")
     print(f"  mesh       {d['nodes']} nodes, {d['beam_elements']} beam elements, {d['dofs']} DOFs")
     offsets = d["pantograph_offsets_m"]
     if len(offsets) > 1:

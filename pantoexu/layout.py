@@ -8,7 +8,8 @@ tables give them "outside of the curve positive".
 Per pole the layout holds the running design (one wire at the design stagger and
 height). Per section it holds that section's own supports: the running design, except at
 the poles a case overrides (overlaps, where two sections share poles with their contact
-wires side by side and the out-of-running one raised towards its anchor). Droppers
+wires side by side and the out-of-running one raised towards its anchor, and the line's
+ends where they are anchoring spans, catenary.anchoring). Droppers
 belong to one section and one span.
 
 Example
@@ -69,6 +70,13 @@ class Layout:
     presag_m: np.ndarray  # (D,)
     nominal_length_m: np.ndarray  # (D,) design distance between the wires
     sections: tuple[SectionLayout, ...]
+    anchored_ends: tuple[bool, bool] = (False, False)  # the first / last span an anchoring span
+
+    @property
+    def running_poles(self) -> tuple[int, int]:
+        """The first and last pole where the contact wire is at its running height: the
+        line's end poles, or, at an end with an anchoring span, the last support before it."""
+        return int(self.anchored_ends[0]), self.n_poles - 1 - int(self.anchored_ends[1])
 
     @property
     def n_poles(self) -> int:
@@ -168,8 +176,11 @@ def _presag(case: Case, t: np.ndarray) -> np.ndarray:
     return np.clip(4.0 * d.presag_mid_m * x * (1.0 - x), 0.0, None)
 
 
-def _span_geometry(case: Case, r_i: np.ndarray, r_j: np.ndarray, t: np.ndarray):
-    """Design CW points, MW points and nominal dropper lengths for one span.
+def _span_geometry(case: Case, r_i: np.ndarray, r_j: np.ndarray, t: np.ndarray, lift_m: float | None = None):
+    """Design CW points, MW points and nominal dropper lengths for one span. An anchoring
+    span's (lift_m: its anchor's rise above the last support [m]) CW rises as the parabola
+    lift_m tau^2 from the last support (tau = 0) to the anchor, level where it leaves the
+    support (no kink there for the steady arm to take): lift_m t (1 - t) below the chord.
 
     The MW shape is that of a tensioned string (horizontal tension ~ T_mw) carrying its
     weight and the dropper loads; the dropper loads come from the CW held at its design
@@ -177,7 +188,7 @@ def _span_geometry(case: Case, r_i: np.ndarray, r_j: np.ndarray, t: np.ndarray):
     """
     design = case.catenary
     cw, mw, dr = design.contact_wire, design.messenger_wire, design.droppers
-    sag = _presag(case, t)
+    sag = _presag(case, t) if lift_m is None else lift_m * t * (1.0 - t)
     d_cw = r_i[None, :] + t[:, None] * (r_j - r_i)[None, :] - sag[:, None] * np.array([0, 0, 1.0])
     l_h = float(np.hypot(*(r_j - r_i)[:2]))
     x = np.concatenate([[0.0], t * l_h, [l_h]])
@@ -200,16 +211,20 @@ def _span_geometry(case: Case, r_i: np.ndarray, r_j: np.ndarray, t: np.ndarray):
     return d_cw, d_mw, sag, length
 
 
-def _check_strip(case: Case, track: Track, sec: SectionLayout, pole_s: np.ndarray) -> None:
+def _check_strip(case: Case, track: Track, sec: SectionLayout, pole_s: np.ndarray, anchoring_spans=()) -> None:
     """A running contact wire must stay on the strip: lateral offset from the centreline
     along each chord. Chord points raised more than the strip could be pushed up
-    (uplift allowance) are out of running and not checked."""
+    (uplift allowance) are out of running and not checked; in an anchoring span the
+    wire's rise is its parabola's (_span_geometry)."""
     half = case.pantograph.strip_length_m / 2
     t = np.linspace(0.0, 1.0, 21)
     for k in range(sec.first_pole, sec.last_pole):
         i = sec.at(k)
         pts = sec.r_cw[i][None] + t[:, None] * (sec.r_cw[i + 1] - sec.r_cw[i])[None]
         rise = sec.raise_m[i] + t * (sec.raise_m[i + 1] - sec.raise_m[i])
+        if k in anchoring_spans:
+            rise = np.where(sec.raise_m[i] > sec.raise_m[i + 1], (1 - t) ** 2, t ** 2) \
+                * abs(sec.raise_m[i + 1] - sec.raise_m[i])
         s = pole_s[k] + t * (pole_s[k + 1] - pole_s[k])
         # pantograph centre at roof height follows the track frame; compare along eta
         A = track.frame(s)
@@ -217,7 +232,8 @@ def _check_strip(case: Case, track: Track, sec: SectionLayout, pole_s: np.ndarra
         lat[rise > case.run.uplift_allowance_m] = 0.0
         if np.max(np.abs(lat)) >= half:
             j = int(np.argmax(np.abs(lat)))
-            raise CaseError(case.file, "catenary.stagger_mm", f"{lat[j] * 1000:.0f} mm in span {k}",
+            field = "catenary.anchoring.lateral_mm" if k in anchoring_spans else "catenary.stagger_mm"
+            raise CaseError(case.file, field, f"{lat[j] * 1000:.0f} mm in span {k}",
                             f"the contact wire must stay within +/-{half * 1000:g} mm of the strip centre")
 
 
@@ -239,6 +255,7 @@ def _section_layouts(case: Case, track: Track, pole_s: np.ndarray, stagger: np.n
             or max(s.last_pole for s in specs) > n - 1:
         raise CaseError(case.file, "catenary.sections", [(s.first_pole, s.last_pole) for s in specs],
                         f"sections must cover poles 0..{n - 1}")
+    anchored = _anchored_ends(case, specs, n)
     out = []
     for spec in specs:
         idx = np.arange(spec.first_pole, spec.last_pole + 1)
@@ -246,10 +263,47 @@ def _section_layouts(case: Case, track: Track, pole_s: np.ndarray, stagger: np.n
         for o in spec.supports:
             lat[o.pole - spec.first_pole] = o.lateral_mm / 1000.0
             rise[o.pole - spec.first_pole] = o.raise_m
+        for pole in (p for p, on in zip((0, n - 1), anchored) if on and p in idx):
+            rise[pole - spec.first_pole] = design.anchoring.contact_wire_rise_m
+            if design.anchoring.lateral_mm is not None:
+                lat[pole - spec.first_pole] = design.anchoring.lateral_mm / 1000.0
         r_cw, r_mw = _support_points(case, track, pole_s[idx], lat, rise)
         out.append(SectionLayout(spec.first_pole, spec.last_pole, lat, rise, r_cw, r_mw))
     _check_overlaps(case, out)
-    return tuple(out)
+    return tuple(out), anchored
+
+
+def _anchored_ends(case: Case, specs, n_poles: int) -> tuple[bool, bool]:
+    """Which of the line's ends (first, last) are anchoring spans; refuses an anchoring
+    span where a section gives its own support at the end pole, or a line left without a
+    running span."""
+    a = case.catenary.anchoring
+    if a is None:
+        return False, False
+    ends = (a.ends in ("both", "first"), a.ends in ("both", "last"))
+    for pole, on in zip((0, n_poles - 1), ends):
+        if on and any(o.pole == pole for spec in specs for o in spec.supports):
+            raise CaseError(case.file, "catenary.anchoring.ends", a.ends,
+                            f"pole {pole} has its own support in catenary.sections; anchor that end there, "
+                            f"or leave it out of the anchoring spans (ends = \"first\" / \"last\")")
+    if n_poles - 1 <= sum(ends):
+        raise CaseError(case.file, "catenary.anchoring.ends", a.ends,
+                        f"the line has {n_poles - 1} spans: anchoring spans need at least one running span between them")
+    return ends
+
+
+def _check_anchoring_lift(case: Case, pole_s: np.ndarray, anchored: tuple[bool, bool]) -> None:
+    """An anchoring span's droppers must pull its contact wire up: the tension's lift of
+    the parabola, 2 T_cw rise / l^2 per metre, below the wire's weight m g."""
+    if not any(anchored):
+        return
+    cw, rise = case.catenary.contact_wire, case.catenary.anchoring.contact_wire_rise_m
+    spans = np.diff(pole_s)[[k for k, on in ((0, anchored[0]), (-1, anchored[1])) if on]]
+    limit = cw.mass_kg_per_m * G * float(spans.min()) ** 2 / (2.0 * cw.tension_N)
+    if rise >= limit:
+        raise CaseError(case.file, "catenary.anchoring.contact_wire_rise_m", rise,
+                        f"below {limit:.3g} m on the {spans.min():g} m anchoring span: a higher rise would need its "
+                        f"droppers to push the contact wire down (m g l^2 / (2 T_cw))")
 
 
 def _check_overlaps(case: Case, sections) -> None:
@@ -275,15 +329,19 @@ def build_layout(case: Case, track: Track) -> Layout:
                         f"the last pole must lie on the track (length {track.length_m:g} m)")
     stagger = _running_staggers(case, track, pole_s)
     r_cw, r_mw = _support_points(case, track, pole_s, stagger, np.zeros_like(stagger))
-    sections = _section_layouts(case, track, pole_s, stagger)
+    sections, anchored = _section_layouts(case, track, pole_s, stagger)
+    _check_anchoring_lift(case, pole_s, anchored)
+    anchoring_span = {0} if anchored[0] else set()
+    anchoring_span |= {len(pole_s) - 2} if anchored[1] else set()
 
     t_table = np.asarray(design.droppers.positions_m) / design.droppers.reference_span_m
     secs, spans, ts, ss, dcw, dmw, sags, lens = [], [], [], [], [], [], [], []
     for si, sec in enumerate(sections):
-        _check_strip(case, track, sec, pole_s)
+        _check_strip(case, track, sec, pole_s, anchoring_span)
         for k in range(sec.first_pole, sec.last_pole):
             i = sec.at(k)
-            d_cw, d_mw, sag, length = _span_geometry(case, sec.r_cw[i], sec.r_cw[i + 1], t_table)
+            lift = abs(sec.raise_m[i + 1] - sec.raise_m[i]) if k in anchoring_span else None
+            d_cw, d_mw, sag, length = _span_geometry(case, sec.r_cw[i], sec.r_cw[i + 1], t_table, lift)
             secs.append(np.full(len(t_table), si))
             spans.append(np.full(len(t_table), k))
             ts.append(t_table)
@@ -298,4 +356,4 @@ def build_layout(case: Case, track: Track) -> Layout:
                         f"encumbrance or the messenger's tension")
     return Layout(pole_s, stagger, r_cw, r_mw, _pole_directions(case, track, pole_s),
                   np.concatenate(secs), np.concatenate(spans), np.concatenate(ts), np.concatenate(ss),
-                  np.vstack(dcw), np.vstack(dmw), np.concatenate(sags), lengths, sections)
+                  np.vstack(dcw), np.vstack(dmw), np.concatenate(sags), lengths, sections, anchored)

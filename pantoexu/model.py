@@ -14,7 +14,7 @@ from dataclasses import asdict
 import numpy as np
 
 from .case import Case, check_case, check_installation, check_start
-from .case.line_parts import check_irregularity, check_line_parts, check_missing_droppers, check_stitch
+from .case.line_parts import check_irregularity, check_line_parts, check_midpoint_anchor, check_missing_droppers, check_stitch
 from .catenary.design_checks import arm_checks, checks_summary
 from .catenary.mesh import Mesh, build_mesh
 from .catenary.stitch import with_stitch_wires
@@ -38,13 +38,18 @@ def geometry(case: Case) -> tuple[Track, Layout, Mesh]:
     """Track, layout (with the start position checked against its poles) and mesh."""
     track = Track.from_spec(case.track)
     layout = build_layout(case, track)
-    check_start(case, float(layout.pole_s_m[0]), float(layout.pole_s_m[-1]), float(layout.pole_s_m[1] - layout.pole_s_m[0]))
+    first, last = layout.running_poles
+    poles = layout.pole_s_m
+    check_start(case, float(poles[first]), float(poles[last]), float(poles[first + 1] - poles[first]))
     check_line_parts(case, float(layout.pole_s_m[0]), float(layout.pole_s_m[-1]))
     check_irregularity(case, np.unique(np.concatenate([layout.pole_s_m, layout.dropper_s_m])))
     mesh = build_mesh(case, layout)
-    poles = layout.pole_s_m
     nearest = np.abs(layout.dropper_s_m[:, None] - poles[None, :]).min(axis=1)
     check_stitch(case, poles, {a.pole for a in mesh.arms}, nearest)
+    arm_sections = {}
+    for a in mesh.arms:
+        arm_sections.setdefault(a.pole, []).append(a.section)
+    check_midpoint_anchor(case, arm_sections, len(layout.sections))
     mesh = with_stitch_wires(case, layout, mesh)
     check_installation(case, len(mesh.dropper_layout), len(mesh.arms))
     check_missing_droppers(case, len(mesh.dropper_layout))
@@ -91,4 +96,5 @@ def describe(case: Case) -> dict:
         "droppers": layout.n_droppers, "steady_arms": len(mesh.arms), "nodes": mesh.n_nodes,
         "beam_elements": len(mesh.beam_nodes), "dofs": mesh.n_dofs,
         "pantograph_offsets_m": [p.offset_m for p in case.pantographs],
+        "running_poles": list(layout.running_poles), "anchored_ends": list(layout.anchored_ends),
     }

@@ -70,7 +70,8 @@ class Passage:
 def plan_passage(state: StaticState, dt_s: float | None = None, start_m: float | None = None,
                  end_m: float | None = None) -> Passage:
     """Speed, step and extent of a run; start_m and end_m are the leading pantograph's.
-    Default extent: the whole catenary from lead_start_m to 2 m clear of the last pole. A
+    Default extent: the running line from lead_start_m to 2 m clear of its last pole
+    (layout.running_poles: an anchoring span is not run under). A
     pantograph behind where the case starts (case_start_m) enters the line there when it
     gets there (entry_steps; pantoexu.entering)."""
     case = state.case
@@ -79,7 +80,7 @@ def plan_passage(state: StaticState, dt_s: float | None = None, start_m: float |
     dt = dt_s or case.run.dt_s
     offsets = tuple(p.offset_m for p in case.pantographs)
     start = start_m if start_m is not None else lead_start_m(state)
-    end = end_m if end_m is not None else poles[-1] - 2.0
+    end = end_m if end_m is not None else poles[state.layout.running_poles[1]] - 2.0
     if not (poles[0] < start < end < poles[-1]):
         raise ValueError(f"passage {start:g}..{end:g} m must lie inside the catenary {poles[0]:g}..{poles[-1]:g} m")
     n = int(round((end - start) / v / dt))
@@ -133,18 +134,19 @@ def train_time_s(state: StaticState, passage: Passage, t):
 
 
 def case_start_m(state: StaticState) -> float:
-    """Where the case's passage starts [m]: run.start_m, or 2 m past the first pole (where
-    the last pantograph starting with the leading one starts, and where the others enter
-    the line)."""
+    """Where the case's passage starts [m]: run.start_m, or 2 m past the first pole in
+    running (layout.running_poles; where the last pantograph starting with the leading one
+    starts, and where the others enter the line)."""
     start = state.case.run.start_m
-    return float(start) if start is not None else float(state.layout.pole_s_m[0]) + 2.0
+    return float(start) if start is not None else float(state.layout.pole_s_m[state.layout.running_poles[0]]) + 2.0
 
 
 def lead_start_m(state: StaticState) -> float:
     """Where the case's leading pantograph starts [m]: where the case starts, plus the
     offset of the last pantograph within a span of it (those start together; the others
     enter the line after it, pantoexu.entering)."""
-    return case_start_m(state) + state.case.together_offset_m(float(state.layout.pole_s_m[1] - state.layout.pole_s_m[0]))
+    poles, first = state.layout.pole_s_m, state.layout.running_poles[0]
+    return case_start_m(state) + state.case.together_offset_m(float(poles[first + 1] - poles[first]))
 
 
 def strip_penetration_m(pantograph: Pantograph, force_N, contact_stiffness: float):

@@ -109,7 +109,7 @@ def tune_uplift(state: StaticState, mean_force_N: float, solver: str = "exudyn",
 
     poles = state.layout.pole_s_m
     end_m = min(state.case.run.window_m[1] + state.case.max_offset_m + 2.0 * float(np.median(np.diff(poles))),
-                poles[-1] - 2.0)
+                poles[state.layout.running_poles[1]] - 2.0)
     F = np.array([p.static_force_N for p in state.case.pantographs])
     tuned = slice(None) if all_pantographs else slice(0, 1)
     history = []

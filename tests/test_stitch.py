@@ -30,7 +30,7 @@ def test_the_stitch_wire_is_a_string_between_its_clamps(states):
     """Its nodes' sag below the chord between its (displaced) clamps against the string's,
     sum_i P_i G(x, a_i) + w x (L - x) / (2 T), with the carried droppers' forces P_i (their
     axial force, half their weight and their clamps) and its own weight w: 263.1 against
-    262.9 mm at the largest (within 0.5 %), every node within 1 % of that (2.5 mm at most:
+    262.7 mm at the largest (within 0.5 %), every node within 1 % of that (2.5 mm at most:
     the beams' C1 slope smooths the kink under a dropper)."""
     from pantoexu.catenary.stitch import stitch_chains
     from pantoexu.constants import G
@@ -72,14 +72,15 @@ def test_the_design_shape_is_held_with_the_stitch_wire(states):
 
 def test_the_stitch_wire_softens_the_support(states):
     """At the steady arms the stitch wire's droppers hang from a wire of 3.5 kN, not from the
-    messenger at its support: the elasticity there rises, mid-span's hardly moves, and the
-    non-uniformity of the inner spans falls."""
+    messenger at its support: the elasticity there rises (0.193 -> 0.353 mm/N), mid-span's
+    by far less (0.380 -> 0.417 mm/N: the messenger between the clamps is at 12.5 kN), and
+    the non-uniformity of the inner spans falls (0.405 -> 0.094)."""
     from pantoexu.catenary.elasticity import elasticity
 
     (s1, s0) = (elasticity(st)[1] for st in states)
-    assert s1.e_m_per_N[0] > 1.3 * s0.e_m_per_N[0]
+    support = s1.e_m_per_N[0] / s0.e_m_per_N[0]
     mid = len(s1.s_m) // 2
-    assert s1.e_m_per_N[mid] == pytest.approx(s0.e_m_per_N[mid], rel=0.1)
+    assert support > 1.3 and s1.e_m_per_N[mid] / s0.e_m_per_N[mid] - 1 < 0.2 * (support - 1)
     assert s1.non_uniformity < 0.8 * s0.non_uniformity
 
 
@@ -130,3 +131,29 @@ def test_both_solvers_agree_on_a_stitched_line_with_a_point_mass_and_weights():
     state = initialise(stitched(point_masses=(PointMass(96.0, "contact", 25.0, 2.0, 3e4),),
                                 tensioning=Tensioning("weight")))
     assert_solvers_agree(simulate(state, "exudyn", dynamic_spans=None), simulate(state, "cosim"))
+
+
+def test_the_messenger_between_the_clamps_carries_the_rest_of_its_tension(states):
+    """Installed, the stitch wire's pull and the messenger's on both sides balance at each
+    clamp: the messenger between the clamps is pre-stressed to T_mw - T_sw = 12 500 N, and
+    the pre-stress loads on a clamp and the stitch wire's end pinned to it sum to less than
+    1 % of T_sw along the stitch wire (1.1 N; without the drop they would be T_sw = 3 500 N;
+    across it is the messenger's own kink, which carries weight as at any node)."""
+    from pantoexu.catenary.assemble import assemble_wires, beam_properties
+    from pantoexu.catenary.mesh import MW
+    from pantoexu.catenary.stitch import messenger_tension, stitch_chains
+
+    state, _ = states
+    mesh, cat = state.mesh, state.case.catenary
+    T = messenger_tension(state.case, mesh, beam_properties(state.case, mesh)[6])
+    f = assemble_wires(state.case, mesh).f_tension.reshape(-1, 6)[:, :3]
+    clamp_of = {int(b) // 6: int(a) // 6 for a, b in mesh.links if a % 6 == 0}
+    for chain in stitch_chains(mesh):
+        left, right = sorted(clamp_of[int(n)] for n in chain.nodes[[0, -1]])
+        inner = (mesh.beam_kind == MW) & (mesh.beam_nodes[:, 0] >= left) & (mesh.beam_nodes[:, 1] <= right)
+        assert np.all(T[inner] == cat.messenger_wire.tension_N - cat.stitch.wire.tension_N)
+        assert inner.sum() == right - left
+        axis = mesh.xyz[chain.nodes[-1]] - mesh.xyz[chain.nodes[0]]
+        for end in chain.nodes[[0, -1]]:
+            along = (f[end] + f[clamp_of[int(end)]]) @ axis / np.linalg.norm(axis)
+            assert abs(along) < 0.01 * cat.stitch.wire.tension_N

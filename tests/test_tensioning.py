@@ -123,3 +123,106 @@ def test_both_solvers_agree_with_balance_weights():
     fixed = statistics(simulate(initialise(load_case(SHORT)), "exudyn", dynamic_spans=None)).contact_force_N
     weighted = statistics(mono).contact_force_N
     assert abs(weighted.mean / fixed.mean - 1) < 0.005 and abs(weighted.std / fixed.std - 1) < 0.05
+
+
+def midpoint_anchored(k_N_per_m: float = 1e8, along_track_N_per_m: float | None = 0.0):
+    """Balance weights at both ends, cantilevers free along the track, a midpoint anchor
+    at pole 2 (110 m, the middle of the 4-span line)."""
+    from pantoexu.case import MidpointAnchor, Tensioning, check_case, load_case
+
+    case = load_case(SHORT)
+    cat = case.catenary
+    ms = dataclasses.replace(cat.messenger_support, along_track_N_per_m=along_track_N_per_m)
+    cat = dataclasses.replace(cat, tensioning=Tensioning("weight"), messenger_support=ms,
+                              midpoint_anchor=MidpointAnchor((2,), k_N_per_m))
+    return check_case(dataclasses.replace(case, catenary=cat))
+
+
+def along_track_modes(state, n: int = 12):
+    """The lowest modes whose kinetic energy is mostly (> 80 %) along the track: their
+    frequencies [Hz]."""
+    from scipy.sparse.linalg import eigsh
+
+    free = np.flatnonzero(~state.fixed)
+    w, V = eigsh(state.K[free][:, free].tocsc(), k=n, M=state.M[free][:, free].tocsc(), sigma=0.0)
+    x = np.zeros((len(state.u), n))
+    x[free] = V
+    m = state.M.diagonal().reshape(-1, 6)[:, :3]
+    energy = np.einsum("ni,nik->ki", m, x.reshape(-1, 6, n)[:, :3] ** 2)
+    along = energy[:, 0] / energy.sum(axis=1) > 0.8
+    return np.sort(np.sqrt(w[along]) / (2 * np.pi))
+
+
+def test_the_midpoint_anchor_holds_the_section_on_its_weights():
+    """Weights at both ends, cantilevers free along the track, the midpoint anchor at the
+    middle: each weight (r^2 m along its wire: T r / g) swings on its half of the wire,
+    f = sqrt(k / (r^2 m + rho A L / 3)) / (2 pi), k the half's axial stiffness. For the
+    contact wire, nearly straight between its droppers, k = EA / L: 0.7122 Hz (against the
+    modes' 0.7120 and 0.7137); the messenger's sag softens it, 1 / k = L / EA + sum over its
+    spans of integral (y' - chord slope)^2 dx / T from its static shape (the elastic
+    catenary's compliance): 0.6350 Hz (modes 0.6307 and 0.6431; 0.736 Hz from EA / L alone).
+    The anchored messenger node does not move along the track in the statics."""
+    from pantoexu import initialise
+    from pantoexu.constants import G
+
+    state = initialise(midpoint_anchored())
+    cat, mesh, L = state.case.catenary, state.mesh, 110.0
+    f = along_track_modes(state)
+    assert len(f) >= 4
+    expect = []
+    for chain, wire in zip(mesh.chains, (cat.contact_wire, cat.messenger_wire)):
+        xyz = (mesh.xyz + state.u.reshape(-1, 6)[:, :3])[chain.nodes]
+        geo = 0.0
+        for a, b in zip(state.layout.pole_s_m[:2], state.layout.pole_s_m[1:3]):
+            span = xyz[(xyz[:, 0] >= a - 1e-9) & (xyz[:, 0] <= b + 1e-9)]
+            d = np.diff(span, axis=0)
+            chord = (span[-1, 2] - span[0, 2]) / (span[-1, 0] - span[0, 0])
+            geo += np.sum((d[:, 2] / d[:, 0] - chord) ** 2 * d[:, 0]) / wire.tension_N
+        mass = 3.0 ** 2 * wire.tension_N / (3.0 * G) + wire.mass_kg_per_m * L / 3
+        expect.append(np.sqrt(1.0 / (L / wire.EA_N + geo) / mass) / (2 * np.pi))
+    cw, mw = expect
+    assert cw == pytest.approx(0.7122, abs=1e-4) and mw == pytest.approx(0.6350, abs=1e-4)
+    assert np.sum(np.abs(f / cw - 1) < 0.005) == 2 and np.sum(np.abs(f / mw - 1) < 0.02) == 2
+    node = next(a.mw_node for a in mesh.arms if a.pole == 2)
+    assert abs(state.u[6 * node]) < 1e-4
+
+
+def test_a_section_on_two_weights_needs_a_midpoint_anchor():
+    from pantoexu import initialise
+    from pantoexu.case import CaseError
+
+    case = midpoint_anchored()
+    free = dataclasses.replace(case, catenary=dataclasses.replace(case.catenary, midpoint_anchor=None))
+    with pytest.raises(CaseError, match="section 0 has balance weights at both ends") as e:
+        initialise(free)
+    assert e.value.field == "catenary.midpoint_anchor"
+    held = dataclasses.replace(free, catenary=dataclasses.replace(
+        free.catenary, messenger_support=dataclasses.replace(free.catenary.messenger_support, along_track_N_per_m=1e4)))
+    assert initialise(held).taut.all()  # cantilevers that hold it along the track: no anchor needed
+
+
+def test_a_midpoint_anchored_case_file_round_trips():
+    from pantoexu.case import case_data, parse_case
+
+    case = midpoint_anchored(2e7)
+    assert parse_case(case_data(case), case.file) == case
+
+
+@pytest.mark.parametrize("edit, field, says", [
+    ("[catenary.midpoint_anchor]\npoles = [0]", "catenary.midpoint_anchor.poles", "0 has no steady arm"),
+    ("[catenary.midpoint_anchor]\npoles = [1, 2]", "catenary.midpoint_anchor.poles", "one midpoint anchor per section"),
+    ("[catenary.midpoint_anchor]\npoles = [1.5]", "catenary.midpoint_anchor.poles", "whole numbers"),
+    ("[catenary.midpoint_anchor]\npoles = [2]\nstiffness_N_per_m = 10.0", "catenary.midpoint_anchor.stiffness_N_per_m",
+     "must be >= 10000"),
+])
+def test_bad_midpoint_anchors_are_one_line_exit_2(tmp_path, capsys, edit, field, says):
+    from conftest import assert_check_refuses
+
+    assert_check_refuses(tmp_path, capsys, edit, field, says, SHORT)
+
+
+def test_a_midpoint_anchor_at_an_overlap_s_pole_is_refused(tmp_path, capsys):
+    from conftest import assert_check_refuses
+
+    assert_check_refuses(tmp_path, capsys, "[catenary.midpoint_anchor]\npoles = [2]", "catenary.midpoint_anchor.poles",
+                         "2 has an overlap's pole", ROOT / "tests" / "data" / "short_overlap.toml")

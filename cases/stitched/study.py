@@ -9,7 +9,10 @@ with one pantograph and two 200 m apart (notes/validation.md, stitched catenary)
    [catenary.stitch] and of cases/curve_insertion/straight.toml: per line the elasticity
    at mid-span and at a support, its largest and smallest, the non-uniformity (an inner
    span); a figure of e(s) over an inner span;
-2. a sweep (pantoexu.sweep, both cores) of the stitched and the simple line at 250, 300
+2. the stitched line's elasticity held along the track in four ways: fixed anchors and
+   cantilevers held along the track, then anchoring spans, balance weights, and hinged
+   cantilevers with a midpoint anchor (the case as built);
+3. a sweep (pantoexu.sweep, both cores) of the stitched and the simple line at 250, 300
    and 350 km/h, one pantograph and two 200 m apart, the moving window (2, 3) at 1.4 ms:
    each pantograph's F_m, σ, maximum, minimum, contact loss and its largest steady-arm
    uplift as it passes the window. 12 runs, about 3 minutes on two cores.
@@ -60,6 +63,21 @@ def elasticities(cases: dict) -> dict:
     return out
 
 
+def holdings(stitched) -> dict:
+    """The stitched line held along the track in four ways: name -> Case (elasticity only)."""
+    from pantoexu.case import check_case
+
+    c = stitched.catenary
+    held = dataclasses.replace(c.messenger_support, along_track_N_per_m=None)
+    steps = {"fixed anchors, cantilevers held along the track":
+             dict(anchoring=None, tensioning=None, midpoint_anchor=None, messenger_support=held),
+             "+ anchoring spans": dict(tensioning=None, midpoint_anchor=None, messenger_support=held),
+             "+ balance weights": dict(midpoint_anchor=None, messenger_support=held),
+             "+ cantilevers hinged, a midpoint anchor (the case)": {}}
+    return {name: check_case(dataclasses.replace(stitched, catenary=dataclasses.replace(c, **change)))
+            for name, change in steps.items()}
+
+
 def sweep(cases: dict, quick: bool, out: Path) -> list[dict]:
     """The stitched and the simple line at each speed, one pantograph and two: the rows."""
     from pantoexu.case import case_data, with_pantograph_offsets
@@ -94,13 +112,17 @@ def sweep(cases: dict, quick: bool, out: Path) -> list[dict]:
     return sorted(rows, key=lambda r: (r["speed_kmh"], r["pantographs"], r["line"], r["which"]))
 
 
-def report(el: dict, rows: list[dict]) -> None:
-    print("| line | e at the support [mm/N] | e at mid-span | e max | e min | non-uniformity |")
-    print("|---|---|---|---|---|---|")
-    for name, d in el.items():
-        print(f"| {name} | {d['support']:.3f} | {d['mid']:.3f} | {d['max']:.3f} | {d['min']:.3f} | "
-              f"{d['non_uniformity']:.3f} |")
-    print("\n| speed [km/h] | pantographs | line | pantograph | F_m [N] | σ [N] | max [N] | min [N] | loss [%] | uplift [mm] |")
+def report(el: dict, rows: list[dict], held: dict) -> None:
+    for table in (el, held):
+        if not table:
+            continue
+        print("| line | e at the support [mm/N] | e at mid-span | e max | e min | non-uniformity |")
+        print("|---|---|---|---|---|---|")
+        for name, d in table.items():
+            print(f"| {name} | {d['support']:.3f} | {d['mid']:.3f} | {d['max']:.3f} | {d['min']:.3f} | "
+                  f"{d['non_uniformity']:.3f} |")
+        print()
+    print("| speed [km/h] | pantographs | line | pantograph | F_m [N] | σ [N] | max [N] | min [N] | loss [%] | uplift [mm] |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         who = "single" if r["pantographs"] == 1 else ("leading", "trailing")[r["which"]]
@@ -136,9 +158,10 @@ def main(argv=None) -> dict:
         ROOT / "notes" / "figures" / "stitched" / "elasticity.png"
     cases = lines(quick)
     el = elasticities(cases)
+    held = {} if quick else elasticities(holdings(cases["stitched"]))
     rows = sweep(cases, quick, out)
-    report(el, rows)
-    (out / "stitched_study.json").write_text(json.dumps({"elasticity": el, "runs": rows}, indent=1))
+    report(el, rows, held)
+    (out / "stitched_study.json").write_text(json.dumps({"elasticity": el, "held": held, "runs": rows}, indent=1))
     if not quick:
         figure(el, fig_path)
         print(f"wrote {fig_path}")

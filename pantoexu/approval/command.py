@@ -124,6 +124,7 @@ def _steps(case) -> int:
     from ..model import geometry
 
     layout = geometry(case)[1]
-    start = case.run.start_m if case.run.start_m is not None else float(layout.pole_s_m[0]) + 2.0
-    length = float(layout.pole_s_m[-1]) - 2.0 - start - case.max_offset_m
+    first, last = layout.running_poles
+    start = case.run.start_m if case.run.start_m is not None else float(layout.pole_s_m[first]) + 2.0
+    length = float(layout.pole_s_m[last]) - 2.0 - start - case.max_offset_m
     return int(length / (case.run.speed_kmh / 3.6) / case.run.dt_s)

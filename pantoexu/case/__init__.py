@@ -20,7 +20,7 @@ from .checks import check_installation, check_start, wave_speed_mps
 from .reader import load_case, parse_case, read_case_data
 from .schema import (DIRECTIONS, MAX_INSTALLATION_ERROR_MM, MIN_PANTOGRAPH_SPACING_M, RIGID, SPECTRA, TUBE,
                      WAVE_SPEED_WARNING_FRACTION, BaseExcitation, Case, CaseError, CatenarySpec, ContactSpec,
-                     Droppers, HeadSpec, HeightProfile, HeightPSD, Installation, MessengerSupport, MotionPSD, MotionTable, PantographSpec, PantographStage, PointMass, RunSpec, Stitch, Tensioning,
+                     Anchoring, Droppers, HeadSpec, HeightProfile, HeightPSD, Installation, MessengerSupport, MidpointAnchor, MotionPSD, MotionTable, PantographSpec, PantographStage, PointMass, RunSpec, Stitch, Tensioning,
                      Section, Segment, SineMotion, StaggerRange, SteadyArm, SupportOverride, TrackSpec, TrackTable,
                      Wear, Wire, WindSpec, short)
 from .vary import check_case, set_field, train_data, vary, with_pantograph_offsets, with_strip_pair
@@ -30,7 +30,7 @@ CaseError.__module__ = __name__  # the name users catch it by, and tracebacks sh
 
 __all__ = ["DIRECTIONS", "MAX_INSTALLATION_ERROR_MM", "MIN_PANTOGRAPH_SPACING_M", "RIGID", "SPECTRA", "TUBE",
            "WAVE_SPEED_WARNING_FRACTION", "BaseExcitation", "Case", "CaseError", "CatenarySpec", "ContactSpec",
-           "Droppers", "Installation", "MessengerSupport", "MotionPSD", "MotionTable", "HeadSpec", "HeightProfile", "HeightPSD", "PantographSpec", "PantographStage", "PointMass", "Stitch", "Tensioning", "Wear",
+           "Anchoring", "Droppers", "Installation", "MessengerSupport", "MidpointAnchor", "MotionPSD", "MotionTable", "HeadSpec", "HeightProfile", "HeightPSD", "PantographSpec", "PantographStage", "PointMass", "Stitch", "Tensioning", "Wear",
            "RunSpec",
            "Section", "Segment", "SineMotion", "StaggerRange", "SteadyArm", "SupportOverride", "TrackSpec",
            "TrackTable", "Wire", "WindSpec", "case_data", "check_case", "check_installation", "check_start",

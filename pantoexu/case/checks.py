@@ -68,7 +68,8 @@ def _check_start_transient(case: Case) -> tuple[str, ...]:
     out = []
     for k, p in enumerate(case.pantographs):
         # where it starts: with the leading one, or entering the line where the case starts
-        s = (start if start is not None else anchor + 2.0) + max(case.together_offset_m() - p.offset_m, 0.0)
+        s = (start if start is not None else _first_running_pole_m(case) + 2.0) \
+            + max(case.together_offset_m() - p.offset_m, 0.0)
         if s > latest:
             who = ("the pantograph" if len(case.pantographs) == 1 else "the leading pantograph" if k == 0 else
                    f"pantograph {k} ({p.offset_m:g} m behind the leading one)")
@@ -78,6 +79,14 @@ def _check_start_transient(case: Case) -> tuple[str, ...]:
                        f"its statistics there carry the start's transient (a start before {latest:.0f} m, or a window "
                        f"from {anchor + (s - anchor) * ratio:.0f} m, keeps it out)")
     return tuple(out)
+
+
+def _first_running_pole_m(case: Case) -> float:
+    """The first pole in running [m]: the line's first, or past an anchoring span (known
+    here with explicit spans; from a span rule, the line's first pole)."""
+    design, a = case.catenary, case.catenary.anchoring
+    anchored = a is not None and a.ends in ("both", "first") and design.span_lengths_m is not None
+    return design.start_s_m + (design.span_lengths_m[0] if anchored else 0.0)
 
 
 def _check_motion_table(case: Case) -> tuple[str, ...]:
@@ -94,7 +103,8 @@ def _check_motion_table(case: Case) -> tuple[str, ...]:
 
 
 def check_start(case: Case, first_pole_m: float, last_pole_m: float, first_span_m: float | None = None) -> None:
-    """run.start_m must put the pantograph on the wire: past the first pole, before the last.
+    """run.start_m must put the pantograph on the wire in running: past the first pole in
+    running (the line's first, or the last support before an anchoring span), before the last.
     With several pantographs the last one within a span of the leading one starts there and
     the leading one offset_m ahead, which must still be on the wire (the others enter the
     line there later: pantoexu.entering; first_span_m: the layout's first span, default
@@ -103,7 +113,7 @@ def check_start(case: Case, first_pole_m: float, last_pole_m: float, first_span_
     start = case.run.start_m
     if start is not None and not first_pole_m < start < last_pole_m - 2.0:
         raise CaseError(case.file, "run.start_m", start, f"the pantograph must start on the catenary, after its "
-                                                         f"first pole at {first_pole_m:g} m and before the window")
+                                                         f"first pole in running at {first_pole_m:g} m and before the window")
     if len(case.pantographs) == 1:
         return
     k, last = len(case.pantographs) - 1, case.max_offset_m

@@ -1,6 +1,8 @@
 """Reading what a line carries (method.md 13): [[catenary.point_masses]],
 [catenary.defects], [[catenary.wear]], [catenary.irregularity], the stitch wires,
-[catenary.stitch], and the tensioning devices at the sections' ends, [catenary.tensioning]. Their positions are checked against the line built from the case
+[catenary.stitch], the tensioning devices at the sections' ends, [catenary.tensioning], and
+the line's anchoring spans, [catenary.anchoring], and the sections' midpoint anchors,
+[catenary.midpoint_anchor]. Their positions are checked against the line built from the case
 (check_line_parts, check_irregularity, check_stitch)."""
 from __future__ import annotations
 
@@ -9,7 +11,7 @@ import numpy as np
 from ..spectral import harmonics, sample
 from .fields import Reader
 from .schema import (MAX_INSTALLATION_ERROR_MM, MIN_REMAINING_AREA, CaseError, Case, HeightProfile, HeightPSD,
-                     PointMass, Stitch, Tensioning, Wear, Wire)
+                     Anchoring, MidpointAnchor, PointMass, Stitch, Tensioning, Wear, Wire)
 
 
 def read_point_masses(r: Reader) -> tuple[PointMass, ...]:
@@ -207,3 +209,57 @@ def read_tensioning(r: Reader) -> Tensioning | None:
                                             "their mass follows from the tension and the pulley ratio")
     t.finish()
     return Tensioning(device, ends, ratio, springs["contact_wire_N_per_m"], springs["messenger_wire_N_per_m"])
+
+
+def read_anchoring(r: Reader) -> Anchoring | None:
+    """[catenary.anchoring]: the line's end spans rising to their anchors (schema.Anchoring)."""
+    if not r.has("anchoring"):
+        return None
+    a = r.sub("anchoring")
+    out = Anchoring(
+        contact_wire_rise_m=a.number("contact_wire_rise_m", min=0.05, max=2.0,
+                                     why="anchoring spans lift the contact wire 0.2-1 m to its anchor"),
+        lateral_mm=a.number("lateral_mm", None, min=-2000.0, max=2000.0,
+                            why="an anchor mast's wires lie within 2 m of the track's centre"),
+        ends=a.text("ends", "both", choices=("both", "first", "last")))
+    a.finish()
+    return out
+
+
+def read_midpoint_anchor(r: Reader) -> MidpointAnchor | None:
+    """[catenary.midpoint_anchor]: poles (checked against the line: check_midpoint_anchor)."""
+    if not r.has("midpoint_anchor"):
+        return None
+    m = r.sub("midpoint_anchor")
+    poles = m.numbers("poles")
+    if any(int(p) != p or p < 0 for p in poles):
+        raise m.fail("poles", list(poles), "pole numbers (whole numbers >= 0), one per section at most")
+    out = MidpointAnchor(tuple(int(p) for p in poles),
+                         m.number("stiffness_N_per_m", 1.0e7, min=1e4, max=1e9,
+                                  why="anchor ropes along the track: 1e5-1e8 N/m"))
+    m.finish()
+    return out
+
+
+def check_midpoint_anchor(case: Case, arm_sections: dict[int, list[int]], n_sections: int) -> None:
+    """A midpoint anchor at a pole with a steady arm of one section, one per section; and a
+    section with balance weights at both ends on cantilevers that swing along the track
+    (messenger_support.along_track_N_per_m = 0) needs one. arm_sections: the sections with
+    a steady arm at each pole."""
+    cat, m = case.catenary, case.catenary.midpoint_anchor
+    for p in (m.poles if m else ()):
+        if len(arm_sections.get(p, ())) != 1:
+            why = "an overlap's pole (two sections' arms)" if p in arm_sections else "no steady arm"
+            raise CaseError(case.file, "catenary.midpoint_anchor.poles", list(m.poles),
+                            f"poles with one section's steady arm; {p} has {why}")
+    held = [arm_sections[p][0] for p in (m.poles if m else ())]
+    if len(set(held)) < len(held):
+        raise CaseError(case.file, "catenary.midpoint_anchor.poles", list(m.poles), "one midpoint anchor per section")
+    t = cat.tensioning
+    floats = t is not None and t.device == "weight" and t.ends == "both" and cat.messenger_support.along_track_N_per_m == 0
+    free = sorted(set(range(n_sections)) - set(held)) if floats else []
+    if free:
+        raise CaseError(case.file, "catenary.midpoint_anchor", None,
+                        f"section {free[0]} has balance weights at both ends and cantilevers free along the track "
+                        f"(messenger_support.along_track_N_per_m = 0): nothing holds it there; give it a midpoint "
+                        f"anchor ([catenary.midpoint_anchor] poles)")

@@ -14,7 +14,7 @@ from ..rules import rule_names
 from .checks import check_consistency
 from .fields import Reader
 from .files import read_toml
-from .line_parts import (read_irregularity, read_missing_droppers, read_point_masses, read_stitch, read_tensioning,
+from .line_parts import (read_anchoring, read_irregularity, read_midpoint_anchor, read_missing_droppers, read_point_masses, read_stitch, read_tensioning,
                          read_wear)
 from .pantograph import include_pantographs, read_pantographs
 from .schema import (DIRECTIONS, MAX_INSTALLATION_ERROR_MM, MAX_REGISTRATION_MASS_KG, MAX_SPAN_M, MAX_SUPPORT_DAMPING,
@@ -152,7 +152,9 @@ def _read_support(r: Reader) -> tuple:
 
 def _read_messenger_support(r: Reader) -> MessengerSupport:
     ms = MessengerSupport(r.number("stiffness_N_per_m", min=1e3, max=1e9, why="messenger supports: 1e4-1e7 N/m"),
-                          r.number("damping_Ns_per_m", 0.0, min=0.0, max=1e5))
+                          r.number("damping_Ns_per_m", 0.0, min=0.0, max=1e5),
+                          r.number("along_track_N_per_m", None, min=0.0, max=1e9,
+                                   why="a cantilever along the track: 0 (hinged) to 1e7 N/m"))
     r.finish()
     return ms
 
@@ -263,6 +265,8 @@ def _read_catenary(r: Reader, n_line_m: float) -> CatenarySpec:
         irregularity=read_irregularity(r),
         stitch=read_stitch(r),
         tensioning=read_tensioning(r),
+        anchoring=read_anchoring(r),
+        midpoint_anchor=read_midpoint_anchor(r),
     )
     r.finish()
     if spans is not None and spec.start_s_m + sum(spans) > n_line_m + 1e-6:

@@ -169,8 +169,14 @@ class SteadyArm:
 
 @dataclass(frozen=True)
 class MessengerSupport:
+    """The cantilever's hold on the messenger at each steady arm's pole: stiffness [N/m]
+    and damping [N s/m] in every direction, but along the track (the line's horizontal
+    direction there) along_track_N_per_m where given (a cantilever hinged at its mast
+    swings along the track: ~0; a midpoint anchor then holds the section)."""
+
     stiffness_N_per_m: float
     damping_Ns_per_m: float
+    along_track_N_per_m: float | None = None
 
 
 @dataclass(frozen=True)
@@ -303,6 +309,32 @@ class Tensioning:
 
 
 @dataclass(frozen=True)
+class MidpointAnchor:
+    """A tension section's midpoint anchor (method.md 13) at each pole of `poles` (one per
+    section at most, a pole with a steady arm): anchor ropes holding the messenger along
+    the track there, and a tie holding the contact wire to the messenger along the track,
+    each of stiffness_N_per_m [N/m]."""
+
+    poles: tuple[int, ...]
+    stiffness_N_per_m: float = 1.0e7
+
+
+@dataclass(frozen=True)
+class Anchoring:
+    """The line's end spans as anchoring spans (method.md 13): at the line's end poles
+    (`ends` "both", "first" or "last") the wires leave their running height at the last
+    support (the next pole, with its steady arm) and rise to their anchors on the end mast,
+    the contact wire's contact_wire_rise_m [m] above its running height (the messenger's
+    the same: the system height kept), at lateral_mm [mm] along the track's left axis eta
+    (None: the pole's stagger). The anchoring span's contact wire is designed to rise as a
+    parabola, level at the last support, its droppers at the span's table positions."""
+
+    contact_wire_rise_m: float
+    lateral_mm: float | None = None
+    ends: str = "both"
+
+
+@dataclass(frozen=True)
 class CatenarySpec:
     contact_wire: Wire
     messenger_wire: Wire
@@ -330,6 +362,8 @@ class CatenarySpec:
     irregularity: HeightProfile | HeightPSD | None = None
     stitch: Stitch | None = None  # a stitched catenary's stitch wires (None: a simple one)
     tensioning: Tensioning | None = None  # balance weights or spring tensioners (None: fixed anchors)
+    anchoring: Anchoring | None = None  # the line's end spans rising to their anchors (None: anchored at running height)
+    midpoint_anchor: MidpointAnchor | None = None  # what holds a section along the track between its ends
 
 
 @dataclass(frozen=True)

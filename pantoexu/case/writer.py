@@ -46,7 +46,7 @@ def case_data(case: Case) -> dict:
     c = {"contact_wire": asdict(design.contact_wire), "messenger_wire": asdict(design.messenger_wire),
          "droppers": _lists(asdict(design.droppers)),
          "steady_arm": _steady_arm_data(design.steady_arm),
-         "messenger_support": asdict(design.messenger_support)}
+         "messenger_support": {k: v for k, v in asdict(design.messenger_support).items() if v is not None}}
     c.update({k: getattr(design, k) for k in ("contact_wire_height_m", "encumbrance_m", "rayleigh_alpha_1ps",
                                            "rayleigh_beta_s", "start_s_m", "pole_side", "elements_between_droppers")})
     if design.span_lengths_m is not None:
@@ -86,7 +86,7 @@ def case_data(case: Case) -> dict:
 
 def _line_parts_data(design) -> dict:
     """The catenary's optional tables: as built, what the line carries, its stitch wires
-    and tensioning devices (only those the case has)."""
+    , tensioning devices and anchoring spans (only those the case has)."""
     c = {}
     if design.installation != Installation():
         c["installation"] = _lists(asdict(design.installation))
@@ -100,6 +100,11 @@ def _line_parts_data(design) -> dict:
         c["irregularity"] = _lists(asdict(design.irregularity))
     if design.tensioning is not None:
         c["tensioning"] = {k: v for k, v in asdict(design.tensioning).items() if v is not None}
+    if design.midpoint_anchor is not None:
+        m = design.midpoint_anchor
+        c["midpoint_anchor"] = {"poles": list(m.poles), "stiffness_N_per_m": m.stiffness_N_per_m}
+    if design.anchoring is not None:
+        c["anchoring"] = {k: v for k, v in asdict(design.anchoring).items() if v is not None}
     if design.stitch is not None:
         st = design.stitch
         c["stitch"] = asdict(st.wire) | {"length_m": st.length_m} | ({"poles": list(st.poles)} if st.poles else {})

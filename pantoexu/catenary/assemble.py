@@ -16,8 +16,9 @@ from ..constants import G
 from ..laws import dropper as dropper_law
 from .beam import bar_matrices, beam_local, local_axes, rotate
 from .line_parts import point_mass_nodes, with_line_parts
-from .mesh import CW, MW, SW, Mesh, wire_of
-from .tensioning import device_blocks
+from .mesh import CW, MW, SW, Mesh, horizontal_tangent, wire_of
+from .stitch import messenger_tension
+from .tensioning import device_blocks, midpoint_anchor_blocks
 
 
 
@@ -64,6 +65,7 @@ def assemble_wires(case: Case, mesh: Mesh) -> WireMatrices:
     p1, p2 = mesh.xyz[mesh.beam_nodes[:, 0]], mesh.xyz[mesh.beam_nodes[:, 1]]
     R, L = local_axes(p1, p2)
     EA, EI, GJ, rhoA, rhoIp, r2, T = with_line_parts(case, mesh, beam_properties(case, mesh))
+    T = messenger_tension(case, mesh, T)
     KL, KG, Ml = beam_local(L, EA, EI, GJ, rhoA, rhoIp, r2)
     dofs = node_dofs(mesh.beam_nodes)
     K = scatter(rotate(KL + T[:, None, None] * KG, R), dofs, n)
@@ -92,6 +94,9 @@ def assemble_wires(case: Case, mesh: Mesh) -> WireMatrices:
     if len(anchors):
         dofs = node_dofs(anchors, range(3))
         K, M = (K + scatter(K_dev, dofs, n)).tocsr(), (M + scatter(M_dev, dofs, n)).tocsr()
+    held, K_mid = midpoint_anchor_blocks(case, mesh)
+    if len(held):
+        K = (K + scatter(K_mid, node_dofs(held, range(3)), n)).tocsr()
     f_tension = np.zeros(n)
     u = R[:, 0, :]  # unit axes
     for j in range(3):
@@ -205,6 +210,18 @@ def ground_springs(nodes: np.ndarray, k: float, n: int) -> sp.csr_matrix:
     for j in range(3):
         d[6 * nodes + j] = k
     return sp.diags(d).tocsr()
+
+
+def messenger_supports(case: Case, mesh: Mesh, nodes: np.ndarray, n: int) -> sp.csr_matrix:
+    """The cantilevers' springs on the messenger at `nodes` (case.MessengerSupport): k in
+    every direction, but k_along along the wire's horizontal direction where the case gives it."""
+    ms = case.catenary.messenger_support
+    K = ground_springs(nodes, ms.stiffness_N_per_m, n)
+    if ms.along_track_N_per_m is None or not len(nodes):
+        return K
+    a = horizontal_tangent(mesh, nodes)
+    blocks = (ms.along_track_N_per_m - ms.stiffness_N_per_m) * np.einsum("ki,kj->kij", a, a)
+    return (K + scatter(blocks, node_dofs(nodes, range(3)), n)).tocsr()
 
 
 def prune(A, rtol: float = 1e-12):

@@ -50,11 +50,13 @@ class ElasticityOptions:
 
 @dataclass(frozen=True)
 class SpanElasticity:
-    """One span's elasticity: s_m (P,) [m] along the track, e_m_per_N (P,) [m/N]."""
+    """One span's elasticity: s_m (P,) [m] along the track, e_m_per_N (P,) [m/N];
+    anchoring: an anchoring span (its wires rising to their anchors, out of running)."""
 
     span: int
     s_m: np.ndarray
     e_m_per_N: np.ndarray
+    anchoring: bool = False
 
     @property
     def non_uniformity(self) -> float:
@@ -66,7 +68,8 @@ class SpanElasticity:
         e = self.e_m_per_N * 1e3
         return {"span": self.span, "s_m": [round(float(x), 6) for x in self.s_m],
                 "e_mm_per_N": [round(float(x), 6) for x in e], "e_max_mm_per_N": float(e.max()),
-                "e_min_mm_per_N": float(e.min()), "non_uniformity": self.non_uniformity}
+                "e_min_mm_per_N": float(e.min()), "non_uniformity": self.non_uniformity,
+                "anchoring": self.anchoring}
 
 
 def elasticity(state: StaticState, options: ElasticityOptions | None = None) -> list[SpanElasticity]:
@@ -77,7 +80,8 @@ def elasticity(state: StaticState, options: ElasticityOptions | None = None) -> 
     loads = _unit_loads(state, s)
     force = o.force_N if o.force_N is not None else state.case.pantograph.static_force_N
     e = _rise_per_force(state, loads, force, o.columns)
-    return [SpanElasticity(int(j), s[span == j], e[span == j]) for j in range(len(poles) - 1)]
+    first, last = state.layout.running_poles
+    return [SpanElasticity(int(j), s[span == j], e[span == j], not first <= j < last) for j in range(len(poles) - 1)]
 
 
 def _points(poles: np.ndarray, step_m: float) -> tuple[np.ndarray, np.ndarray]:

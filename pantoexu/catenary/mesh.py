@@ -142,6 +142,16 @@ def build_mesh(case: Case, layout: Layout) -> Mesh:
                 anchors, torsion)
 
 
+def horizontal_tangent(mesh: Mesh, nodes: np.ndarray) -> np.ndarray:
+    """The horizontal unit direction (k, 3) of each node's wire at the node (interior
+    nodes of a chain: from the node before to the node after, whose indices are
+    consecutive)."""
+    nodes = np.asarray(nodes, int)
+    a = mesh.xyz[nodes + 1] - mesh.xyz[nodes - 1]
+    a[:, 2] = 0.0
+    return a / np.linalg.norm(a, axis=1)[:, None]
+
+
 def wire_of(case: Case, kind: int) -> Wire:
     """The section data of a wire kind (a stitch wire's: the messenger's where the case has none)."""
     cat = case.catenary

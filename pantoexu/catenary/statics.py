@@ -28,7 +28,7 @@ from ..layout import Layout
 from ..options import TurbulenceOptions
 from ..wind import TurbulentDrag, aerodynamic_damping, turbulent_drag, wind_loads
 from ..track import Track
-from .assemble import (Droppers, HingeSupports, assemble_wires, droppers, ground_bars, ground_springs,
+from .assemble import (Droppers, HingeSupports, assemble_wires, droppers, ground_bars, ground_springs, messenger_supports,
                        node_dofs, prune)
 from .line_parts import as_built, dropper_EA
 from .tensioning import tensioned_anchors
@@ -249,7 +249,7 @@ def initialise(case: Case, track: Track, layout: Layout, mesh: Mesh,
     K_arm, M_arm, C_arm = ground_bars(arm_nodes, e_arm, np.full(len(arm_nodes), design.steady_arm.length_m),
                                       design.steady_arm.EA_N, F_arm, design.steady_arm.mass_kg, n,
                                       hinge_supports(design.steady_arm, track, layout, mesh))
-    K_ms = ground_springs(mw_nodes, design.messenger_support.stiffness_N_per_m, n)
+    K_ms = messenger_supports(case, mesh, mw_nodes, n)
     f_rel = f.copy()
     f_rel[node_dofs(arm_nodes, range(3)).ravel()] += R_cw.ravel()
     f_rel[node_dofs(mw_nodes, range(3)).ravel()] += R_mw.ravel()

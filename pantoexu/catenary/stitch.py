@@ -12,13 +12,15 @@ chord between the clamps (below the messenger, whose sag rises to the support) a
 the contact wire's (the droppers vertical, as the messenger's: the model's dropper loads
 are vertical), and those droppers hang from it instead of from the messenger, their
 clamps' masses with them. Its beams are a third wire kind, SW, with the stitch wire's
-section data and tension: its pre-stress pulls the two clamps towards each other (the
-messenger carries it), its geometric stiffness is T_sw K_G. So the statics (the dropper
+section data and tension, its geometric stiffness T_sw K_G. So the statics (the dropper
 lengths for the design shape: the stitch droppers' too), both solvers and the window
 take it as they take the other wires.
 
-Not modelled: the stitch clamps' own masses (0.2-0.5 kg each), the messenger's tension
-between the clamps falling by T_sw (its K_G keeps T_mw).
+Between its clamps the messenger carries T_mw - T_sw (installed so: the stitch wire's
+pull and the two messengers' balance at each clamp, and the messenger's geometric
+stiffness there is that of its lower tension; messenger_tension).
+
+Not modelled: the stitch clamps' own masses (0.2-0.5 kg each).
 """
 from __future__ import annotations
 
@@ -86,3 +88,19 @@ def with_stitch_wires(case: Case, layout: Layout, mesh: Mesh) -> Mesh:
 def stitch_chains(mesh: Mesh) -> list[WireChain]:
     """The mesh's stitch wires, in the order they were added (by section, then pole)."""
     return [c for c in mesh.chains if c.kind == SW]
+
+
+def messenger_tension(case: Case, mesh: Mesh, tension_N: np.ndarray) -> np.ndarray:
+    """The beams' pre-stress tension (E,) [N] with the messenger's between each stitch
+    wire's clamps lowered by the stitch wire's (module docstring)."""
+    chains = stitch_chains(mesh)
+    if not chains:
+        return tension_N
+    T = tension_N.copy()
+    clamp_of = {int(b) // 6: int(a) // 6 for a, b in mesh.links if a % 6 == 0}
+    first, second = mesh.beam_nodes[:, 0], mesh.beam_nodes[:, 1]
+    for chain in chains:
+        left, right = sorted((clamp_of[int(chain.nodes[0])], clamp_of[int(chain.nodes[-1])]))
+        between = (mesh.beam_kind == MW) & (first >= left) & (second <= right) & (second == first + 1)
+        T[between] -= case.catenary.stitch.wire.tension_N
+    return T

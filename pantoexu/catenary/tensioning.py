@@ -11,11 +11,13 @@ translations held). A tensioned anchor instead moves along the wire's end direct
 
 Either way the device's pull balances the wire's pre-stress at the anchor, so the
 anchor's load from the tension (assemble.WireMatrices.f_tension) is dropped there: the
-statics keep the end element's axial force at exactly T. Not built: the anchoring span's
-geometry (the wires leaving the last support to rise to an anchor on a mast: here they
-end at the section's end pole, as the fixed anchors do), a midpoint anchor (the model's
-messenger supports are springs in every direction, so they already hold the wires along
-the track), the pulley's friction.
+statics keep the end element's axial force at exactly T.
+
+A section with weights at both ends is held along the track by its cantilevers (the
+messenger supports' along-track stiffness, case.MessengerSupport) and, where the case
+has one, its midpoint anchor (the case's [catenary.midpoint_anchor]): at its pole anchor
+ropes hold the messenger along the wire's horizontal direction, and a tie holds the
+contact wire to the messenger along it. Not modelled: the pulley's friction.
 """
 from __future__ import annotations
 
@@ -23,7 +25,7 @@ import numpy as np
 
 from ..case import Case
 from ..constants import G
-from .mesh import CW, MW, Mesh, wire_of
+from .mesh import CW, MW, Mesh, horizontal_tangent, wire_of
 
 TRANSVERSE_N_PER_M = 1e8  # a tensioned anchor's hold across its wire
 
@@ -62,3 +64,21 @@ def device_blocks(case: Case, mesh: Mesh) -> tuple[np.ndarray, np.ndarray, np.nd
     tension = np.array([wire_of(case, k).tension_N for k in kinds])
     weight_kg = tension / (t.pulley_ratio * G)
     return nodes, across, (t.pulley_ratio ** 2 * weight_kg)[:, None, None] * outer
+
+
+def midpoint_anchor_blocks(case: Case, mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:
+    """The midpoint anchors' springs: node pairs (k, 2) (contact wire, messenger at the
+    anchor's pole) and their stiffness on those translations (k, 6, 6): the tie
+    k a a^T between the two, the ropes k a a^T from the messenger to ground, a the wire's
+    horizontal direction there."""
+    m = case.catenary.midpoint_anchor
+    if m is None:
+        return np.zeros((0, 2), int), np.zeros((0, 6, 6))
+    sites = [a for a in mesh.arms if a.pole in m.poles]
+    pairs = np.array([(a.cw_node, a.mw_node) for a in sites], int)
+    a = horizontal_tangent(mesh, pairs[:, 1])
+    aa = m.stiffness_N_per_m * np.einsum("ki,kj->kij", a, a)
+    blocks = np.zeros((len(sites), 6, 6))
+    blocks[:, :3, :3], blocks[:, :3, 3:], blocks[:, 3:, :3] = aa, -aa, -aa
+    blocks[:, 3:, 3:] = 2.0 * aa  # the tie's and the ropes'
+    return pairs, blocks
