@@ -211,6 +211,26 @@ def _span_geometry(case: Case, r_i: np.ndarray, r_j: np.ndarray, t: np.ndarray, 
     return d_cw, d_mw, sag, length
 
 
+def _stitched(case: Case, sec: SectionLayout, pole: int) -> bool:
+    """Whether `pole` of section `sec` carries a stitch wire with droppers of its own
+    (catenary.stitch.dropper_positions_m): a pole with the section's steady arm, listed."""
+    st = case.catenary.stitch
+    return st is not None and st.dropper_positions_m is not None and sec.first_pole < pole < sec.last_pole \
+        and (st.poles is None or pole in st.poles)
+
+
+def _span_t(case: Case, t_table: np.ndarray, span_m: float, first: bool, last: bool) -> np.ndarray:
+    """A span's dropper places as chord fractions: the table's, but within half a stitch
+    wire of a stitched pole at its first (`first`) or last end the stitch wire's own, its
+    dropper_positions_m from that pole."""
+    if not (first or last):
+        return t_table
+    st = case.catenary.stitch
+    x, half, at = t_table * span_m, st.length_m / 2, np.asarray(st.dropper_positions_m)
+    keep = (x >= half if first else True) & (x <= span_m - half if last else True)
+    return np.concatenate([at] * first + [x[keep]] + [span_m - at[::-1]] * last) / span_m
+
+
 def _check_strip(case: Case, track: Track, sec: SectionLayout, pole_s: np.ndarray, anchoring_spans=()) -> None:
     """A running contact wire must stay on the strip: lateral offset from the centreline
     along each chord. Chord points raised more than the strip could be pushed up
@@ -341,11 +361,12 @@ def build_layout(case: Case, track: Track) -> Layout:
         for k in range(sec.first_pole, sec.last_pole):
             i = sec.at(k)
             lift = abs(sec.raise_m[i + 1] - sec.raise_m[i]) if k in anchoring_span else None
-            d_cw, d_mw, sag, length = _span_geometry(case, sec.r_cw[i], sec.r_cw[i + 1], t_table, lift)
-            secs.append(np.full(len(t_table), si))
-            spans.append(np.full(len(t_table), k))
-            ts.append(t_table)
-            ss.append(pole_s[k] + t_table * (pole_s[k + 1] - pole_s[k]))
+            t = _span_t(case, t_table, float(pole_s[k + 1] - pole_s[k]), _stitched(case, sec, k), _stitched(case, sec, k + 1))
+            d_cw, d_mw, sag, length = _span_geometry(case, sec.r_cw[i], sec.r_cw[i + 1], t, lift)
+            secs.append(np.full(len(t), si))
+            spans.append(np.full(len(t), k))
+            ts.append(t)
+            ss.append(pole_s[k] + t * (pole_s[k + 1] - pole_s[k]))
             dcw.append(d_cw), dmw.append(d_mw), sags.append(sag), lens.append(length)
     lengths = np.concatenate(lens)
     if np.any(lengths <= 0.05):

@@ -157,9 +157,9 @@ def test_anchoring_spans_need_a_running_span_and_their_own_end_pole():
 def test_both_solvers_agree_on_a_stitched_line_with_anchoring_spans_and_a_point_mass():
     """The short line with anchoring spans at both ends, balance weights at its anchors,
     cantilevers free along the track and a midpoint anchor, stitched at its three
-    supports, a 25 kg insulator on the contact wire: the monolithic model and the
-    co-simulation reference within the usual tolerances (mean 0.5 %, sigma 2 %, max 3 %;
-    measured +0.11 %, -0.09 %, +0.04 %)."""
+    supports (droppers of their own at 2.5 and 6 m either side), a 25 kg insulator on the
+    contact wire: the monolithic model and the co-simulation reference within the usual
+    tolerances (mean 0.5 %, sigma 2 %, max 3 %; measured +0.10 %, -0.04 %, -0.07 %)."""
     from conftest import assert_solvers_agree
     from pantoexu import initialise, simulate, load_case
     from pantoexu.case import MidpointAnchor, PointMass, Stitch, Tensioning, Wire
@@ -167,7 +167,7 @@ def test_both_solvers_agree_on_a_stitched_line_with_anchoring_spans_and_a_point_
 
     free = dataclasses.replace(load_case(SHORT).catenary.messenger_support, along_track_N_per_m=0.0)
     state = initialise(anchored(point_masses=(PointMass(96.0, "contact", 25.0, 2.0, 3e4),),
-                                tensioning=Tensioning("weight"), stitch=Stitch(Wire(**STITCH), 18.0),
+                                tensioning=Tensioning("weight"), stitch=Stitch(Wire(**STITCH), 18.0, None, (2.5, 6.0)),
                                 messenger_support=free, midpoint_anchor=MidpointAnchor((2,))))
     assert state.layout.anchored_ends == (True, True) and len(state.mesh.links)
     assert_solvers_agree(simulate(state, "exudyn", dynamic_spans=None), simulate(state, "cosim"))

@@ -3,7 +3,7 @@ import pytest
 
 from pantoexu.case import load_case
 from pantoexu.cli import main
-from conftest import CASES, STRAIGHT, case_files, edited_case
+from conftest import STRAIGHT, case_files, edited_case
 
 FAULTS = {
     "missing field": ([(r"^tension_N = 22000.0\n", "")], "catenary.contact_wire.tension_N"),

@@ -11,11 +11,12 @@ SHORT = ROOT / "tests" / "data" / "short_straight.toml"
 STITCH = dict(tension_N=3500.0, mass_kg_per_m=0.31, EA_N=3.5e6, EI_Nm2=1.0, GJ_Nm2=1.0, radius_m=0.0038)
 
 
-def stitched(length_m: float = 18.0, poles=None, **catenary):
+def stitched(length_m: float = 18.0, poles=None, dropper_positions_m=None, **catenary):
     from pantoexu.case import Stitch, Wire, check_case, load_case
 
     case = load_case(SHORT)
-    cat = dataclasses.replace(case.catenary, stitch=Stitch(Wire(**STITCH), length_m, poles), **catenary)
+    stitch = Stitch(Wire(**STITCH), length_m, poles, dropper_positions_m)
+    cat = dataclasses.replace(case.catenary, stitch=stitch, **catenary)
     return check_case(dataclasses.replace(case, catenary=cat))
 
 
@@ -26,22 +27,21 @@ def states():
     return initialise(stitched()), initialise(load_case(SHORT))
 
 
-def test_the_stitch_wire_is_a_string_between_its_clamps(states):
-    """Its nodes' sag below the chord between its (displaced) clamps against the string's,
-    sum_i P_i G(x, a_i) + w x (L - x) / (2 T), with the carried droppers' forces P_i (their
-    axial force, half their weight and their clamps) and its own weight w: 263.1 against
-    262.7 mm at the largest (within 0.5 %), every node within 1 % of that (2.5 mm at most:
-    the beams' C1 slope smooths the kink under a dropper)."""
+def assert_strings(state, carried: int) -> float:
+    """Each stitch wire's nodes' sag below the chord between its (displaced) clamps against
+    the string's, sum_i P_i G(x, a_i) + w x (L - x) / (2 T), with the carried droppers'
+    forces P_i (their axial force, half their weight and their clamps) and its own weight
+    w: the largest within 0.5 %, every node within 1 % of it. Returns the largest sag [m]."""
     from pantoexu.catenary.stitch import stitch_chains
     from pantoexu.constants import G
 
-    state, _ = states
     mesh, cat = state.mesh, state.case.catenary
     T, w = cat.stitch.wire.tension_N, cat.stitch.wire.mass_kg_per_m * G
     N = state.droppers.axial_force(state.u, state.l0_m)
     pos = mesh.xyz + state.u.reshape(-1, 6)[:, :3]
     chains = stitch_chains(mesh)
     assert [c.first_pole for c in chains] == [1, 2, 3]  # every steady arm's support
+    largest = 0.0
     for chain in chains:
         ends = chain.nodes[[0, -1]]
         x0, L = mesh.node_s_m[ends[0]], float(np.diff(mesh.node_s_m[ends])[0])
@@ -53,13 +53,53 @@ def test_the_stitch_wire_is_a_string_between_its_clamps(states):
             length = np.linalg.norm(mesh.xyz[sw] - mesh.xyz[cw])
             loads.append((mesh.node_s_m[sw] - x0, N[d] * e[2] + (cat.droppers.mass_kg_per_m * length / 2
                                                                    + cat.droppers.mw_clamp_kg) * G))
-        assert len(loads) == 2
+        assert len(loads) == carried
         x = mesh.node_s_m[chain.nodes[1:-1]] - x0
         closed = sum(P * np.where(x <= a, x * (L - a), a * (L - x)) / (L * T) for a, P in loads) + w * x * (L - x) / (2 * T)
         chord = pos[ends[0], 2] + (pos[ends[1], 2] - pos[ends[0], 2]) * x / L
         sag = chord - pos[chain.nodes[1:-1], 2]
         assert sag.max() == pytest.approx(closed.max(), rel=5e-3)
         assert np.abs(sag - closed).max() < 0.01 * closed.max()
+        largest = max(largest, float(sag.max()))
+    return largest
+
+
+def test_the_stitch_wire_is_a_string_between_its_clamps(states):
+    """The stitch wire carrying the span's droppers within it (4.5 m either side of the
+    support) as the string it is (assert_strings): 263.1 against 262.7 mm at the largest,
+    every node within 2.3 mm (the beams' C1 slope smooths the kink under a dropper)."""
+    state, _ = states
+    assert assert_strings(state, carried=2) == pytest.approx(0.2631, abs=1e-4)
+
+
+def test_a_stitch_wire_carries_droppers_of_its_own():
+    """dropper_positions_m = [2.5, 6.0]: at each stitched support the span's droppers within
+    the stitch wire (4.5 m either side) give way to four at 2.5 and 6 m either side, the
+    other spans' droppers and the line's end spans as they were; the stitch wire is the
+    string carrying them, the design shape held within 1 mm."""
+    from pantoexu import initialise
+
+    state = initialise(stitched(dropper_positions_m=(2.5, 6.0)))
+    lay = state.layout
+    for k in range(4):
+        x = lay.dropper_t[lay.span_droppers(k)] * 55.0
+        table = [4.5, 10.25, 16.0, 21.75, 27.5, 33.25, 39.0, 44.75, 50.5]
+        start = [2.5, 6.0] if k > 0 else table[:1]
+        end = [49.0, 52.5] if k < 3 else table[-1:]
+        np.testing.assert_allclose(x, start + table[1:-1] + end, atol=1e-9)
+    assert assert_strings(state, carried=4) == pytest.approx(0.2749, abs=1e-4)
+    assert state.cw_deviation_m < 1e-3 and state.taut.all()
+
+
+def test_a_stitch_dropper_at_or_beyond_a_clamp_is_refused():
+    from pantoexu import initialise
+    from pantoexu.case import CaseError, case_data, parse_case
+
+    own = stitched(dropper_positions_m=(2.5, 6.0))
+    assert parse_case(case_data(own), own.file) == own
+    with pytest.raises(CaseError, match="each less than 8.90 m from the support") as e:
+        initialise(stitched(dropper_positions_m=(2.5, 8.9)))
+    assert e.value.field == "catenary.stitch.dropper_positions_m"
 
 
 def test_the_design_shape_is_held_with_the_stitch_wire(states):
@@ -100,6 +140,7 @@ def test_a_stitched_case_file_round_trips():
     ("tension_N = 20000.0", "catenary.stitch.tension_N", "must be <= 10000"),
     ("poles = [4]", "catenary.stitch.poles", "4 has none"),
     ("poles = [1.5]", "catenary.stitch.poles", "whole numbers"),
+    ("dropper_positions_m = [2.5, 9.5]", "catenary.stitch.dropper_positions_m", "< length_m / 2 = 9 m"),
 ])
 def test_bad_stitch_wires_are_one_line_exit_2(tmp_path, capsys, edit, field, says):
     from conftest import assert_check_refuses

@@ -147,8 +147,9 @@ def check_irregularity(case: Case, support_s_m: np.ndarray) -> None:
 
 
 def read_stitch(r: Reader) -> Stitch | None:
-    """[catenary.stitch]: the stitch wire's length, tension, mass, stiffness and the
-    supports that carry one (default: every steady arm's)."""
+    """[catenary.stitch]: the stitch wire's length, tension, mass, stiffness, the supports
+    that carry one (default: every steady arm's) and its droppers' places (default: the
+    span's)."""
     if not r.has("stitch"):
         return None
     t = r.sub("stitch")
@@ -164,8 +165,13 @@ def read_stitch(r: Reader) -> Stitch | None:
     poles = t.numbers("poles", None, min_length=1)
     if poles is not None and any(int(p) != p or p < 1 for p in poles):
         raise t.fail("poles", list(poles), "pole numbers (whole numbers >= 1: the supports with a steady arm)")
+    at = t.numbers("dropper_positions_m", None)
+    if at is not None and not all(0.0 < x < length / 2 for x in at):
+        raise t.fail("dropper_positions_m", list(at), f"distances from the support within the stitch wire, "
+                                                      f"each > 0 and < length_m / 2 = {length / 2:g} m")
     t.finish()
-    return Stitch(wire, length, tuple(sorted({int(p) for p in poles})) if poles is not None else None)
+    return Stitch(wire, length, tuple(sorted({int(p) for p in poles})) if poles is not None else None,
+                  tuple(sorted(set(at))) if at is not None else None)
 
 
 def check_stitch(case: Case, pole_s_m: np.ndarray, arm_poles: set[int], dropper_offsets_m: np.ndarray) -> None:

@@ -283,12 +283,14 @@ class HeightPSD:
 class Stitch:
     """Stitch wires (Y-wires, method.md 13): at each support of `poles` (None: every pole
     with a steady arm) a wire of length_m [m] clamped to the messenger length_m / 2 either
-    side of the support, tensioned to wire.tension_N, from which the span's droppers within
-    it hang (the positions of its droppers are the span's: catenary.droppers.positions_m)."""
+    side of the support, tensioned to wire.tension_N, from which the droppers within it
+    hang: at dropper_positions_m [m] from the support on each side, in place of the span's
+    there (None: the span's own, catenary.droppers.positions_m)."""
 
     wire: Wire
     length_m: float
     poles: tuple[int, ...] | None = None
+    dropper_positions_m: tuple[float, ...] | None = None
 
 
 @dataclass(frozen=True)

@@ -107,7 +107,8 @@ def _line_parts_data(design) -> dict:
         c["anchoring"] = {k: v for k, v in asdict(design.anchoring).items() if v is not None}
     if design.stitch is not None:
         st = design.stitch
-        c["stitch"] = asdict(st.wire) | {"length_m": st.length_m} | ({"poles": list(st.poles)} if st.poles else {})
+        c["stitch"] = asdict(st.wire) | {"length_m": st.length_m} | ({"poles": list(st.poles)} if st.poles else {}) \
+            | ({"dropper_positions_m": list(st.dropper_positions_m)} if st.dropper_positions_m else {})
     return c
 
 

@@ -111,11 +111,9 @@ def build_mesh(case: Case, layout: Layout) -> Mesh:
             anchors += [idx[0], idx[-1]]
             n += len(pts)
         # key points alternate: pole, its span's droppers, next pole, ...
-        per_span = len(drop.positions_m) + 1
+        is_drop = np.concatenate([np.r_[False, np.ones(len(d), bool)] for d in span_drops] + [[False]])
         for kind in (CW, MW):
             ki = key_nodes[kind]
-            is_drop = np.ones(len(ki), bool)
-            is_drop[::per_span] = False
             key_nodes[(kind, "drop")] = ki[is_drop]
             key_nodes[(kind, "pole")] = ki[~is_drop]
         d_nodes.append(np.stack([key_nodes[(CW, "drop")], key_nodes[(MW, "drop")]], axis=1))

@@ -7,7 +7,8 @@ nearest that place (the wire's length is the clamps' distance, within an element
 case's). A clamp is a pin: the stitch wire's end node sits on the messenger's and is tied
 to it in the three translations and in the twist about the wire (LINK_N_PER_M,
 LINK_NM_PER_RAD), its bending free (clamped in rotation to the messenger's slope, it
-sagged 10 % less near its ends). Its points at the span's droppers within it lie on the
+sagged 10 % less near its ends). Its points at the droppers within it (the span's, or its
+own at catenary.stitch.dropper_positions_m, placed so by the layout) lie on the
 chord between the clamps (below the messenger, whose sag rises to the support) and above
 the contact wire's (the droppers vertical, as the messenger's: the model's dropper loads
 are vertical), and those droppers hang from it instead of from the messenger, their
@@ -28,7 +29,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..case import Case
+from ..case import Case, CaseError
 from ..layout import Layout
 from .mesh import MW, SW, Mesh, WireChain, polyline
 
@@ -58,6 +59,7 @@ def with_stitch_wires(case: Case, layout: Layout, mesh: Mesh) -> Mesh:
         s_l, s_r = mesh.node_s_m[left], mesh.node_s_m[right]
         carried = np.flatnonzero(np.isin(d_nodes[:, 1], mw.nodes) & (drop_s > s_l) & (drop_s < s_r))
         carried = carried[np.argsort(drop_s[carried])]
+        _check_carried(case, stitch, len(carried), arm.pole, s_r - s_l)
         f = (drop_s[carried] - s_l) / (s_r - s_l)
         on_chord = mesh.xyz[left] + f[:, None] * (mesh.xyz[right] - mesh.xyz[left])
         on_chord[:, :2] = mesh.xyz[d_nodes[carried, 0], :2]  # above the contact wire: vertical droppers
@@ -83,6 +85,17 @@ def with_stitch_wires(case: Case, layout: Layout, mesh: Mesh) -> Mesh:
                    lumped_nodes=lumped, chains=tuple(chains),
                    links=np.concatenate([mesh.links, np.array(links, int).reshape(-1, 2)]),
                    link_stiffness=np.concatenate([mesh.link_stiffness, np.array(link_k, float)]))
+
+
+def _check_carried(case: Case, stitch, n_carried: int, pole: int, clamps_m: float) -> None:
+    """A stitch wire with droppers of its own must carry each of them: they must lie
+    between its clamps (at the messenger's nodes nearest length_m / 2 either side)."""
+    at = stitch.dropper_positions_m
+    if at is not None and n_carried != 2 * len(at):
+        raise CaseError(case.file, "catenary.stitch.dropper_positions_m", list(at),
+                        f"each less than {clamps_m / 2:.2f} m from the support, inside the stitch wire's clamps at "
+                        f"pole {pole} (the messenger's nodes nearest length_m / 2): a dropper at or beyond a clamp "
+                        f"would not hang from it")
 
 
 def stitch_chains(mesh: Mesh) -> list[WireChain]:
