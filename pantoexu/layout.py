@@ -188,7 +188,7 @@ def _span_geometry(case: Case, r_i: np.ndarray, r_j: np.ndarray, t: np.ndarray, 
     """
     design = case.catenary
     cw, mw, dr = design.contact_wire, design.messenger_wire, design.droppers
-    sag = _presag(case, t) if lift_m is None else lift_m * t * (1.0 - t)
+    sag = _presag(case, t) if lift_m is None else _anchoring_sag(lift_m, t)
     d_cw = r_i[None, :] + t[:, None] * (r_j - r_i)[None, :] - sag[:, None] * np.array([0, 0, 1.0])
     l_h = float(np.hypot(*(r_j - r_i)[:2]))
     x = np.concatenate([[0.0], t * l_h, [l_h]])
@@ -209,6 +209,12 @@ def _span_geometry(case: Case, r_i: np.ndarray, r_j: np.ndarray, t: np.ndarray, 
     d_mw = d_cw.copy()
     d_mw[:, 2] += length
     return d_cw, d_mw, sag, length
+
+
+def _anchoring_sag(lift_m: float, t: np.ndarray) -> np.ndarray:
+    """An anchoring span's contact wire below its chord [m] at chord fractions t: the
+    parabola lift_m tau^2 from the last support, level there (_span_geometry)."""
+    return lift_m * t * (1.0 - t)
 
 
 def _stitched(case: Case, sec: SectionLayout, pole: int) -> bool:
@@ -243,8 +249,7 @@ def _check_strip(case: Case, track: Track, sec: SectionLayout, pole_s: np.ndarra
         pts = sec.r_cw[i][None] + t[:, None] * (sec.r_cw[i + 1] - sec.r_cw[i])[None]
         rise = sec.raise_m[i] + t * (sec.raise_m[i + 1] - sec.raise_m[i])
         if k in anchoring_spans:
-            rise = np.where(sec.raise_m[i] > sec.raise_m[i + 1], (1 - t) ** 2, t ** 2) \
-                * abs(sec.raise_m[i + 1] - sec.raise_m[i])
+            rise = rise - _anchoring_sag(abs(sec.raise_m[i + 1] - sec.raise_m[i]), t)
         s = pole_s[k] + t * (pole_s[k + 1] - pole_s[k])
         # pantograph centre at roof height follows the track frame; compare along eta
         A = track.frame(s)

@@ -46,10 +46,7 @@ def geometry(case: Case) -> tuple[Track, Layout, Mesh]:
     mesh = build_mesh(case, layout)
     nearest = np.abs(layout.dropper_s_m[:, None] - poles[None, :]).min(axis=1)
     check_stitch(case, poles, {a.pole for a in mesh.arms}, nearest)
-    arm_sections = {}
-    for a in mesh.arms:
-        arm_sections.setdefault(a.pole, []).append(a.section)
-    check_midpoint_anchor(case, arm_sections, len(layout.sections))
+    check_midpoint_anchor(case, [(a.pole, a.section) for a in mesh.arms], len(layout.sections))
     mesh = with_stitch_wires(case, layout, mesh)
     check_installation(case, len(mesh.dropper_layout), len(mesh.arms))
     check_missing_droppers(case, len(mesh.dropper_layout))

@@ -46,6 +46,14 @@ def edited_case(tmp_path: Path, replacements: list[tuple[str, str]], base: Path 
     return p
 
 
+def table_text(name: str, fields: dict, edit: str) -> str:
+    """TOML text of table `name` with `fields` (key -> TOML value text), the one that
+    `edit` ("key = value" lines) sets replaced by it."""
+    key = edit.split(" = ")[0]
+    body = "\n".join(f"{k} = {v}" for k, v in fields.items() if k != key)
+    return f"[{name}]\n{body}\n{edit}"
+
+
 def assert_check_refuses(tmp_path: Path, capsys, tables: str, field: str, says: str, base: Path) -> None:
     """`pantoexu check` on `base` with `tables` (TOML text) inserted before its
     [catenary.contact_wire] exits 2 with one line naming `field` and saying `says`."""

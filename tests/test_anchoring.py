@@ -128,12 +128,10 @@ def test_an_anchored_case_file_round_trips():
     ("contact_wire_rise_m = 0.92", "catenary.anchoring.contact_wire_rise_m", "below 0.91 m"),
 ])
 def test_bad_anchoring_is_one_line_exit_2(tmp_path, capsys, edit, field, says):
-    from conftest import assert_check_refuses
+    from conftest import assert_check_refuses, table_text
 
     fields = {"contact_wire_rise_m": "0.5", "ends": '"last"'}  # the run from the first pole: no start warning
-    key = edit.split(" = ")[0]
-    body = "\n".join(f"{k} = {v}" for k, v in fields.items() if k != key) + "\n" + edit
-    assert_check_refuses(tmp_path, capsys, "[catenary.anchoring]\n" + body, field, says, SHORT)
+    assert_check_refuses(tmp_path, capsys, table_text("catenary.anchoring", fields, edit), field, says, SHORT)
 
 
 def test_anchoring_spans_need_a_running_span_and_their_own_end_pole():

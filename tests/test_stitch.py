@@ -143,12 +143,10 @@ def test_a_stitched_case_file_round_trips():
     ("dropper_positions_m = [2.5, 9.5]", "catenary.stitch.dropper_positions_m", "< length_m / 2 = 9 m"),
 ])
 def test_bad_stitch_wires_are_one_line_exit_2(tmp_path, capsys, edit, field, says):
-    from conftest import assert_check_refuses
+    from conftest import assert_check_refuses, table_text
 
     fields = {"length_m": "18.0", **{k: repr(v) for k, v in STITCH.items()}}
-    key = edit.split(" = ")[0]
-    body = "\n".join(f"{k} = {v}" for k, v in fields.items() if k != key) + "\n" + edit
-    assert_check_refuses(tmp_path, capsys, "[catenary.stitch]\n" + body, field, says, SHORT)
+    assert_check_refuses(tmp_path, capsys, table_text("catenary.stitch", fields, edit), field, says, SHORT)
 
 
 def test_a_stitch_wire_longer_than_a_span_is_refused():
@@ -182,19 +180,18 @@ def test_the_messenger_between_the_clamps_carries_the_rest_of_its_tension(states
     across it is the messenger's own kink, which carries weight as at any node)."""
     from pantoexu.catenary.assemble import assemble_wires, beam_properties
     from pantoexu.catenary.mesh import MW
-    from pantoexu.catenary.stitch import messenger_tension, stitch_chains
+    from pantoexu.catenary.stitch import clamp_nodes, messenger_tension, stitch_chains
 
     state, _ = states
     mesh, cat = state.mesh, state.case.catenary
     T = messenger_tension(state.case, mesh, beam_properties(state.case, mesh)[6])
     f = assemble_wires(state.case, mesh).f_tension.reshape(-1, 6)[:, :3]
-    clamp_of = {int(b) // 6: int(a) // 6 for a, b in mesh.links if a % 6 == 0}
-    for chain in stitch_chains(mesh):
-        left, right = sorted(clamp_of[int(n)] for n in chain.nodes[[0, -1]])
+    for chain, clamps in zip(stitch_chains(mesh), clamp_nodes(mesh)):
+        left, right = sorted(clamps)
         inner = (mesh.beam_kind == MW) & (mesh.beam_nodes[:, 0] >= left) & (mesh.beam_nodes[:, 1] <= right)
         assert np.all(T[inner] == cat.messenger_wire.tension_N - cat.stitch.wire.tension_N)
         assert inner.sum() == right - left
         axis = mesh.xyz[chain.nodes[-1]] - mesh.xyz[chain.nodes[0]]
-        for end in chain.nodes[[0, -1]]:
-            along = (f[end] + f[clamp_of[int(end)]]) @ axis / np.linalg.norm(axis)
+        for end, clamp in zip(chain.nodes[[0, -1]], clamps):
+            along = (f[end] + f[clamp]) @ axis / np.linalg.norm(axis)
             assert abs(along) < 0.01 * cat.stitch.wire.tension_N

@@ -247,12 +247,15 @@ def read_midpoint_anchor(r: Reader) -> MidpointAnchor | None:
     return out
 
 
-def check_midpoint_anchor(case: Case, arm_sections: dict[int, list[int]], n_sections: int) -> None:
+def check_midpoint_anchor(case: Case, arms: list[tuple[int, int]], n_sections: int) -> None:
     """A midpoint anchor at a pole with a steady arm of one section, one per section; and a
     section with balance weights at both ends on cantilevers that swing along the track
-    (messenger_support.along_track_N_per_m = 0) needs one. arm_sections: the sections with
-    a steady arm at each pole."""
+    (messenger_support.along_track_N_per_m = 0) needs one. arms: (pole, section) of each
+    steady arm."""
     cat, m = case.catenary, case.catenary.midpoint_anchor
+    arm_sections: dict[int, list[int]] = {}
+    for pole, section in arms:
+        arm_sections.setdefault(pole, []).append(section)
     for p in (m.poles if m else ()):
         if len(arm_sections.get(p, ())) != 1:
             why = "an overlap's pole (two sections' arms)" if p in arm_sections else "no steady arm"

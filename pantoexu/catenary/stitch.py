@@ -98,6 +98,13 @@ def _check_carried(case: Case, stitch, n_carried: int, pole: int, clamps_m: floa
                         f"would not hang from it")
 
 
+def clamp_nodes(mesh: Mesh) -> list[tuple[int, int]]:
+    """Each stitch wire's clamps (stitch_chains' order): the messenger nodes its first and
+    last nodes are pinned to (the translational ties of Mesh.links), in that order."""
+    clamp_of = {int(b) // 6: int(a) // 6 for a, b in mesh.links if a % 6 == 0}
+    return [(clamp_of[int(c.nodes[0])], clamp_of[int(c.nodes[-1])]) for c in stitch_chains(mesh)]
+
+
 def stitch_chains(mesh: Mesh) -> list[WireChain]:
     """The mesh's stitch wires, in the order they were added (by section, then pole)."""
     return [c for c in mesh.chains if c.kind == SW]
@@ -106,14 +113,12 @@ def stitch_chains(mesh: Mesh) -> list[WireChain]:
 def messenger_tension(case: Case, mesh: Mesh, tension_N: np.ndarray) -> np.ndarray:
     """The beams' pre-stress tension (E,) [N] with the messenger's between each stitch
     wire's clamps lowered by the stitch wire's (module docstring)."""
-    chains = stitch_chains(mesh)
-    if not chains:
+    if not stitch_chains(mesh):
         return tension_N
     T = tension_N.copy()
-    clamp_of = {int(b) // 6: int(a) // 6 for a, b in mesh.links if a % 6 == 0}
     first, second = mesh.beam_nodes[:, 0], mesh.beam_nodes[:, 1]
-    for chain in chains:
-        left, right = sorted((clamp_of[int(chain.nodes[0])], clamp_of[int(chain.nodes[-1])]))
+    for clamps in clamp_nodes(mesh):
+        left, right = sorted(clamps)
         between = (mesh.beam_kind == MW) & (first >= left) & (second <= right) & (second == first + 1)
         T[between] -= case.catenary.stitch.wire.tension_N
     return T
